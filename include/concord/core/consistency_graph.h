@@ -1,0 +1,64 @@
+// ConsistencyGraph: the undirected graph over correspondences whose edges join mutually
+// consistent pairs (PCM). A maximum clique of it is the largest mutually consistent subset.
+//
+// Stored as one bitset row per vertex (64-bit words), N^2/8 bytes in all, which is what the
+// clique solvers scan with popcount. Boost.Graph algorithms run on it through the view in
+// concord/solvers/boost_graph_view.h. Built from any PairwiseInvariant by
+// build_consistency_graph(), multi-threaded with a result that never depends on thread count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "concord/core/invariant.h"
+#include "concord/core/result.h"
+
+namespace concord {
+
+class ConsistencyGraph {
+ public:
+  explicit ConsistencyGraph(std::size_t num_vertices = 0);
+
+  std::size_t num_vertices() const { return n_; }
+  std::size_t num_edges() const;
+  // Number of 64-bit words in each row: ceil(N / 64).
+  std::size_t words_per_row() const { return words_; }
+  // Edges / (N (N-1) / 2); 0 for N < 2.
+  double density() const;
+
+  bool has_edge(std::size_t u, std::size_t v) const {
+    return (bits_[u * words_ + (v >> 6)] >> (v & 63)) & 1u;
+  }
+  // Adds the undirected edge {u, v}; u != v (self-loops are ignored).
+  void add_edge(std::size_t u, std::size_t v);
+  // The bitset row of v: bit w of word k is set iff {v, 64k + w} is an edge.
+  const std::uint64_t* row(std::size_t v) const { return bits_.data() + v * words_; }
+  std::uint64_t* mutable_row(std::size_t v) { return bits_.data() + v * words_; }
+
+  std::size_t degree(std::size_t v) const;
+  std::vector<std::size_t> neighbors(std::size_t v) const;
+  // True iff the vertices are distinct, in range and pairwise adjacent.
+  bool is_clique(const std::vector<std::size_t>& vertices) const;
+  std::size_t memory_bytes() const { return bits_.size() * sizeof(std::uint64_t); }
+
+  // Makes the graph symmetric by OR-ing every row's bits into the transposed positions.
+  // Used by builders that fill only the upper triangle.
+  void symmetrize_from_upper();
+
+ private:
+  std::size_t n_ = 0;
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
+
+struct GraphBuildOptions {
+  int threads = 0;  // 0 = all hardware threads; the graph is identical for any count
+  Status validate() const;
+};
+
+// Tests every pair i < j with the invariant and returns the graph. O(N^2) tests.
+Result<ConsistencyGraph> build_consistency_graph(const PairwiseInvariant& invariant,
+                                                 const GraphBuildOptions& options = {});
+
+}  // namespace concord

@@ -1,0 +1,42 @@
+// EuclideanInvariant: rigid motions preserve distances.
+//
+// For correspondences i, j between source points p and target points q:
+//   d_p = |p_i - p_j|, d_q = |q_i - q_j|, score = |d_p - d_q|, consistent iff score <= epsilon.
+// epsilon is in metres and should cover twice the per-point error bound (noise plus association
+// error), since both endpoints of each distance carry error.
+#pragma once
+
+#include <vector>
+
+#include "concord/core/correspondence.h"
+#include "concord/core/invariant.h"
+#include "concord/core/result.h"
+
+namespace concord {
+
+struct EuclideanInvariantParams {
+  double epsilon_m = 0.1;  // distance tolerance in metres
+  Status validate() const;
+};
+
+class EuclideanInvariant final : public PairwiseInvariant {
+ public:
+  // Fails (kInvalidArgument / kInvalidInput) for bad params or a set that does not validate.
+  static Result<EuclideanInvariant> create(const CorrespondenceSet& set,
+                                           const EuclideanInvariantParams& params);
+
+  std::size_t size() const override { return px_.size(); }
+  std::string name() const override { return "euclidean"; }
+  double score(std::size_t i, std::size_t j) const override;
+  double threshold() const override { return epsilon_; }
+  void test_row(std::size_t i, std::size_t begin, std::size_t end,
+                std::uint8_t* out) const override;
+
+ private:
+  EuclideanInvariant() = default;
+  // Structure of arrays so test_row vectorises.
+  std::vector<double> px_, py_, pz_, qx_, qy_, qz_;
+  double epsilon_ = 0.0;
+};
+
+}  // namespace concord

@@ -1,0 +1,28 @@
+// DIMACS clique/colouring graph files (.clq, .col): `c` comment lines, one `p edge N M` (or
+// `p col N M`) line, then `e u v` edge lines with 1-based vertices.
+//
+// Duplicate edges, self-loops and an edge count different from M are tolerated and reported in
+// `warnings`; anything else malformed is an error naming the file and line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "concord/core/consistency_graph.h"
+#include "concord/core/result.h"
+
+namespace concord::io {
+
+struct DimacsGraph {
+  ConsistencyGraph graph;
+  std::size_t declared_edges = 0;
+  std::vector<std::string> warnings;
+};
+
+Result<DimacsGraph> read_dimacs(const std::string& path);
+// Parses DIMACS text; `name` is used in messages in place of a path.
+Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& name);
+// Writes the graph as DIMACS (edges u < v, 1-based).
+Status write_dimacs(const ConsistencyGraph& graph, const std::string& path);
+
+}  // namespace concord::io

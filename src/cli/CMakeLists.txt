@@ -1,0 +1,14 @@
+# The `concord` command-line tool (build/bin/concord).
+add_executable(concord
+  main.cpp
+  cli_common.cpp
+  table.cpp
+  cmd_info.cpp
+  cmd_clique.cpp
+  cmd_bench_clique.cpp
+  cmd_planned.cpp
+)
+target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
+                      CLI11::CLI11)
+concord_target_defaults(concord)
+install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

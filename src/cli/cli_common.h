@@ -1,0 +1,39 @@
+// Helpers shared by the `concord` subcommands: how results and errors reach the terminal.
+// Only the CLI prints; the library reports through Status/Result.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "concord/core/result.h"
+#include "concord/io/json.h"
+
+namespace CLI {
+class App;
+}
+
+namespace concord::cli {
+
+// Exit codes: 0 success, 1 the command failed (bad input, I/O, ...), 2 bad command line.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// What a subcommand runs once the command line has parsed.
+using Action = std::function<int()>;
+
+// Prints "error: <message>" as one line on stderr and returns kExitFailure.
+int report_error(const std::string& message);
+int report_error(const Status& status);
+// Prints "warning: <message>" on stderr.
+void report_warning(const std::string& message);
+// Prints the object as one line of JSON on stdout.
+void print_json(const io::Json& json);
+
+// Each file src/cli/cmd_<name>.cpp registers one subcommand; the chosen one sets `action`.
+void add_info_command(CLI::App& app, Action& action);
+void add_clique_command(CLI::App& app, Action& action);
+void add_bench_clique_command(CLI::App& app, Action& action);
+void add_planned_commands(CLI::App& app, Action& action);
+
+}  // namespace concord::cli

@@ -1,0 +1,91 @@
+// Subcommands whose contract is fixed (DESIGN.md §6) but whose problem is not built yet. They
+// parse their documented options, so `--help` already shows the interface, and fail with a clear
+// message naming the issue that delivers them. Each moves to its own cmd_<name>.cpp when it lands.
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+
+namespace concord::cli {
+namespace {
+
+struct PlannedArgs {
+  std::vector<std::string> strings = std::vector<std::string>(8);
+  bool json = false;
+};
+
+// The callback owns `args`, whose fields the options write into during parsing.
+CLI::App* planned(CLI::App& app, Action& action, const std::shared_ptr<PlannedArgs>& args,
+                  const std::string& name, const std::string& description,
+                  const std::string& issue) {
+  auto* cmd = app.add_subcommand(name, description + " [not implemented yet: " + issue + "]");
+  cmd->callback([&action, args, name, issue] {
+    action = [name, issue] {
+      return report_error("'concord " + name + "' is not implemented yet (" + issue + ")");
+    };
+  });
+  return cmd;
+}
+
+}  // namespace
+
+void add_planned_commands(CLI::App& app, Action& action) {
+  auto args = std::make_shared<PlannedArgs>();
+  auto& s = args->strings;
+
+  auto* simulate = planned(app, action, args, "simulate", "Write a simulated 4D radar sequence",
+                           "issue #4");
+  simulate->add_option("--scenario", s[0], "Scenario name (open_pit)");
+  simulate->add_option("--seed", s[1], "Random seed");
+  simulate->add_option("--frames", s[2], "Number of scans");
+  simulate->add_option("--out", s[3], "Output sequence folder");
+
+  auto* odometry = planned(app, action, args, "odometry", "Radar odometry on a sequence", "issue #6");
+  odometry->add_option("--sequence", s[0], "Sequence folder or sim:open_pit[?seed=S&frames=N]");
+  odometry->add_option("--strategy", s[1], "Rejection strategy");
+  odometry->add_option("--out", s[2], "Output folder");
+  odometry->add_flag("--json", args->json, "Print one JSON object");
+
+  auto* compare = planned(app, action, args, "compare",
+                          "Run every strategy on a sequence and print the comparison table",
+                          "issue #6");
+  compare->add_option("--sequence", s[0], "Sequence folder or sim:open_pit");
+  compare->add_option("--strategies", s[1], "Comma-separated strategies");
+  compare->add_option("--seed", s[2], "Simulator seed");
+  compare->add_option("--out", s[3], "Output folder");
+  compare->add_flag("--json", args->json, "Print one JSON object");
+
+  auto* eval = planned(app, action, args, "eval", "Trajectory metrics (RPE, ATE)", "issue #6");
+  eval->add_option("--gt", s[0], "Ground-truth trajectory");
+  eval->add_option("--est", s[1], "Estimated trajectory");
+  eval->add_option("--format", s[2], "tum | kitti");
+  eval->add_option("--lengths", s[3], "Segment lengths in metres");
+  eval->add_flag("--json", args->json, "Print one JSON object");
+
+  auto* reg = planned(app, action, args, "register", "Register two point clouds (GICP, GICP+PCM)",
+                      "issue #5");
+  reg->add_option("--source", s[0], "Source cloud");
+  reg->add_option("--target", s[1], "Target cloud");
+  reg->add_option("--method", s[2], "gicp | gicp-pcm | pcl-gicp");
+  reg->add_option("--strategy", s[3], "Rejection strategy");
+  reg->add_option("--voxel", s[4], "Voxel leaf size (m)");
+  reg->add_option("--max-correspondence-distance", s[5], "Association gate (m)");
+  reg->add_option("--threads", s[6], "Worker threads");
+  reg->add_flag("--json", args->json, "Print one JSON object");
+
+  auto* match = planned(app, action, args, "match", "Registration from putative 3D correspondences",
+                        "issue #7");
+  match->add_option("--correspondences", s[0], "File of rows xs ys zs xt yt zt");
+  match->add_option("--invariant", s[1], "euclidean | mahalanobis");
+  match->add_option("--epsilon", s[2], "Invariant threshold");
+  match->add_option("--solver", s[3], "Clique solver");
+  match->add_flag("--json", args->json, "Print one JSON object");
+
+  auto* posegraph = planned(app, action, args, "posegraph",
+                            "Pose-graph optimisation with loop-closure rejection", "issue #7");
+  posegraph->add_option("--g2o", s[0], "g2o or TORO pose graph");
+  posegraph->add_option("--strategy", s[1], "Rejection strategy");
+  posegraph->add_option("--out", s[2], "Optimised graph output");
+  posegraph->add_flag("--json", args->json, "Print one JSON object");
+}
+
+}  // namespace concord::cli

@@ -1,0 +1,124 @@
+#include "concord/core/consistency_graph.h"
+
+#include <bit>
+#include <thread>
+
+#include "concord/core/params.h"
+
+namespace concord {
+
+ConsistencyGraph::ConsistencyGraph(std::size_t num_vertices)
+    : n_(num_vertices), words_((num_vertices + 63) / 64), bits_(n_ * words_, 0) {}
+
+std::size_t ConsistencyGraph::num_edges() const {
+  std::size_t twice = 0;
+  for (const std::uint64_t w : bits_) twice += static_cast<std::size_t>(std::popcount(w));
+  return twice / 2;
+}
+
+double ConsistencyGraph::density() const {
+  if (n_ < 2) return 0.0;
+  return static_cast<double>(num_edges()) / (0.5 * static_cast<double>(n_) * (n_ - 1));
+}
+
+void ConsistencyGraph::add_edge(std::size_t u, std::size_t v) {
+  if (u == v) return;
+  bits_[u * words_ + (v >> 6)] |= std::uint64_t{1} << (v & 63);
+  bits_[v * words_ + (u >> 6)] |= std::uint64_t{1} << (u & 63);
+}
+
+std::size_t ConsistencyGraph::degree(std::size_t v) const {
+  std::size_t d = 0;
+  const std::uint64_t* r = row(v);
+  for (std::size_t k = 0; k < words_; ++k) d += static_cast<std::size_t>(std::popcount(r[k]));
+  return d;
+}
+
+std::vector<std::size_t> ConsistencyGraph::neighbors(std::size_t v) const {
+  std::vector<std::size_t> out;
+  const std::uint64_t* r = row(v);
+  for (std::size_t k = 0; k < words_; ++k) {
+    for (std::uint64_t w = r[k]; w != 0; w &= w - 1) {
+      out.push_back(64 * k + static_cast<std::size_t>(std::countr_zero(w)));
+    }
+  }
+  return out;
+}
+
+bool ConsistencyGraph::is_clique(const std::vector<std::size_t>& vertices) const {
+  for (std::size_t a = 0; a < vertices.size(); ++a) {
+    if (vertices[a] >= n_) return false;
+    for (std::size_t b = a + 1; b < vertices.size(); ++b) {
+      if (vertices[a] == vertices[b] || !has_edge(vertices[a], vertices[b])) return false;
+    }
+  }
+  return true;
+}
+
+void ConsistencyGraph::symmetrize_from_upper() {
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::uint64_t* r = row(i);
+    const std::uint64_t bit_i = std::uint64_t{1} << (i & 63);
+    const std::size_t word_i = i >> 6;
+    // Only words at or after i's own word can hold bits j > i.
+    for (std::size_t k = word_i; k < words_; ++k) {
+      std::uint64_t w = r[k];
+      if (k == word_i) w &= ~((bit_i << 1) - 1);  // keep bits j > i
+      for (; w != 0; w &= w - 1) {
+        const std::size_t j = 64 * k + static_cast<std::size_t>(std::countr_zero(w));
+        bits_[j * words_ + word_i] |= bit_i;
+      }
+    }
+  }
+}
+
+Status GraphBuildOptions::validate() const {
+  return validate_thread_count(threads, "graph build threads");
+}
+
+namespace {
+
+// Fills the upper-triangle bits (j > i) of every row i with i % stride == first.
+void fill_rows(const PairwiseInvariant& invariant, ConsistencyGraph& graph, std::size_t first,
+               std::size_t stride) {
+  const std::size_t n = graph.num_vertices();
+  std::vector<std::uint8_t> scratch(n);
+  for (std::size_t i = first; i < n; i += stride) {
+    const std::size_t begin = i + 1;
+    if (begin >= n) continue;
+    invariant.test_row(i, begin, n, scratch.data());
+    std::uint64_t* row = graph.mutable_row(i);
+    for (std::size_t j = begin; j < n; ++j) {
+      row[j >> 6] |= std::uint64_t{scratch[j - begin]} << (j & 63);
+    }
+  }
+}
+
+}  // namespace
+
+Result<ConsistencyGraph> build_consistency_graph(const PairwiseInvariant& invariant,
+                                                 const GraphBuildOptions& options) {
+  if (Status s = options.validate(); !s.ok()) return s;
+  const std::size_t n = invariant.size();
+  ConsistencyGraph graph(n);
+  // Rows are dealt out round-robin (balanced over the triangle); each row's bits depend only on
+  // the invariant, so the graph is the same for any thread count.
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(options.threads)),
+                            std::max<std::size_t>(1, n / 64));
+  if (threads <= 1) {
+    fill_rows(invariant, graph, 0, 1);
+  } else {
+    std::vector<std::thread> workers;
+    workers.reserve(threads - 1);
+    for (std::size_t t = 1; t < threads; ++t) {
+      workers.emplace_back(fill_rows, std::cref(invariant), std::ref(graph), t, threads);
+    }
+    fill_rows(invariant, graph, 0, threads);
+    for (std::thread& w : workers) w.join();
+  }
+  graph.symmetrize_from_upper();
+  return graph;
+}
+
+}  // namespace concord

@@ -1,0 +1,87 @@
+#include "concord/core/correspondence.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+
+namespace concord {
+namespace {
+
+bool is_finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// Symmetric (relative tolerance) and no eigenvalue below -tolerance * scale.
+bool is_psd_covariance(const Eigen::Matrix3d& c) {
+  if (!c.allFinite()) return false;
+  const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
+  if ((c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c, Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().minCoeff() >= -1e-9 * scale;
+}
+
+}  // namespace
+
+void CorrespondenceSet::add(const Eigen::Vector3d& source_point,
+                            const Eigen::Vector3d& target_point) {
+  source.push_back(source_point);
+  target.push_back(target_point);
+}
+
+void CorrespondenceSet::add(const Eigen::Vector3d& source_point,
+                            const Eigen::Vector3d& target_point,
+                            const Eigen::Matrix3d& source_cov, const Eigen::Matrix3d& target_cov) {
+  add(source_point, target_point);
+  source_covariance.push_back(source_cov);
+  target_covariance.push_back(target_cov);
+}
+
+CorrespondenceSet CorrespondenceSet::subset(const std::vector<std::size_t>& indices) const {
+  CorrespondenceSet out;
+  out.source.reserve(indices.size());
+  out.target.reserve(indices.size());
+  for (const std::size_t i : indices) {
+    out.source.push_back(source[i]);
+    out.target.push_back(target[i]);
+    if (has_covariances()) {
+      out.source_covariance.push_back(source_covariance[i]);
+      out.target_covariance.push_back(target_covariance[i]);
+    }
+    if (!weight.empty()) out.weight.push_back(weight[i]);
+  }
+  return out;
+}
+
+Status CorrespondenceSet::validate() const {
+  const std::size_t n = source.size();
+  if (target.size() != n) {
+    return invalid_input("correspondence set: " + std::to_string(n) + " source points but " +
+                         std::to_string(target.size()) + " target points");
+  }
+  if (source_covariance.size() != target_covariance.size() ||
+      (!source_covariance.empty() && source_covariance.size() != n)) {
+    return invalid_input("correspondence set: covariances must be empty or one per point (" +
+                         std::to_string(n) + " points, " +
+                         std::to_string(source_covariance.size()) + " source and " +
+                         std::to_string(target_covariance.size()) + " target covariances)");
+  }
+  if (!weight.empty() && weight.size() != n) {
+    return invalid_input("correspondence set: " + std::to_string(weight.size()) +
+                         " weights for " + std::to_string(n) + " correspondences");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_finite(source[i]) || !is_finite(target[i])) {
+      return invalid_input("correspondence " + std::to_string(i) + ": non-finite coordinate");
+    }
+    if (has_covariances() &&
+        (!is_psd_covariance(source_covariance[i]) || !is_psd_covariance(target_covariance[i]))) {
+      return invalid_input("correspondence " + std::to_string(i) +
+                           ": covariance is not symmetric positive semi-definite");
+    }
+    if (!weight.empty() && !(std::isfinite(weight[i]) && weight[i] >= 0.0)) {
+      return invalid_input("correspondence " + std::to_string(i) +
+                           ": weight must be finite and >= 0");
+    }
+  }
+  return ok_status();
+}
+
+}  // namespace concord

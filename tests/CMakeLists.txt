@@ -1,0 +1,63 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per library folder; each test case is registered with CTest.
+function(concord_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE CONCORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  concord_target_defaults(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+concord_test_executable(core_tests
+  core/test_result.cpp
+  core/test_correspondence.cpp
+  core/test_invariants.cpp
+  core/test_consistency_graph.cpp
+  core/test_robust_loss.cpp
+  core/test_rejection.cpp
+)
+target_link_libraries(core_tests PRIVATE concord_core)
+
+concord_test_executable(io_tests
+  io/test_json.cpp
+  io/test_dimacs.cpp
+)
+target_link_libraries(io_tests PRIVATE concord_io)
+
+concord_test_executable(solvers_tests
+  solvers/test_degeneracy.cpp
+  solvers/test_clique_solvers.cpp
+  solvers/test_ceres_loss.cpp
+  solvers/test_dimacs_instances.cpp
+)
+target_link_libraries(solvers_tests PRIVATE concord_solvers concord_io)
+
+concord_test_executable(cli_tests cli/test_cli.cpp)
+target_link_libraries(cli_tests PRIVATE concord_io)
+target_compile_definitions(cli_tests PRIVATE CONCORD_CLI="$<TARGET_FILE:concord>")
+add_dependencies(cli_tests concord)
+
+# README's library tour is this file, compiled and run; a second test keeps README in sync.
+add_executable(readme_example readme_example.cpp)
+target_link_libraries(readme_example PRIVATE concord_core concord_solvers concord_registration)
+concord_target_defaults(readme_example)
+add_test(NAME readme_example COMMAND readme_example)
+set_tests_properties(readme_example PROPERTIES PASS_REGULAR_EXPRESSION "precision 1, recall 1\n")
+add_test(NAME readme_example_in_sync
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                 -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cpp
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.cmake)
+
+# find_package(concord) from an outside project against an installed copy. Not in the
+# sanitizer build: its installed libraries need the sanitizer runtime the consumer lacks.
+if(NOT CONCORD_SANITIZE)
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,173 @@
+// End-to-end tests of the `concord` executable: exit codes, one-line errors, JSON output.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "concord/io/json.h"
+#include "support/test_support.h"
+
+namespace concord {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+CliRun run_cli(const std::string& args) {
+  static int counter = 0;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  // Unique per process and call: ctest runs test cases of this binary in parallel.
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(counter++);
+  const std::filesystem::path out = dir / ("concord_cli_out_" + tag);
+  const std::filesystem::path err = dir / ("concord_cli_err_" + tag);
+  const std::string command = std::string(CONCORD_CLI) + " " + args + " >" + out.string() +
+                              " 2>" + err.string() + " </dev/null";
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+io::Json parse_json_line(const std::string& text) {
+  std::string error;
+  std::optional<io::Json> j = io::Json::parse(text, &error);
+  EXPECT_TRUE(j.has_value()) << error << "\n" << text;
+  return j.value_or(io::Json());
+}
+
+// The member `key` of a JSON object; a null value (and a test failure) when it is missing.
+const io::Json& field(const io::Json& j, const std::string& key) {
+  static const io::Json missing;
+  const io::Json* found = j.find(key);
+  if (found == nullptr) ADD_FAILURE() << "JSON has no key '" << key << "': " << j.dump();
+  return found ? *found : missing;
+}
+
+// One line, starting with "error: ".
+void expect_one_line_error(const CliRun& r, const std::string& fragment) {
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+TEST(Cli, HelpListsEverySubcommand) {
+  const CliRun r = run_cli("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
+                          "clique", "posegraph", "bench-clique", "info"}) {
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  }
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
+                          "clique", "posegraph", "bench-clique", "info"}) {
+    const CliRun r = run_cli(std::string(cmd) + " --help");
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  CliRun r = run_cli("");
+  EXPECT_EQ(r.code, 2);
+  expect_one_line_error(r, "subcommand");
+  r = run_cli("clique");
+  EXPECT_EQ(r.code, 2);
+  expect_one_line_error(r, "--dimacs is required");
+  r = run_cli("frobnicate");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, CliqueJson) {
+  const CliRun r = run_cli("clique --dimacs " + test::shared_data("dimacs/C125.9.clq") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "omega").as_number(), 34);
+  EXPECT_TRUE(field(j, "proven_optimal").as_bool());
+  EXPECT_EQ(field(j, "vertices").as_array().size(), 34u);
+  EXPECT_EQ(field(j, "status").as_string(), "ok");
+  for (const io::Json& v : field(j, "vertices").as_array()) {
+    EXPECT_GE(v.as_number(), 1);  // 1-based, as in the file
+    EXPECT_LE(v.as_number(), 125);
+  }
+}
+
+TEST(Cli, CliqueTimeLimitIsReported) {
+  const CliRun r = run_cli("clique --dimacs " + test::shared_data("dimacs/brock800_1.clq") +
+                        " --time-limit 0.2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_FALSE(field(j, "proven_optimal").as_bool());
+  EXPECT_EQ(field(j, "status").as_string(), "time_limit");
+  EXPECT_LE(field(j, "omega").as_number(), 23);
+  EXPECT_LE(field(j, "seconds").as_number(), 0.22);
+}
+
+TEST(Cli, CliqueErrorsNameTheProblem) {
+  CliRun r = run_cli("clique --dimacs /nonexistent.clq --json");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "/nonexistent.clq: cannot open file");
+  EXPECT_TRUE(r.out.empty());
+
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() / "concord_bad.clq";
+  std::ofstream(bad) << "p edge 2 1\ne 1 3\n";
+  r = run_cli("clique --dimacs " + bad.string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "concord_bad.clq:2: vertex out of range 1..2");
+
+  r = run_cli("clique --dimacs " + test::shared_data("dimacs/MANN_a9.clq") + " --solver pmc");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "unknown clique solver 'pmc' (valid: bron-kerbosch, exact, greedy, kcore)");
+  std::filesystem::remove(bad);
+}
+
+TEST(Cli, InfoReportsSuiteSparse) {
+  const CliRun r = run_cli("info --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_TRUE(field(j, "ceres_suitesparse").as_bool());
+  EXPECT_EQ(field(j, "clique_solvers").as_array().size(), 4u);
+  EXPECT_EQ(field(j, "robust_kernels").as_array().size(), 6u);
+}
+
+TEST(Cli, BenchCliqueSyntheticJson) {
+  const CliRun r = run_cli("bench-clique --synthetic --sizes 200 --outliers 0.5,0.9 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const io::Json::Array& rows = field(j, "rows").as_array();
+  ASSERT_EQ(rows.size(), 6u);  // 2 graphs x 3 default solvers
+  for (const io::Json& row : rows) {
+    EXPECT_EQ(field(row, "check").as_string(), "ok");
+    // The maximum clique of a registration graph is the inlier set (noise << epsilon).
+    if (field(row, "solver").as_string() == "exact") {
+      EXPECT_EQ(field(row, "inlier_precision").as_number(), 1.0);
+      EXPECT_GE(field(row, "inlier_recall").as_number(), 0.95);
+    }
+  }
+}
+
+TEST(Cli, PlannedCommandsFailClearly) {
+  const CliRun r = run_cli("simulate --scenario open_pit --out /tmp/x");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "not implemented yet");
+}
+
+}  // namespace
+}  // namespace concord

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <chrono>
+
+#include "concord/solvers/clique_solvers.h"
+#include "support/test_support.h"
+
+namespace concord::solvers {
+namespace {
+
+// Obviously-correct oracle: enumerate every clique (vertices added in increasing order).
+std::size_t brute_force_omega(const std::vector<std::uint32_t>& adj, std::uint32_t candidates,
+                              std::size_t size) {
+  std::size_t best = size;
+  while (candidates != 0) {
+    const int v = std::countr_zero(candidates);
+    candidates &= candidates - 1;
+    best = std::max(best, brute_force_omega(adj, candidates & adj[v], size + 1));
+  }
+  return best;
+}
+
+std::size_t brute_force_omega(const ConsistencyGraph& g) {
+  const std::size_t n = g.num_vertices();
+  std::vector<std::uint32_t> adj(n, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    for (const std::size_t v : g.neighbors(u)) adj[u] |= 1u << v;
+  }
+  const std::uint32_t all = n == 32 ? ~0u : (1u << n) - 1u;
+  return brute_force_omega(adj, all, 0);
+}
+
+TEST(CliqueSolvers, RegistryHasBuiltins) {
+  const std::vector<std::string> names = clique_solvers().names();
+  EXPECT_EQ(names, (std::vector<std::string>{"bron-kerbosch", "exact", "greedy", "kcore"}));
+  const CliqueResult bad = solve_max_clique(ConsistencyGraph(3), "pmc");
+  EXPECT_EQ(bad.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status.message().find("valid: bron-kerbosch, exact, greedy, kcore"),
+            std::string::npos);
+}
+
+TEST(CliqueSolvers, UserSolverCanBeRegistered) {
+  class SingleVertex final : public MaxCliqueSolver {
+   public:
+    std::string name() const override { return "single"; }
+    bool is_exact() const override { return false; }
+    CliqueResult solve(const ConsistencyGraph& g, const CliqueOptions&) const override {
+      CliqueResult r;
+      if (g.num_vertices() > 0) r.vertices = {0};
+      return r;
+    }
+  };
+  CliqueSolverRegistry registry = clique_solvers();
+  registry.add("single", "first vertex", [] { return std::make_unique<SingleVertex>(); });
+  Result<std::unique_ptr<MaxCliqueSolver>> solver = registry.create("single");
+  ASSERT_TRUE(solver.ok());
+  EXPECT_EQ((*solver)->solve(ConsistencyGraph(4), {}).vertices.size(), 1u);
+  EXPECT_FALSE(clique_solvers().contains("single"));  // the copy was extended, not the original
+}
+
+TEST(CliqueSolvers, EmptyAndTrivialGraphs) {
+  for (const std::string& name : clique_solvers().names()) {
+    const CliqueResult empty = solve_max_clique(ConsistencyGraph(0), name);
+    EXPECT_TRUE(empty.status.ok()) << name;
+    EXPECT_TRUE(empty.vertices.empty()) << name;
+    const CliqueResult isolated = solve_max_clique(ConsistencyGraph(5), name);
+    EXPECT_EQ(isolated.vertices.size(), 1u) << name;
+  }
+}
+
+TEST(CliqueSolvers, RejectsBadOptions) {
+  CliqueOptions options;
+  options.time_limit_s = -1.0;
+  for (const std::string& name : clique_solvers().names()) {
+    EXPECT_EQ(solve_max_clique(ConsistencyGraph(3), name, options).status.code(),
+              StatusCode::kInvalidArgument)
+        << name;
+  }
+}
+
+// Property test over thousands of random graphs (N <= 24, densities 0.1..0.95): exact and
+// bron-kerbosch equal brute force and prove it; every answer is a clique; greedy and kcore
+// never exceed the optimum; upper bounds are valid.
+TEST(CliqueSolvers, MatchBruteForceOnRandomGraphs) {
+  int graphs = 0;
+  for (std::uint64_t seed = 0; seed < 3000; ++seed) {
+    Rng rng(seed);
+    const std::size_t n = 1 + rng.below(24);
+    const double density = 0.1 + 0.85 * rng.uniform();
+    const ConsistencyGraph g = test::random_graph(n, density, seed + 100000);
+    const std::size_t omega = brute_force_omega(g);
+    for (const std::string& name : clique_solvers().names()) {
+      const CliqueResult r = solve_max_clique(g, name);
+      ASSERT_TRUE(r.status.ok()) << name;
+      ASSERT_TRUE(g.is_clique(r.vertices)) << name << " seed " << seed;
+      ASSERT_TRUE(std::is_sorted(r.vertices.begin(), r.vertices.end()));
+      ASSERT_LE(r.vertices.size(), omega) << name << " seed " << seed;
+      ASSERT_GE(r.upper_bound, omega) << name << " seed " << seed;
+      if (name == "exact" || name == "bron-kerbosch") {
+        ASSERT_EQ(r.vertices.size(), omega) << name << " seed " << seed << " n " << n;
+        ASSERT_TRUE(r.proven_optimal);
+      }
+      if (r.proven_optimal) {
+        ASSERT_EQ(r.vertices.size(), omega) << name;
+      }
+    }
+    ++graphs;
+  }
+  EXPECT_EQ(graphs, 3000);
+}
+
+TEST(CliqueSolvers, ExactIsDeterministic) {
+  const ConsistencyGraph g = test::random_graph(120, 0.6, 77);
+  const CliqueResult a = solve_max_clique(g, "exact");
+  const CliqueResult b = solve_max_clique(g, "exact");
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.nodes_explored, b.nodes_explored);
+}
+
+// Anytime behaviour: a dense random graph that takes far longer than the limit.
+TEST(CliqueSolvers, ExactHonoursTimeLimit) {
+  const ConsistencyGraph g = test::random_graph(300, 0.9, 5);
+  CliqueOptions options;
+  options.time_limit_s = 0.3;
+  const auto start = std::chrono::steady_clock::now();
+  const CliqueResult r = solve_max_clique(g, "exact", options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status.code(), StatusCode::kTimeLimit);
+  EXPECT_FALSE(r.proven_optimal);
+  EXPECT_TRUE(g.is_clique(r.vertices));
+  EXPECT_GT(r.upper_bound, r.vertices.size());
+  EXPECT_LE(wall, 0.3 * 1.1);
+  EXPECT_GE(r.seconds, 0.3 * 0.9);
+}
+
+}  // namespace
+}  // namespace concord::solvers

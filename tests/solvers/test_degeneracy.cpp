@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "concord/solvers/boost_graph_view.h"
+#include "concord/solvers/degeneracy.h"
+#include "support/test_support.h"
+
+namespace concord::solvers {
+namespace {
+
+TEST(Degeneracy, CoreNumbersMatchBoost) {
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    const std::size_t n = 1 + seed * 3;
+    const double p = 0.05 + 0.9 * ((seed * 37) % 100) / 100.0;
+    const ConsistencyGraph g = test::random_graph(n, p, seed);
+    const Degeneracy d = compute_degeneracy(g);
+    EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
+    EXPECT_EQ(d.max_core, *std::max_element(d.core_number.begin(), d.core_number.end()));
+  }
+}
+
+TEST(Degeneracy, RemovalOrderIsSmallestLastPermutation) {
+  const ConsistencyGraph g = test::random_graph(150, 0.3, 7);
+  const Degeneracy d = compute_degeneracy(g);
+  std::vector<std::size_t> sorted = d.removal_order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);
+  // Each removed vertex has at most max_core neighbours among those removed after it.
+  std::vector<std::size_t> position(150);
+  for (std::size_t k = 0; k < 150; ++k) position[d.removal_order[k]] = k;
+  for (std::size_t v = 0; v < 150; ++v) {
+    std::size_t later = 0;
+    for (const std::size_t u : g.neighbors(v)) later += position[u] > position[v];
+    EXPECT_LE(later, d.core_number[v]);
+  }
+}
+
+TEST(Degeneracy, TailIsAClique) {
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    const ConsistencyGraph g = test::random_graph(40, 0.7, seed);
+    const Degeneracy d = compute_degeneracy(g);
+    const std::vector<std::size_t> tail(d.removal_order.begin() + d.clique_tail_start,
+                                        d.removal_order.end());
+    EXPECT_TRUE(g.is_clique(tail));
+    EXPECT_FALSE(tail.empty());
+  }
+}
+
+TEST(BoostGraphView, SameEdges) {
+  const ConsistencyGraph g = test::random_graph(90, 0.2, 3);
+  const BoostGraph b = to_boost_graph(g);
+  EXPECT_EQ(boost::num_vertices(b), 90u);
+  EXPECT_EQ(boost::num_edges(b), g.num_edges());
+  for (auto [it, end] = boost::edges(b); it != end; ++it) {
+    EXPECT_TRUE(g.has_edge(boost::source(*it, b), boost::target(*it, b)));
+  }
+}
+
+}  // namespace
+}  // namespace concord::solvers

@@ -1,0 +1,68 @@
+// The exact solver against the known clique numbers of the DIMACS benchmark graphs
+// (../shared/data/dimacs/OMEGA.tsv). Correctness only, under a short time limit per instance:
+// a clique found is never larger than omega, and a proven optimum equals omega. Speed targets
+// are measured by `concord bench-clique` (docs/benchmarks.md), not here.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "concord/io/dimacs.h"
+#include "concord/solvers/clique_solvers.h"
+#include "support/test_support.h"
+
+namespace concord::solvers {
+namespace {
+
+struct Instance {
+  std::string name;
+  std::size_t vertices = 0, edges = 0, omega = 0;
+  bool omega_is_lower_bound = false;
+};
+
+std::vector<Instance> read_instances() {
+  std::vector<Instance> out;
+  std::ifstream file(test::shared_data("dimacs/OMEGA.tsv"));
+  std::string line;
+  std::getline(file, line);
+  while (std::getline(file, line)) {
+    std::istringstream fields(line);
+    Instance inst;
+    std::string omega, tier;
+    fields >> inst.name >> inst.vertices >> inst.edges >> omega >> tier;
+    inst.omega_is_lower_bound = omega.rfind(">=", 0) == 0;
+    inst.omega = std::stoul(inst.omega_is_lower_bound ? omega.substr(2) : omega);
+    out.push_back(inst);
+  }
+  return out;
+}
+
+TEST(DimacsInstances, ExactNeverContradictsKnownOmega) {
+  const std::vector<Instance> instances = read_instances();
+  ASSERT_EQ(instances.size(), 61u) << "OMEGA.tsv not found or changed";
+  CliqueOptions options;
+  options.time_limit_s = 0.4;
+  int proven = 0;
+  for (const Instance& inst : instances) {
+    Result<io::DimacsGraph> g = io::read_dimacs(test::shared_data("dimacs/" + inst.name + ".clq"));
+    ASSERT_TRUE(g.ok()) << g.status().message();
+    ASSERT_EQ(g->graph.num_vertices(), inst.vertices) << inst.name;
+    ASSERT_EQ(g->graph.num_edges(), inst.edges) << inst.name;
+    const CliqueResult r = solve_max_clique(g->graph, "exact", options);
+    ASSERT_TRUE(g->graph.is_clique(r.vertices)) << inst.name;
+    if (!inst.omega_is_lower_bound) {
+      EXPECT_LE(r.vertices.size(), inst.omega) << inst.name;
+      EXPECT_GE(r.upper_bound, inst.omega) << inst.name;
+      if (r.proven_optimal) {
+        EXPECT_EQ(r.vertices.size(), inst.omega) << inst.name;
+      }
+    } else {
+      EXPECT_GE(r.upper_bound, inst.omega) << inst.name;
+    }
+    proven += r.proven_optimal;
+  }
+  EXPECT_GT(proven, 30);  // most must-tier instances are proven well inside 0.4 s
+}
+
+}  // namespace
+}  // namespace concord::solvers
