@@ -1,1 +1,12 @@
+find_package(benchmark REQUIRED)
 
+# Google Benchmark programs; results and commands are recorded in docs/benchmarks.md.
+add_executable(bench_consistency_graph bench_consistency_graph.cpp)
+target_link_libraries(bench_consistency_graph PRIVATE concord_core concord_registration
+                      benchmark::benchmark)
+concord_target_defaults(bench_consistency_graph)
+
+add_executable(bench_clique bench_clique.cpp)
+target_link_libraries(bench_clique PRIVATE concord_core concord_solvers concord_registration
+                      benchmark::benchmark)
+concord_target_defaults(bench_clique)

@@ -3,6 +3,9 @@
 
 add_library(concord_build_options INTERFACE)
 target_compile_options(concord_build_options INTERFACE -Wall -Wextra -Wpedantic)
+# concord never reads errno from math functions; without this flag GCC cannot vectorise loops
+# that call sqrt (the invariants' pair tests). IEEE results are unchanged.
+target_compile_options(concord_build_options INTERFACE -fno-math-errno)
 if(CONCORD_SANITIZE)
   target_compile_options(concord_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -1,6 +1,8 @@
 #include "concord/core/consistency_graph.h"
 
+#include <algorithm>
 #include <bit>
+#include <cstring>
 #include <thread>
 
 #include "concord/core/params.h"
@@ -78,18 +80,32 @@ Status GraphBuildOptions::validate() const {
 
 namespace {
 
-// Fills the upper-triangle bits (j > i) of every row i with i % stride == first.
+// Packs 8 bytes, each 0 or 1, into one byte (byte k -> bit k): the multiply places each byte's
+// low bit in a distinct bit of the top byte, with no carries.
+inline std::uint64_t pack_eight(const std::uint8_t* bytes) {
+  std::uint64_t x;
+  std::memcpy(&x, bytes, sizeof(x));
+  return (x * 0x0102040810204080ULL) >> 56;
+}
+
+// Fills the upper-triangle bits (j > i) of every row i with i % stride == first. Each row is
+// tested from the start of the 64-bit word holding i + 1, so the 0/1 bytes pack straight into
+// whole words; the few tests of j <= i in that word are cleared before packing.
 void fill_rows(const PairwiseInvariant& invariant, ConsistencyGraph& graph, std::size_t first,
                std::size_t stride) {
   const std::size_t n = graph.num_vertices();
-  std::vector<std::uint8_t> scratch(n);
+  std::vector<std::uint8_t> scratch(n + 8, 0);
   for (std::size_t i = first; i < n; i += stride) {
-    const std::size_t begin = i + 1;
-    if (begin >= n) continue;
-    invariant.test_row(i, begin, n, scratch.data());
+    if (i + 1 >= n) continue;
+    const std::size_t base = (i + 1) & ~std::size_t{63};
+    const std::size_t count = n - base;
+    invariant.test_row(i, base, n, scratch.data());
+    std::fill(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(i + 1 - base), 0);
+    std::fill(scratch.begin() + static_cast<std::ptrdiff_t>(count),
+              scratch.begin() + static_cast<std::ptrdiff_t>(count + 8), 0);
     std::uint64_t* row = graph.mutable_row(i);
-    for (std::size_t j = begin; j < n; ++j) {
-      row[j >> 6] |= std::uint64_t{scratch[j - begin]} << (j & 63);
+    for (std::size_t k = 0; k < count; k += 8) {
+      row[(base + k) >> 6] |= pack_eight(scratch.data() + k) << ((base + k) & 63);
     }
   }
 }

@@ -10,52 +10,72 @@ Status EuclideanInvariantParams::validate() const {
   return validate_positive(epsilon_m, "euclidean invariant epsilon_m");
 }
 
+namespace {
+
+// The one pair computation behind score() and test_row(): |d_p - d_q| in float.
+inline float distance_difference(float dpx, float dpy, float dpz, float dqx, float dqy,
+                                 float dqz) {
+  const float dp = std::sqrt(dpx * dpx + dpy * dpy + dpz * dpz);
+  const float dq = std::sqrt(dqx * dqx + dqy * dqy + dqz * dqz);
+  return std::abs(dp - dq);
+}
+
+}  // namespace
+
 Result<EuclideanInvariant> EuclideanInvariant::create(const CorrespondenceSet& set,
                                                       const EuclideanInvariantParams& params) {
   if (Status s = params.validate(); !s.ok()) return s;
   if (Status s = set.validate(); !s.ok()) return s;
   EuclideanInvariant inv;
-  inv.epsilon_ = params.epsilon_m;
+  inv.epsilon_f_ = static_cast<float>(params.epsilon_m);
   const std::size_t n = set.size();
+  Eigen::Vector3d source_centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_centroid = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    source_centroid += set.source[i];
+    target_centroid += set.target[i];
+  }
+  if (n > 0) {
+    source_centroid /= static_cast<double>(n);
+    target_centroid /= static_cast<double>(n);
+  }
   for (auto* v : {&inv.px_, &inv.py_, &inv.pz_, &inv.qx_, &inv.qy_, &inv.qz_}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    inv.px_[i] = set.source[i].x();
-    inv.py_[i] = set.source[i].y();
-    inv.pz_[i] = set.source[i].z();
-    inv.qx_[i] = set.target[i].x();
-    inv.qy_[i] = set.target[i].y();
-    inv.qz_[i] = set.target[i].z();
+    const Eigen::Vector3f p = (set.source[i] - source_centroid).cast<float>();
+    const Eigen::Vector3f q = (set.target[i] - target_centroid).cast<float>();
+    inv.px_[i] = p.x();
+    inv.py_[i] = p.y();
+    inv.pz_[i] = p.z();
+    inv.qx_[i] = q.x();
+    inv.qy_[i] = q.y();
+    inv.qz_[i] = q.z();
   }
   return inv;
 }
 
 double EuclideanInvariant::score(std::size_t i, std::size_t j) const {
-  const double dpx = px_[i] - px_[j], dpy = py_[i] - py_[j], dpz = pz_[i] - pz_[j];
-  const double dqx = qx_[i] - qx_[j], dqy = qy_[i] - qy_[j], dqz = qz_[i] - qz_[j];
-  const double dp = std::sqrt(dpx * dpx + dpy * dpy + dpz * dpz);
-  const double dq = std::sqrt(dqx * dqx + dqy * dqy + dqz * dqz);
-  return std::abs(dp - dq);
+  return distance_difference(px_[i] - px_[j], py_[i] - py_[j], pz_[i] - pz_[j], qx_[i] - qx_[j],
+                             qy_[i] - qy_[j], qz_[i] - qz_[j]);
 }
 
-// Same arithmetic as score(), written over the arrays so the compiler vectorises the loop
-// (IEEE sqrt is exact in SIMD too, so both agree bit for bit).
+// The loop the compiler vectorises (restrict: the output bytes alias nothing).
 void EuclideanInvariant::test_row(std::size_t i, std::size_t begin, std::size_t end,
                                   std::uint8_t* out) const {
-  const double pxi = px_[i], pyi = py_[i], pzi = pz_[i];
-  const double qxi = qx_[i], qyi = qy_[i], qzi = qz_[i];
-  const double eps = epsilon_;
-  const double* px = px_.data();
-  const double* py = py_.data();
-  const double* pz = pz_.data();
-  const double* qx = qx_.data();
-  const double* qy = qy_.data();
-  const double* qz = qz_.data();
+  const float pxi = px_[i], pyi = py_[i], pzi = pz_[i];
+  const float qxi = qx_[i], qyi = qy_[i], qzi = qz_[i];
+  const float eps = epsilon_f_;
+  const float* __restrict px = px_.data();
+  const float* __restrict py = py_.data();
+  const float* __restrict pz = pz_.data();
+  const float* __restrict qx = qx_.data();
+  const float* __restrict qy = qy_.data();
+  const float* __restrict qz = qz_.data();
+  std::uint8_t* __restrict o = out;
   for (std::size_t j = begin; j < end; ++j) {
-    const double dpx = pxi - px[j], dpy = pyi - py[j], dpz = pzi - pz[j];
-    const double dqx = qxi - qx[j], dqy = qyi - qy[j], dqz = qzi - qz[j];
-    const double dp = std::sqrt(dpx * dpx + dpy * dpy + dpz * dpz);
-    const double dq = std::sqrt(dqx * dqx + dqy * dqy + dqz * dqz);
-    out[j - begin] = std::abs(dp - dq) <= eps ? 1 : 0;
+    o[j - begin] = distance_difference(pxi - px[j], pyi - py[j], pzi - pz[j], qxi - qx[j],
+                                       qyi - qy[j], qzi - qz[j]) <= eps
+                       ? 1
+                       : 0;
   }
 }
 

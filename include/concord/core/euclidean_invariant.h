@@ -4,6 +4,11 @@
 //   d_p = |p_i - p_j|, d_q = |q_i - q_j|, score = |d_p - d_q|, consistent iff score <= epsilon.
 // epsilon is in metres and should cover twice the per-point error bound (noise plus association
 // error), since both endpoints of each distance carry error.
+//
+// The pair test runs in single precision on coordinates relative to each cloud's centroid, so
+// it vectorises 4-wide on any x86-64; the rounding error (~1e-7 of the cloud's extent, i.e.
+// ~10 um at 150 m) is far below any meaningful epsilon. score() uses the same arithmetic, so
+// consistent() and test_row() agree bit for bit.
 #pragma once
 
 #include <vector>
@@ -28,15 +33,16 @@ class EuclideanInvariant final : public PairwiseInvariant {
   std::size_t size() const override { return px_.size(); }
   std::string name() const override { return "euclidean"; }
   double score(std::size_t i, std::size_t j) const override;
-  double threshold() const override { return epsilon_; }
+  // epsilon as the float the test compares against, so consistent() matches test_row().
+  double threshold() const override { return static_cast<double>(epsilon_f_); }
   void test_row(std::size_t i, std::size_t begin, std::size_t end,
                 std::uint8_t* out) const override;
 
  private:
   EuclideanInvariant() = default;
   // Structure of arrays so test_row vectorises.
-  std::vector<double> px_, py_, pz_, qx_, qy_, qz_;
-  double epsilon_ = 0.0;
+  std::vector<float> px_, py_, pz_, qx_, qy_, qz_;
+  float epsilon_f_ = 0.0f;
 };
 
 }  // namespace concord

@@ -10,8 +10,13 @@
 // When d_p is zero its direction is undefined and u_q is used for both (and vice versa); when
 // both are zero the pair is consistent. A zero total variance gives score 0 for identical
 // distances and +inf otherwise.
+//
+// Like EuclideanInvariant, the test runs in single precision on centroid-relative coordinates
+// (vectorised); with sigma_p^2 + sigma_q^2 on one denominator it needs one division per pair:
+//   z^2 = (d_p - d_q)^2 |d_p|^2 |d_q|^2 / (Q_p |d_q|^2 + Q_q |d_p|^2),  Q = d^T (Sigma_i + Sigma_j) d.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "concord/core/correspondence.h"
@@ -31,23 +36,19 @@ class MahalanobisInvariant final : public PairwiseInvariant {
   static Result<MahalanobisInvariant> create(const CorrespondenceSet& set,
                                              const MahalanobisInvariantParams& params);
 
-  std::size_t size() const override { return points_.size(); }
+  std::size_t size() const override { return p_[0].size(); }
   std::string name() const override { return "mahalanobis"; }
   double score(std::size_t i, std::size_t j) const override;
-  double threshold() const override { return tau_; }
+  // tau as the float the test compares against, so consistent() matches test_row().
+  double threshold() const override { return static_cast<double>(tau_); }
   void test_row(std::size_t i, std::size_t begin, std::size_t end,
                 std::uint8_t* out) const override;
 
  private:
   MahalanobisInvariant() = default;
-  // Per correspondence: source point, target point and the 6 unique covariance entries of each
-  // (xx, yy, zz, xy, xz, yz), packed contiguously so one row scans memory linearly.
-  struct Packed {
-    double p[3], q[3];
-    double cp[6], cq[6];
-  };
-  std::vector<Packed> points_;
-  double tau_ = 0.0;
+  // Structure of arrays: coordinates, then covariance entries xx, yy, zz, xy, xz, yz.
+  std::vector<float> p_[3], q_[3], cp_[6], cq_[6];
+  float tau_ = 0.0f;
 };
 
 }  // namespace concord

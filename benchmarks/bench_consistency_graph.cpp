@@ -1,0 +1,56 @@
+// Consistency-graph build time: N correspondences, all N(N-1)/2 pair tests, one core and all
+// cores. Target (issue #2): N = 2000 Euclidean in <= 5 ms on one core.
+//   build/bin/bench_consistency_graph --benchmark_min_time=0.5
+#include <benchmark/benchmark.h>
+
+#include "concord/core/consistency_graph.h"
+#include "concord/core/euclidean_invariant.h"
+#include "concord/core/mahalanobis_invariant.h"
+#include "concord/registration/synthetic.h"
+
+namespace {
+
+concord::CorrespondenceSet make_set(std::size_t n) {
+  concord::registration::SyntheticCorrespondenceParams params;
+  params.num_correspondences = n;
+  params.outlier_ratio = 0.9;
+  params.noise_sigma_m = 0.005;
+  params.seed = 1;
+  return concord::registration::make_synthetic_correspondences(params)->set;
+}
+
+void BM_EuclideanGraph(benchmark::State& state) {
+  const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
+  const auto invariant = concord::EuclideanInvariant::create(set, {0.03});
+  const int threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    auto graph = concord::build_consistency_graph(*invariant, {threads});
+    benchmark::DoNotOptimize(graph);
+  }
+  state.counters["pairs/s"] = benchmark::Counter(
+      0.5 * state.range(0) * (state.range(0) - 1), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_MahalanobisGraph(benchmark::State& state) {
+  const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
+  const auto invariant = concord::MahalanobisInvariant::create(set, {6.63});
+  const int threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    auto graph = concord::build_consistency_graph(*invariant, {threads});
+    benchmark::DoNotOptimize(graph);
+  }
+  state.counters["pairs/s"] = benchmark::Counter(
+      0.5 * state.range(0) * (state.range(0) - 1), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_EuclideanGraph)
+    ->ArgsProduct({{500, 1000, 2000, 5000}, {1, 0}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MahalanobisGraph)
+    ->ArgsProduct({{500, 1000, 2000, 5000}, {1, 0}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
