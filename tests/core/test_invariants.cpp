@@ -35,9 +35,11 @@ TEST(EuclideanInvariant, ScoreIsDistanceDifference) {
   EXPECT_EQ(inv->name(), "euclidean");
   for (std::size_t i = 0; i < 20; ++i) {
     for (std::size_t j = 0; j < 20; ++j) {
-      const double expected = std::abs((set.source[i] - set.source[j]).norm() -
-                                       (set.target[i] - set.target[j]).norm());
-      EXPECT_NEAR(inv->score(i, j), expected, 1e-12);
+      const double dp = (set.source[i] - set.source[j]).norm();
+      const double dq = (set.target[i] - set.target[j]).norm();
+      // Single precision on centroid-relative coordinates (the documented contract): error a
+      // few float ulps of the distances and coordinates involved (here |x| <= 10 m).
+      EXPECT_NEAR(inv->score(i, j), std::abs(dp - dq), 1e-6 * (dp + dq + 10.0));
       EXPECT_EQ(inv->score(i, j), inv->score(j, i));
     }
   }
@@ -52,7 +54,8 @@ TEST(EuclideanInvariant, RigidMotionIsConsistent) {
     const Eigen::Vector3d p(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-10, 10));
     set.add(p, T * p);
   }
-  Result<EuclideanInvariant> inv = EuclideanInvariant::create(set, {1e-9});
+  // 10 um: well above single-precision rounding over a 20 m cloud, far below any real epsilon.
+  Result<EuclideanInvariant> inv = EuclideanInvariant::create(set, {1e-5});
   ASSERT_TRUE(inv.ok());
   for (std::size_t i = 0; i < 50; ++i) {
     for (std::size_t j = 0; j < 50; ++j) EXPECT_TRUE(inv->consistent(i, j)) << i << "," << j;
@@ -90,8 +93,8 @@ TEST(MahalanobisInvariant, HandComputedExample) {
   Result<MahalanobisInvariant> inv = MahalanobisInvariant::create(set, {6.63});
   ASSERT_TRUE(inv.ok());
   const double expected = 0.3 * 0.3 / (0.04 + 0.06);
-  EXPECT_NEAR(inv->score(0, 1), expected, 1e-12);
-  EXPECT_NEAR(inv->score(1, 0), expected, 1e-12);
+  EXPECT_NEAR(inv->score(0, 1), expected, 1e-5 * expected);  // single precision
+  EXPECT_NEAR(inv->score(1, 0), expected, 1e-5 * expected);
   EXPECT_TRUE(inv->consistent(0, 1));  // 0.9 <= 6.63
   Result<MahalanobisInvariant> strict = MahalanobisInvariant::create(set, {0.5});
   EXPECT_FALSE(strict->consistent(0, 1));
@@ -107,7 +110,7 @@ TEST(MahalanobisInvariant, ZeroLengthSidesAreHandled) {
   ASSERT_TRUE(inv.ok());
   EXPECT_EQ(inv->score(0, 1), 0.0);
   // Direction borrowed from the target: sigma^2 = 0.02 + 0.02, z^2 = 0.01 / 0.04.
-  EXPECT_NEAR(inv->score(0, 2), 0.25, 1e-12);
+  EXPECT_NEAR(inv->score(0, 2), 0.25, 1e-6);
   EXPECT_TRUE(std::isfinite(inv->score(1, 2)));
 }
 
@@ -119,7 +122,10 @@ TEST(MahalanobisInvariant, NeedsCovariances) {
 }
 
 TEST(MahalanobisInvariant, TestRowAgreesWithConsistent) {
-  const CorrespondenceSet set = random_set(200, 6, true);
+  CorrespondenceSet set = random_set(200, 6, true);
+  // Zero-length sides take the scalar path inside test_row: duplicate some points.
+  for (std::size_t k = 0; k < 20; ++k) set.source[k + 20] = set.source[k];
+  for (std::size_t k = 0; k < 10; ++k) set.target[k + 50] = set.target[k + 45];
   Result<MahalanobisInvariant> inv = MahalanobisInvariant::create(set, {6.63});
   ASSERT_TRUE(inv.ok());
   std::vector<std::uint8_t> row(200);
