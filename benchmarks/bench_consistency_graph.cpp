@@ -3,6 +3,8 @@
 //   build/bin/bench_consistency_graph --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "concord/core/consistency_graph.h"
 #include "concord/core/euclidean_invariant.h"
 #include "concord/core/mahalanobis_invariant.h"
@@ -31,6 +33,24 @@ void BM_EuclideanGraph(benchmark::State& state) {
       0.5 * state.range(0) * (state.range(0) - 1), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Same-process reference: the textbook double-precision loop over pairs with Eigen norms and one
+// add_edge per consistent pair (what a straightforward PCM implementation does).
+void BM_NaiveEuclideanGraph(benchmark::State& state) {
+  const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
+  const std::size_t n = set.size();
+  for (auto _ : state) {
+    concord::ConsistencyGraph graph(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double dp = (set.source[i] - set.source[j]).norm();
+        const double dq = (set.target[i] - set.target[j]).norm();
+        if (std::abs(dp - dq) <= 0.03) graph.add_edge(i, j);
+      }
+    }
+    benchmark::DoNotOptimize(graph);
+  }
+}
+
 void BM_MahalanobisGraph(benchmark::State& state) {
   const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
   const auto invariant = concord::MahalanobisInvariant::create(set, {6.63});
@@ -48,6 +68,8 @@ void BM_MahalanobisGraph(benchmark::State& state) {
 BENCHMARK(BM_EuclideanGraph)
     ->ArgsProduct({{500, 1000, 2000, 5000}, {1, 0}})
     ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NaiveEuclideanGraph)->Arg(500)->Arg(1000)->Arg(2000)->Arg(5000)->ArgName("N")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MahalanobisGraph)
     ->ArgsProduct({{500, 1000, 2000, 5000}, {1, 0}})
