@@ -74,16 +74,23 @@ class BranchAndBound {
     return timed_out_;
   }
 
-  // Greedy sequential colouring of P; fills order/colour with the vertices whose colour can
-  // still beat the incumbent (colour >= kmin), in non-decreasing colour. Returns colours used.
+  // Greedy sequential colouring of P, class by class; fills order/colour with the vertices
+  // whose colour can still beat the incumbent (colour >= kmin), in non-decreasing colour.
+  // Re-NUMBER (Tomita's MCS): a vertex about to get a colour >= kmin is instead moved into a
+  // lower class when it has no neighbour there, or exactly one neighbour w that can itself move
+  // to another lower class; it then needs no branch at all. Returns the colours used.
   std::size_t colour(const std::vector<std::uint64_t>& p, std::size_t kmin,
                      std::vector<std::size_t>& order, std::vector<std::size_t>& colours) {
     order.clear();
     colours.clear();
     uncoloured_ = p;
+    const std::size_t low_classes = kmin > 1 ? kmin - 1 : 0;  // classes 1..kmin-1 are kept
+    if (classes_.size() < low_classes * words_) classes_.resize(low_classes * words_);
+    std::fill(classes_.begin(), classes_.begin() + static_cast<std::ptrdiff_t>(low_classes * words_),
+              0);
     std::size_t k = 0;
     std::size_t remaining = 0;
-    for (const std::uint64_t w : uncoloured_) remaining += static_cast<std::size_t>(std::popcount(w));
+    for (const std::uint64_t w : uncoloured_) remaining += w != 0;  // non-empty words
     while (remaining > 0) {
       ++k;
       klass_ = uncoloured_;
@@ -93,10 +100,13 @@ class BranchAndBound {
           const std::uint64_t bit = std::uint64_t{1} << (v & 63);
           uncoloured_[word] &= ~bit;
           klass_[word] &= ~bit;
-          --remaining;
+          remaining -= uncoloured_[word] == 0;
+          if (k >= kmin && low_classes >= 2 && renumber(v, low_classes)) continue;
           const std::uint64_t* row = adj(v);
           for (std::size_t k2 = word; k2 < words_; ++k2) klass_[k2] &= ~row[k2];
-          if (k >= kmin) {
+          if (k < kmin) {
+            classes_[(k - 1) * words_ + word] |= bit;
+          } else {
             order.push_back(v);
             colours.push_back(k);
           }
@@ -104,6 +114,43 @@ class BranchAndBound {
       }
     }
     return k;
+  }
+
+  // Tries to place v into one of the kept classes 0..low_classes-1 (see colour()).
+  bool renumber(std::size_t v, std::size_t low_classes) {
+    const std::uint64_t* row_v = adj(v);
+    const std::uint64_t bit_v = std::uint64_t{1} << (v & 63);
+    for (std::size_t k1 = 0; k1 < low_classes; ++k1) {
+      std::uint64_t* class1 = classes_.data() + k1 * words_;
+      // The single neighbour of v in class k1, if there is exactly one.
+      std::size_t conflicts = 0, w = 0;
+      for (std::size_t word = 0; word < words_ && conflicts < 2; ++word) {
+        const std::uint64_t inter = class1[word] & row_v[word];
+        if (inter == 0) continue;
+        conflicts += (inter & (inter - 1)) == 0 ? 1 : 2;  // one bit, or more
+        w = 64 * word + static_cast<std::size_t>(std::countr_zero(inter));
+      }
+      if (conflicts == 0) {
+        class1[v >> 6] |= bit_v;
+        return true;
+      }
+      if (conflicts != 1) continue;
+      const std::uint64_t* row_w = adj(w);
+      for (std::size_t k2 = k1 + 1; k2 < low_classes; ++k2) {
+        std::uint64_t* class2 = classes_.data() + k2 * words_;
+        bool independent = true;
+        for (std::size_t word = 0; word < words_ && independent; ++word) {
+          independent = (class2[word] & row_w[word]) == 0;
+        }
+        if (!independent) continue;
+        const std::uint64_t bit_w = std::uint64_t{1} << (w & 63);
+        class1[w >> 6] &= ~bit_w;
+        class2[w >> 6] |= bit_w;
+        class1[v >> 6] |= bit_v;
+        return true;
+      }
+    }
+    return false;
   }
 
   void expand(std::size_t depth, std::vector<std::uint64_t>& p) {
@@ -148,7 +195,7 @@ class BranchAndBound {
   std::vector<std::size_t> current_;
   std::vector<std::vector<std::size_t>> order_stack_, colour_stack_;
   std::vector<std::vector<std::uint64_t>> child_stack_;
-  std::vector<std::uint64_t> uncoloured_, klass_;
+  std::vector<std::uint64_t> uncoloured_, klass_, classes_;
   double time_limit_s_;
   Stopwatch clock_;
   bool timed_out_ = false;

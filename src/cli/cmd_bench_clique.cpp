@@ -33,6 +33,7 @@ struct BenchArgs {
   std::vector<std::string> solvers{"exact", "greedy", "kcore"};
   double time_limit_s = 10.0;
   std::uint64_t seed = 1;
+  std::string export_dir;  // write each synthetic graph as DIMACS here (for peer solvers)
   bool json = false;
 };
 
@@ -149,6 +150,12 @@ int run_bench(const BenchArgs& args) {
         const std::string instance =
             "N" + std::to_string(n) + "_o" +
             std::to_string(static_cast<int>(std::lround(outlier_ratio * 100)));
+        if (!args.export_dir.empty()) {
+          std::filesystem::create_directories(args.export_dir);
+          const Status written = io::write_dimacs(
+              *graph, (std::filesystem::path(args.export_dir) / (instance + ".clq")).string());
+          if (!written.ok()) return report_error(written);
+        }
         for (const std::string& solver : args.solvers) {
           if (progress) std::cerr << "  " << instance << " / " << solver << " ...\r" << std::flush;
           const CliqueResult r = solvers::solve_max_clique(*graph, solver, options);
@@ -245,6 +252,8 @@ void add_bench_clique_command(CLI::App& app, Action& action) {
   cmd->add_option("--time-limit", args->time_limit_s, "Seconds per solve (0 = none)")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the synthetic graphs")->capture_default_str();
+  cmd->add_option("--export-dir", args->export_dir,
+                  "Write each synthetic graph to DIR/<instance>.clq (to run peer solvers on)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_bench(*args); }; });
 }
