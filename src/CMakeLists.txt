@@ -11,6 +11,7 @@ add_library(concord_core
   core/robust_loss.cpp
   core/rejection.cpp
   geometry/se3.cpp
+  radar/measurement_model.cpp
 )
 add_library(concord::core ALIAS concord_core)
 set_target_properties(concord_core PROPERTIES EXPORT_NAME core OUTPUT_NAME concord_core)

@@ -18,6 +18,7 @@ concord_test_executable(core_tests
   core/test_consistency_graph.cpp
   core/test_robust_loss.cpp
   core/test_rejection.cpp
+  radar/test_measurement_model.cpp
 )
 target_link_libraries(core_tests PRIVATE concord_core)
 
