@@ -24,6 +24,7 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.71 REQUIRED)  # Boost.Graph is header-only for what concord uses
 find_package(Ceres 2.0 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree registration)
 
 add_subdirectory(src)
 add_subdirectory(solvers)
@@ -43,6 +44,8 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY solvers/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT concordTargets NAMESPACE concord:: FILE concordTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
+install(EXPORT concordPclTargets NAMESPACE concord:: FILE concordPclTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
 configure_package_config_file(cmake/concordConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/concordConfig.cmake

@@ -25,8 +25,9 @@ target_link_libraries(core_tests PRIVATE concord_core)
 concord_test_executable(io_tests
   io/test_json.cpp
   io/test_dimacs.cpp
+  io/test_pcd.cpp
 )
-target_link_libraries(io_tests PRIVATE concord_io)
+target_link_libraries(io_tests PRIVATE concord_io concord_pcl_io)
 
 concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp

@@ -1,0 +1,24 @@
+// PCD point clouds (PCL's format: ascii, binary and binary_compressed), read and written through
+// PCL. Fields x, y, z are required (float32 or float64); `intensity` and a Doppler field
+// (`doppler`, `velocity` or `v_r`) are read when present. Part of concord::pcl_io, the only
+// I/O target that depends on PCL.
+#pragma once
+
+#include <string>
+
+#include "concord/core/result.h"
+#include "concord/geometry/point_cloud.h"
+
+namespace concord::io {
+
+struct PcdReadOptions {
+  // Drop points with NaN/Inf coordinates (organised clouds mark missing returns so) instead of
+  // failing on the first one.
+  bool drop_non_finite = false;
+};
+
+Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& options = {});
+// Binary PCD with x y z [intensity] [doppler] as float32.
+Status write_pcd(const PointCloud& cloud, const std::string& path);
+
+}  // namespace concord::io
