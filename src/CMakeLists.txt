@@ -27,6 +27,7 @@ add_library(concord_io
   io/json.cpp
   io/dimacs.cpp
   io/trajectory.cpp
+  io/scan_io.cpp
 )
 add_library(concord::io ALIAS concord_io)
 set_target_properties(concord_io PROPERTIES EXPORT_NAME io OUTPUT_NAME concord_io)

@@ -27,6 +27,7 @@ concord_test_executable(io_tests
   io/test_dimacs.cpp
   io/test_pcd.cpp
   io/test_trajectory.cpp
+  io/test_scan_io.cpp
 )
 target_link_libraries(io_tests PRIVATE concord_io concord_pcl_io)
 

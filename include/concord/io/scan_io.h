@@ -1,0 +1,41 @@
+// Scan files other than PCD: binary float32 records (the sequence format's `.bin`, KITTI lidar
+// `.bin`, View-of-Delft radar `.bin`) and CSV with a header naming the columns.
+//
+// Field names: x, y, z (required), doppler (aliases velocity, v_r), intensity (alias rcs); any
+// other name is read and ignored. Errors name the file and the record (binary) or line (CSV):
+// truncated records, NaN/Inf values, header/field mismatches.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "concord/core/result.h"
+#include "concord/geometry/point_cloud.h"
+
+namespace concord::io {
+
+// Little-endian float32 records, one value per field, in this order.
+Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields);
+Status write_bin_scan(const PointCloud& cloud, const std::string& path,
+                      const std::vector<std::string>& fields);
+
+// KITTI Velodyne: x y z reflectance.
+inline const std::vector<std::string>& kitti_bin_fields() {
+  static const std::vector<std::string> fields{"x", "y", "z", "intensity"};
+  return fields;
+}
+// View-of-Delft radar: x y z rcs v_r v_r_compensated time (rcs -> intensity, v_r -> doppler).
+inline const std::vector<std::string>& vod_radar_bin_fields() {
+  static const std::vector<std::string> fields{"x", "y", "z", "rcs", "v_r", "v_r_compensated",
+                                               "time"};
+  return fields;
+}
+
+// CSV (comma-separated, first line a header). When `group_column` is set, rows are split into
+// one cloud per distinct value of that column, in order of first appearance (a recording
+// exported as one table); otherwise the whole file is one cloud.
+Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
+                                               const std::string& group_column = "");
+Result<PointCloud> read_csv_scan(const std::string& path);
+
+}  // namespace concord::io

@@ -1,0 +1,210 @@
+#include "concord/io/scan_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace concord::io {
+namespace {
+
+enum class Role { kX, kY, kZ, kDoppler, kIntensity, kIgnored };
+
+Role role_of(const std::string& name) {
+  if (name == "x") return Role::kX;
+  if (name == "y") return Role::kY;
+  if (name == "z") return Role::kZ;
+  if (name == "doppler" || name == "velocity" || name == "v_r") return Role::kDoppler;
+  if (name == "intensity" || name == "rcs") return Role::kIntensity;
+  return Role::kIgnored;
+}
+
+// Column roles for a field list; fails when x, y or z is missing or a role repeats.
+Result<std::vector<Role>> roles_for(const std::vector<std::string>& fields,
+                                    const std::string& where) {
+  std::vector<Role> roles;
+  bool seen[5] = {false, false, false, false, false};
+  for (const std::string& f : fields) {
+    const Role r = role_of(f);
+    if (r != Role::kIgnored) {
+      if (seen[static_cast<int>(r)]) return invalid_input(where + ": field '" + f + "' repeats");
+      seen[static_cast<int>(r)] = true;
+    }
+    roles.push_back(r);
+  }
+  if (!seen[0] || !seen[1] || !seen[2]) {
+    return invalid_input(where + ": fields must include x, y and z");
+  }
+  return roles;
+}
+
+bool has_role(const std::vector<Role>& roles, Role r) {
+  for (const Role x : roles) {
+    if (x == r) return true;
+  }
+  return false;
+}
+
+// Appends one record's values to the cloud; `where` names the record in errors.
+Status add_point(PointCloud& cloud, const std::vector<Role>& roles, const double* values,
+                 const std::string& where) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  float doppler = 0.0f, intensity = 0.0f;
+  for (std::size_t k = 0; k < roles.size(); ++k) {
+    if (roles[k] == Role::kIgnored) continue;
+    if (!std::isfinite(values[k])) return invalid_input(where + ": non-finite value");
+    switch (roles[k]) {
+      case Role::kX: p.x() = values[k]; break;
+      case Role::kY: p.y() = values[k]; break;
+      case Role::kZ: p.z() = values[k]; break;
+      case Role::kDoppler: doppler = static_cast<float>(values[k]); break;
+      case Role::kIntensity: intensity = static_cast<float>(values[k]); break;
+      case Role::kIgnored: break;
+    }
+  }
+  cloud.points.push_back(p);
+  if (has_role(roles, Role::kDoppler)) cloud.doppler.push_back(doppler);
+  if (has_role(roles, Role::kIntensity)) cloud.intensity.push_back(intensity);
+  return ok_status();
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) {
+    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
+    std::size_t start = 0;
+    while (start < cell.size() && cell[start] == ' ') ++start;
+    out.push_back(cell.substr(start));
+  }
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields) {
+  Result<std::vector<Role>> roles = roles_for(fields, path);
+  if (!roles.ok()) return roles.status();
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  if (!file) return io_error(path + ": cannot open file");
+  const auto bytes = static_cast<std::size_t>(file.tellg());
+  const std::size_t record = 4 * fields.size();
+  if (bytes % record != 0) {
+    return invalid_input(path + ": truncated record " + std::to_string(bytes / record) + ": " +
+                         std::to_string(bytes) + " bytes is not a multiple of the " +
+                         std::to_string(record) + "-byte record (" +
+                         std::to_string(fields.size()) + " float32 fields)");
+  }
+  std::vector<char> data(bytes);
+  file.seekg(0);
+  if (!file.read(data.data(), static_cast<std::streamsize>(bytes))) {
+    return io_error(path + ": read error");
+  }
+  PointCloud cloud;
+  const std::size_t n = bytes / record;
+  cloud.points.reserve(n);
+  std::vector<double> values(fields.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      float v;
+      std::memcpy(&v, data.data() + i * record + 4 * k, 4);  // little-endian hosts only
+      values[k] = v;
+    }
+    if (Status s = add_point(cloud, *roles, values.data(),
+                             path + ": record " + std::to_string(i));
+        !s.ok()) {
+      return s;
+    }
+  }
+  return cloud;
+}
+
+Status write_bin_scan(const PointCloud& cloud, const std::string& path,
+                      const std::vector<std::string>& fields) {
+  Result<std::vector<Role>> roles = roles_for(fields, path);
+  if (!roles.ok()) return roles.status();
+  if (Status s = cloud.validate(path); !s.ok()) return s;
+  std::ofstream file(path, std::ios::binary);
+  if (!file) return io_error(path + ": cannot open for writing");
+  std::vector<float> record(fields.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      switch ((*roles)[k]) {
+        case Role::kX: record[k] = static_cast<float>(cloud.points[i].x()); break;
+        case Role::kY: record[k] = static_cast<float>(cloud.points[i].y()); break;
+        case Role::kZ: record[k] = static_cast<float>(cloud.points[i].z()); break;
+        case Role::kDoppler: record[k] = cloud.has_doppler() ? cloud.doppler[i] : 0.0f; break;
+        case Role::kIntensity:
+          record[k] = cloud.has_intensity() ? cloud.intensity[i] : 0.0f;
+          break;
+        case Role::kIgnored: record[k] = 0.0f; break;
+      }
+    }
+    file.write(reinterpret_cast<const char*>(record.data()),
+               static_cast<std::streamsize>(4 * record.size()));
+  }
+  if (!file) return io_error(path + ": write error");
+  return ok_status();
+}
+
+Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
+                                               const std::string& group_column) {
+  std::ifstream file(path);
+  if (!file) return io_error(path + ": cannot open file");
+  std::string line;
+  if (!std::getline(file, line)) return invalid_input(path + ": empty file (no header line)");
+  const std::vector<std::string> header = split_csv(line);
+  Result<std::vector<Role>> roles = roles_for(header, path + ":1: header");
+  if (!roles.ok()) return roles.status();
+  std::size_t group_index = header.size();
+  if (!group_column.empty()) {
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      if (header[k] == group_column) group_index = k;
+    }
+    if (group_index == header.size()) {
+      return invalid_input(path + ":1: header has no column '" + group_column + "'");
+    }
+  }
+  std::vector<PointCloud> clouds;
+  std::map<std::string, std::size_t> cloud_of_group;
+  std::vector<double> values(header.size());
+  std::size_t line_number = 1;
+  while (std::getline(file, line)) {
+    ++line_number;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = split_csv(line);
+    const std::string where = path + ":" + std::to_string(line_number);
+    if (cells.size() != header.size()) {
+      return invalid_input(where + ": " + std::to_string(cells.size()) + " values, header has " +
+                           std::to_string(header.size()) + " columns");
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if ((*roles)[k] == Role::kIgnored) continue;
+      const char* begin = cells[k].data();
+      const char* end = begin + cells[k].size();
+      const auto r = std::from_chars(begin, end, values[k]);
+      if (r.ec != std::errc() || r.ptr != end) {
+        return invalid_input(where + ": column '" + header[k] + "': '" + cells[k] +
+                             "' is not a number");
+      }
+    }
+    const std::string group = group_index < cells.size() ? cells[group_index] : "";
+    auto [it, inserted] = cloud_of_group.try_emplace(group, clouds.size());
+    if (inserted) clouds.emplace_back();
+    if (Status s = add_point(clouds[it->second], *roles, values.data(), where); !s.ok()) return s;
+  }
+  if (clouds.empty()) clouds.emplace_back();
+  return clouds;
+}
+
+Result<PointCloud> read_csv_scan(const std::string& path) {
+  Result<std::vector<PointCloud>> clouds = read_csv_scans(path);
+  if (!clouds.ok()) return clouds.status();
+  return std::move(clouds->front());
+}
+
+}  // namespace concord::io

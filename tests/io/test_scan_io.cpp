@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "concord/io/scan_io.h"
+#include "support/test_support.h"
+
+namespace concord::io {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
+
+PointCloud small_cloud() {
+  PointCloud c;
+  for (int i = 0; i < 5; ++i) {
+    c.points.emplace_back(i, 2.0 * i, -0.5 * i);
+    c.doppler.push_back(-1.5f * static_cast<float>(i));
+    c.intensity.push_back(10.0f + static_cast<float>(i));
+  }
+  return c;
+}
+
+TEST(BinScan, SequenceLayoutRoundTrip) {
+  const std::vector<std::string> fields{"x", "y", "z", "doppler", "intensity"};
+  const std::string path = temp_path("concord_scan.bin");
+  ASSERT_TRUE(write_bin_scan(small_cloud(), path, fields).ok());
+  EXPECT_EQ(std::filesystem::file_size(path), 5u * 5u * 4u);
+  const Result<PointCloud> back = read_bin_scan(path, fields);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  ASSERT_EQ(back->size(), 5u);
+  EXPECT_EQ(back->points[3], Eigen::Vector3d(3, 6, -1.5));
+  EXPECT_EQ(back->doppler[2], -3.0f);
+  EXPECT_EQ(back->intensity[4], 14.0f);
+}
+
+TEST(BinScan, VodAndKittiLayouts) {
+  const std::string path = temp_path("concord_vod.bin");
+  {
+    std::ofstream f(path, std::ios::binary);
+    const float record[7] = {10.0f, -2.0f, 0.5f, 3.0f, -4.25f, 0.1f, 0.0f};
+    f.write(reinterpret_cast<const char*>(record), sizeof(record));
+  }
+  const Result<PointCloud> vod = read_bin_scan(path, vod_radar_bin_fields());
+  ASSERT_TRUE(vod.ok());
+  EXPECT_EQ(vod->points[0], Eigen::Vector3d(10, -2, 0.5));
+  EXPECT_EQ(vod->doppler[0], -4.25f);   // v_r
+  EXPECT_EQ(vod->intensity[0], 3.0f);   // rcs
+  // The same 28 bytes are not a whole number of 16-byte KITTI records.
+  const Result<PointCloud> kitti = read_bin_scan(path, kitti_bin_fields());
+  EXPECT_EQ(kitti.status().code(), StatusCode::kInvalidInput);
+  EXPECT_NE(kitti.status().message().find("truncated record 1"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+TEST(BinScan, NonFiniteRecordIsNamed) {
+  const std::string path = temp_path("concord_nan.bin");
+  {
+    std::ofstream f(path, std::ios::binary);
+    const float records[6] = {1, 2, 3, 4, std::numeric_limits<float>::quiet_NaN(), 6};
+    f.write(reinterpret_cast<const char*>(records), sizeof(records));
+  }
+  const Result<PointCloud> c = read_bin_scan(path, {"x", "y", "z"});
+  std::filesystem::remove(path);
+  EXPECT_NE(c.status().message().find("record 1: non-finite value"), std::string::npos);
+  EXPECT_NE(read_bin_scan(path, {"x", "y"}).status().message().find("must include x, y and z"),
+            std::string::npos);
+  EXPECT_EQ(read_bin_scan("/nonexistent.bin", {"x", "y", "z"}).status().code(),
+            StatusCode::kIoError);
+}
+
+// The real TI mmWave recording (shared/data/radar_real): 412 scans, 17872 detections, Doppler
+// in -2.87..1.50 m/s and intensity 6.0..47.5 (its README).
+TEST(CsvScan, RealRadarRecording) {
+  const Result<std::vector<PointCloud>> scans =
+      read_csv_scans(test::shared_data("radar_real/rio_ti_mmwave/radar_scans.csv"), "scan_idx");
+  ASSERT_TRUE(scans.ok()) << scans.status().message();
+  EXPECT_EQ(scans->size(), 412u);
+  std::size_t total = 0, smallest = 1000, largest = 0;
+  float dmin = 1e9f, dmax = -1e9f, imin = 1e9f, imax = -1e9f;
+  double max_range = 0.0;
+  for (const PointCloud& s : *scans) {
+    ASSERT_TRUE(s.has_doppler() && s.has_intensity());
+    total += s.size();
+    smallest = std::min(smallest, s.size());
+    largest = std::max(largest, s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      dmin = std::min(dmin, s.doppler[i]);
+      dmax = std::max(dmax, s.doppler[i]);
+      imin = std::min(imin, s.intensity[i]);
+      imax = std::max(imax, s.intensity[i]);
+      max_range = std::max(max_range, s.points[i].norm());
+    }
+  }
+  EXPECT_EQ(total, 17872u);
+  EXPECT_EQ(smallest, 19u);  // README: width 19..87
+  EXPECT_EQ(largest, 87u);
+  EXPECT_NEAR(dmin, -2.87f, 0.01f);
+  EXPECT_NEAR(dmax, 1.50f, 0.01f);
+  EXPECT_NEAR(imin, 6.0f, 0.01f);
+  EXPECT_NEAR(imax, 47.5f, 0.01f);
+  EXPECT_LT(max_range, 60.0);  // an indoor/short-range mmWave radar
+}
+
+TEST(CsvScan, ErrorsNameTheLine) {
+  const std::string path = temp_path("concord_bad.csv");
+  struct Case {
+    const char* text;
+    const char* expected;
+  };
+  for (const Case& c : {Case{"", "empty file"}, Case{"a,b,c\n1,2,3\n", ":1: header: fields must include x"},
+                        Case{"x,y,z\n1,2\n", ":2: 2 values, header has 3 columns"},
+                        Case{"x,y,z\n1,2,3\n4,five,6\n", ":3: column 'y': 'five' is not a number"},
+                        Case{"x,y,z,doppler\n1,2,3,nan\n", ":2: non-finite value"},
+                        Case{"x,x,y,z\n", "field 'x' repeats"}}) {
+    std::ofstream(path) << c.text;
+    const Result<PointCloud> r = read_csv_scan(path);
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
+  }
+  std::ofstream(path) << "x, y, z, velocity, extra\n1, 2, 3, -0.5, hello\n";
+  const Result<PointCloud> ok = read_csv_scan(path);
+  ASSERT_TRUE(ok.ok()) << ok.status().message();
+  EXPECT_EQ(ok->doppler[0], -0.5f);
+  EXPECT_FALSE(ok->has_intensity());
+  EXPECT_NE(read_csv_scans(path, "scan").status().message().find("no column 'scan'"),
+            std::string::npos);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace concord::io
