@@ -45,8 +45,6 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY solvers/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT concordTargets NAMESPACE concord:: FILE concordTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
-install(EXPORT concordPclTargets NAMESPACE concord:: FILE concordPclTargets.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
 configure_package_config_file(cmake/concordConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/concordConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)

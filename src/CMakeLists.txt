@@ -22,31 +22,21 @@ target_include_directories(concord_core PUBLIC
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)
 concord_target_defaults(concord_core)
 
-# concord::io — file formats (JSON output, DIMACS graphs; point clouds and sequences later).
+# concord::io — file formats: JSON, DIMACS graphs, trajectories, scans (binary, CSV, PCD via
+# PCL) and sequence folders. PCL is a private dependency: the only place it is used for I/O.
 add_library(concord_io
   io/json.cpp
   io/dimacs.cpp
   io/trajectory.cpp
   io/scan_io.cpp
+  io/pcd.cpp
+  io/sequence.cpp
 )
 add_library(concord::io ALIAS concord_io)
 set_target_properties(concord_io PROPERTIES EXPORT_NAME io OUTPUT_NAME concord_io)
-target_link_libraries(concord_io PUBLIC concord_core)
+target_include_directories(concord_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(concord_io PUBLIC concord_core PRIVATE pcl_common pcl_io)
 concord_target_defaults(concord_io)
-
-# concord::pcl_io — the PCL-backed readers (PCD); the only I/O target that needs PCL. Exported
-# separately (concordPclTargets.cmake), so consumers without PCL can still use the rest.
-add_library(concord_pcl_io
-  io/pcd.cpp
-)
-add_library(concord::pcl_io ALIAS concord_pcl_io)
-set_target_properties(concord_pcl_io PROPERTIES EXPORT_NAME pcl_io OUTPUT_NAME concord_pcl_io)
-target_include_directories(concord_pcl_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(concord_pcl_io PUBLIC concord_core PRIVATE pcl_common pcl_io)
-concord_target_defaults(concord_pcl_io)
-install(TARGETS concord_pcl_io EXPORT concordPclTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 install(TARGETS concord_core concord_io concord_build_options EXPORT concordTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

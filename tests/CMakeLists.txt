@@ -28,8 +28,9 @@ concord_test_executable(io_tests
   io/test_pcd.cpp
   io/test_trajectory.cpp
   io/test_scan_io.cpp
+  io/test_sequence.cpp
 )
-target_link_libraries(io_tests PRIVATE concord_io concord_pcl_io)
+target_link_libraries(io_tests PRIVATE concord_io)
 
 concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp

@@ -1,7 +1,6 @@
 // PCD point clouds (PCL's format: ascii, binary and binary_compressed), read and written through
 // PCL. Fields x, y, z are required (float32 or float64); `intensity` and a Doppler field
-// (`doppler`, `velocity` or `v_r`) are read when present. Part of concord::pcl_io, the only
-// I/O target that depends on PCL.
+// (`doppler`, `velocity` or `v_r`) are read when present.
 #pragma once
 
 #include <string>
