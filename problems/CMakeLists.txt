@@ -1,3 +1,4 @@
 # Problem instances, each its own folder and target (DESIGN.md §1): radar_gicp, registration,
 # pose_graph, sim. They are added here as they land.
 add_subdirectory(registration)
+add_subdirectory(sim)

@@ -31,6 +31,8 @@ add_library(concord_io
   io/scan_io.cpp
   io/pcd.cpp
   io/sequence.cpp
+  io/flat_yaml.cpp
+  io/svg.cpp
 )
 add_library(concord::io ALIAS concord_io)
 set_target_properties(concord_io PROPERTIES EXPORT_NAME io OUTPUT_NAME concord_io)

@@ -6,9 +6,12 @@ add_executable(concord
   cmd_info.cpp
   cmd_clique.cpp
   cmd_bench_clique.cpp
+  cmd_simulate.cpp
   cmd_planned.cpp
+  progress.cpp
 )
 target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
+                      concord_sim
                       CLI11::CLI11)
 concord_target_defaults(concord)
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

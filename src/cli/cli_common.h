@@ -34,6 +34,7 @@ void print_json(const io::Json& json);
 void add_info_command(CLI::App& app, Action& action);
 void add_clique_command(CLI::App& app, Action& action);
 void add_bench_clique_command(CLI::App& app, Action& action);
+void add_simulate_command(CLI::App& app, Action& action);
 void add_planned_commands(CLI::App& app, Action& action);
 
 }  // namespace concord::cli

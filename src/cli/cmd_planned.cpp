@@ -32,13 +32,6 @@ void add_planned_commands(CLI::App& app, Action& action) {
   auto args = std::make_shared<PlannedArgs>();
   auto& s = args->strings;
 
-  auto* simulate = planned(app, action, args, "simulate", "Write a simulated 4D radar sequence",
-                           "issue #4");
-  simulate->add_option("--scenario", s[0], "Scenario name (open_pit)");
-  simulate->add_option("--seed", s[1], "Random seed");
-  simulate->add_option("--frames", s[2], "Number of scans");
-  simulate->add_option("--out", s[3], "Output sequence folder");
-
   auto* odometry = planned(app, action, args, "odometry", "Radar odometry on a sequence", "issue #6");
   odometry->add_option("--sequence", s[0], "Sequence folder or sim:open_pit[?seed=S&frames=N]");
   odometry->add_option("--strategy", s[1], "Rejection strategy");

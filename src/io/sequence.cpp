@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "concord/io/flat_yaml.h"
 #include "concord/io/pcd.h"
 #include "concord/io/scan_io.h"
 
@@ -21,78 +22,6 @@ std::string trim(const std::string& s) {
   if (a == std::string::npos) return "";
   const std::size_t b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
-}
-
-std::string unquote(const std::string& s) {
-  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front()) {
-    return s.substr(1, s.size() - 2);
-  }
-  return s;
-}
-
-// One value of the meta.yaml subset: a scalar or an inline list `[a, b, c]`, with its line.
-struct YamlValue {
-  std::vector<std::string> items;
-  bool is_list = false;
-  std::size_t line = 0;
-};
-
-// The YAML subset meta.yaml uses: `key: value` at the top level, `section:` followed by
-// indented `key: value` lines (one level), inline lists, `#` comments. Keys flatten to
-// "section.key". Anything else is an error naming the line.
-Result<std::map<std::string, YamlValue>> parse_flat_yaml(const std::string& text,
-                                                         const std::string& name) {
-  std::map<std::string, YamlValue> out;
-  std::istringstream in(text);
-  std::string raw, section;
-  std::size_t number = 0;
-  while (std::getline(in, raw)) {
-    ++number;
-    const std::string where = name + ":" + std::to_string(number) + ": ";
-    std::string line = raw;
-    for (std::size_t k = 0; k < line.size(); ++k) {
-      if (line[k] == '#' && (k == 0 || line[k - 1] == ' ' || line[k - 1] == '\t')) {
-        line.resize(k);
-        break;
-      }
-    }
-    if (trim(line).empty()) continue;
-    if (line.find('\t') != std::string::npos) return invalid_input(where + "tabs are not allowed");
-    const std::size_t indent = line.find_first_not_of(' ');
-    const std::size_t colon = line.find(':');
-    if (colon == std::string::npos) return invalid_input(where + "expected 'key: value'");
-    const std::string key = trim(line.substr(indent, colon - indent));
-    const std::string value = trim(line.substr(colon + 1));
-    if (key.empty()) return invalid_input(where + "empty key");
-    std::string full;
-    if (indent == 0) {
-      section.clear();
-      if (value.empty()) {
-        section = key;
-        continue;
-      }
-      full = key;
-    } else {
-      if (section.empty()) return invalid_input(where + "indented key outside a section");
-      if (value.empty()) return invalid_input(where + "only one level of nesting is supported");
-      full = section + "." + key;
-    }
-    YamlValue v;
-    v.line = number;
-    if (value.front() == '[') {
-      if (value.back() != ']') return invalid_input(where + "unterminated list");
-      v.is_list = true;
-      std::istringstream items(value.substr(1, value.size() - 2));
-      std::string item;
-      while (std::getline(items, item, ',')) {
-        if (!trim(item).empty()) v.items.push_back(unquote(trim(item)));
-      }
-    } else {
-      v.items.push_back(unquote(value));
-    }
-    if (!out.emplace(full, v).second) return invalid_input(where + "duplicate key '" + full + "'");
-  }
-  return out;
 }
 
 Result<double> to_number(const std::string& text, const std::string& where) {
@@ -158,7 +87,7 @@ Status SequenceMeta::validate(const std::string& where) const {
 }
 
 Result<SequenceMeta> parse_sequence_meta(const std::string& text, const std::string& name) {
-  Result<std::map<std::string, YamlValue>> flat = parse_flat_yaml(text, name);
+  Result<std::map<std::string, FlatYamlValue>> flat = parse_flat_yaml(text, name);
   if (!flat.ok()) return flat.status();
   SequenceMeta meta;
   std::map<std::string, double*> numbers{
