@@ -40,6 +40,9 @@ concord_test_executable(solvers_tests
 )
 target_link_libraries(solvers_tests PRIVATE concord_solvers concord_io)
 
+concord_test_executable(sim_tests sim/test_simulator.cpp)
+target_link_libraries(sim_tests PRIVATE concord_sim)
+
 concord_test_executable(cli_tests cli/test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE concord_io)
 target_compile_definitions(cli_tests PRIVATE CONCORD_CLI="$<TARGET_FILE:concord>")

@@ -163,8 +163,42 @@ TEST(Cli, BenchCliqueSyntheticJson) {
   }
 }
 
+TEST(Cli, SimulateWritesASequenceAndAPlot) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("concord_cli_sim_" + std::to_string(getpid()));
+  std::filesystem::remove_all(out);
+  CliRun r = run_cli("simulate --scenario open_pit --seed 3 --frames 8 --out " + out.string() +
+                     " --set radar.clutter_rate=0.2 --plot --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "seed").as_number(), 3);
+  EXPECT_EQ(field(field(j, "stats"), "frames").as_number(), 8);
+  EXPECT_EQ(field(field(field(j, "stats"), "configured_rates"), "clutter_per_true").as_number(), 0.2);
+  for (const char* f : {"meta.yaml", "times.txt", "groundtruth.txt", "stats.json", "scene.svg",
+                        "scans/000007.bin", "labels/000007.txt"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  const std::string svg = read_file(out / "scene.svg");
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("id=\"trajectory\""), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  std::filesystem::remove_all(out);
+
+  r = run_cli("simulate --frames 3 --out " + out.string() + " --set radar.bogus=1");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "unknown simulator parameter 'radar.bogus'");
+  r = run_cli("simulate --frames 0 --out " + out.string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "frames must be > 0");
+  r = run_cli("simulate --list");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("radar.ghost_rate"), std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
 TEST(Cli, PlannedCommandsFailClearly) {
-  const CliRun r = run_cli("simulate --scenario open_pit --out /tmp/x");
+  const CliRun r = run_cli("odometry --sequence sim:open_pit --out /tmp/x");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "not implemented yet");
 }

@@ -246,7 +246,7 @@ std::optional<RayHit> OpenPitMine::cast(const Eigen::Vector3d& origin,
     gap = p.z() - height(p.x(), p.y());
     if (gap <= 0.0) {
       double lo = t_prev, hi = t;
-      for (int k = 0; k < 10; ++k) {
+      for (int k = 0; k < 16; ++k) {
         const double mid = 0.5 * (lo + hi);
         const Eigen::Vector3d q = origin + mid * direction;
         (q.z() - height(q.x(), q.y()) > 0.0 ? lo : hi) = mid;
