@@ -22,8 +22,9 @@ target_include_directories(concord_core PUBLIC
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)
 concord_target_defaults(concord_core)
 
-# concord::io — file formats: JSON, DIMACS graphs, trajectories, scans (binary, CSV, PCD via
-# PCL) and sequence folders. PCL is a private dependency: the only place it is used for I/O.
+# concord::io — file formats: JSON, DIMACS graphs, trajectories, scans (binary, CSV, PCD) and
+# sequence folders. Eigen and the standard library only (see src/io/pcd.cpp for why PCD is
+# read without PCL).
 add_library(concord_io
   io/json.cpp
   io/dimacs.cpp
@@ -36,8 +37,7 @@ add_library(concord_io
 )
 add_library(concord::io ALIAS concord_io)
 set_target_properties(concord_io PROPERTIES EXPORT_NAME io OUTPUT_NAME concord_io)
-target_include_directories(concord_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(concord_io PUBLIC concord_core PRIVATE pcl_common pcl_io)
+target_link_libraries(concord_io PUBLIC concord_core)
 concord_target_defaults(concord_io)
 
 install(TARGETS concord_core concord_io concord_build_options EXPORT concordTargets

@@ -40,6 +40,11 @@ concord_test_executable(solvers_tests
 )
 target_link_libraries(solvers_tests PRIVATE concord_solvers concord_io)
 
+# PCL's PCD reader as the oracle for concord's own.
+concord_test_executable(pcl_oracle_tests io/test_pcd_vs_pcl.cpp)
+target_include_directories(pcl_oracle_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(pcl_oracle_tests PRIVATE concord_io pcl_common pcl_io)
+
 concord_test_executable(sim_tests sim/test_simulator.cpp)
 target_link_libraries(sim_tests PRIVATE concord_sim)
 

@@ -1,189 +1,313 @@
+// concord's own PCD reader and writer. PCL's reader is the reference (tests compare both on
+// every PCD in shared/data), but it is not used here: it crashes on some malformed files, and
+// linking pcl_io pulls VTK, OpenNI and ~60 more shared libraries into every process, adding
+// ~40 ms to each start of the CLI.
 #include "concord/io/pcd.h"
-
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <vector>
 
 namespace concord::io {
 namespace {
 
-const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& cloud,
-                                     std::initializer_list<const char*> names) {
+struct PcdField {
+  std::string name;
+  std::size_t size = 4;
+  char type = 'F';
+  std::size_t count = 1;
+  std::size_t offset = 0;  // byte offset inside a binary record
+};
+
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::size_t width = 0, height = 0;
+  std::string data;
+  std::size_t point_bytes = 0;
+  std::size_t header_bytes = 0;  // where the data start
+  std::size_t data_line = 0;     // line number of the DATA line
+  std::size_t points() const { return width * height; }
+};
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+bool to_count(const std::string& text, std::size_t& out) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  out = std::stoull(text);
+  return true;
+}
+
+Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path) {
+  PcdHeader h;
+  std::vector<std::size_t> sizes, counts;
+  std::vector<std::string> names, types;
+  bool have_width = false, have_height = false;
+  std::size_t points = 0;
+  bool have_points = false;
+  std::size_t pos = 0, line_number = 0;
+  auto error = [&](const std::string& what) {
+    return invalid_input(path + ":" + std::to_string(line_number) + ": " + what);
+  };
+  while (pos < bytes.size() && h.data.empty()) {
+    const std::size_t end = bytes.find('\n', pos);
+    const std::string line =
+        bytes.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    pos = end == std::string::npos ? bytes.size() : end + 1;
+    ++line_number;
+    const std::vector<std::string> w = words(line);
+    if (w.empty() || w[0][0] == '#') continue;
+    const std::vector<std::string> rest(w.begin() + 1, w.end());
+    if (w[0] == "VERSION" || w[0] == "VIEWPOINT") {
+      continue;
+    } else if (w[0] == "FIELDS" || w[0] == "COLUMNS") {
+      names = rest;
+    } else if (w[0] == "SIZE") {
+      sizes.clear();
+      for (const std::string& s : rest) {
+        std::size_t v = 0;
+        if (!to_count(s, v) || (v != 1 && v != 2 && v != 4 && v != 8)) {
+          return error("SIZE must be 1, 2, 4 or 8");
+        }
+        sizes.push_back(v);
+      }
+    } else if (w[0] == "TYPE") {
+      for (const std::string& t : rest) {
+        if (t != "F" && t != "I" && t != "U") return error("TYPE must be F, I or U");
+      }
+      types = rest;
+    } else if (w[0] == "COUNT") {
+      counts.clear();
+      for (const std::string& s : rest) {
+        std::size_t v = 0;
+        if (!to_count(s, v) || v == 0) return error("COUNT must be a positive integer");
+        counts.push_back(v);
+      }
+    } else if (w[0] == "WIDTH" || w[0] == "HEIGHT" || w[0] == "POINTS") {
+      std::size_t v = 0;
+      if (rest.size() != 1 || !to_count(rest[0], v)) {
+        return error(w[0] + " must be a non-negative integer");
+      }
+      if (w[0] == "WIDTH") h.width = v, have_width = true;
+      if (w[0] == "HEIGHT") h.height = v, have_height = true;
+      if (w[0] == "POINTS") points = v, have_points = true;
+    } else if (w[0] == "DATA") {
+      if (rest.size() != 1 ||
+          (rest[0] != "ascii" && rest[0] != "binary" && rest[0] != "binary_compressed")) {
+        return error("DATA must be ascii, binary or binary_compressed");
+      }
+      h.data = rest[0];
+      h.data_line = line_number;
+    } else {
+      return error("not a PCD header line: '" + line.substr(0, 40) + "'");
+    }
+  }
+  if (h.data.empty()) return invalid_input(path + ": PCD header has no DATA line");
+  if (names.empty()) return invalid_input(path + ": PCD header has no FIELDS");
+  if (counts.empty()) counts.assign(names.size(), 1);
+  if (sizes.size() != names.size() || types.size() != names.size() ||
+      counts.size() != names.size()) {
+    return invalid_input(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
+  }
+  if (!have_height && have_width) h.height = 1, have_height = true;  // PCD v.5 files
+  if (!have_width || !have_height) return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
+  if (have_points && points != h.points()) {
+    return invalid_input(path + ": PCD header: POINTS " + std::to_string(points) +
+                         " != WIDTH x HEIGHT " + std::to_string(h.points()));
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (types[k] == "F" && sizes[k] != 4 && sizes[k] != 8) {
+      return invalid_input(path + ": PCD field '" + names[k] + "': float fields have SIZE 4 or 8");
+    }
+    h.fields.push_back({names[k], sizes[k], types[k][0], counts[k], h.point_bytes});
+    h.point_bytes += sizes[k] * counts[k];
+  }
+  h.header_bytes = pos;
+  return h;
+}
+
+double decode(const std::uint8_t* p, const PcdField& f) {
+  switch (f.type) {
+    case 'F':
+      if (f.size == 4) {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      } else {
+        double v;
+        std::memcpy(&v, p, 8);
+        return v;
+      }
+    case 'I': {
+      std::int64_t v = 0;
+      switch (f.size) {
+        case 1: { std::int8_t x; std::memcpy(&x, p, 1); v = x; break; }
+        case 2: { std::int16_t x; std::memcpy(&x, p, 2); v = x; break; }
+        case 4: { std::int32_t x; std::memcpy(&x, p, 4); v = x; break; }
+        default: std::memcpy(&v, p, 8);
+      }
+      return static_cast<double>(v);
+    }
+    default: {
+      std::uint64_t v = 0;
+      std::memcpy(&v, p, f.size);  // little-endian
+      return static_cast<double>(v);
+    }
+  }
+}
+
+// LZF decompression (the format of PCD's binary_compressed data). False on corrupt input.
+bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* out,
+                    std::size_t out_size) {
+  std::size_t ip = 0, op = 0;
+  while (ip < in_size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {  // literal run of ctrl + 1 bytes
+      const std::size_t len = ctrl + 1;
+      if (ip + len > in_size || op + len > out_size) return false;
+      std::memcpy(out + op, in + ip, len);
+      ip += len;
+      op += len;
+    } else {  // back reference
+      std::size_t len = ctrl >> 5;
+      std::size_t back = (ctrl & 0x1f) << 8;
+      if (len == 7) {
+        if (ip >= in_size) return false;
+        len += in[ip++];
+      }
+      if (ip >= in_size) return false;
+      back += in[ip++];
+      len += 2;
+      if (back + 1 > op || op + len > out_size) return false;
+      const std::size_t ref = op - back - 1;
+      for (std::size_t k = 0; k < len; ++k) out[op + k] = out[ref + k];
+      op += len;
+    }
+  }
+  return op == out_size;
+}
+
+const PcdField* find_field(const PcdHeader& h, std::initializer_list<const char*> names) {
   for (const char* name : names) {
-    for (const pcl::PCLPointField& f : cloud.fields) {
+    for (const PcdField& f : h.fields) {
       if (f.name == name) return &f;
     }
   }
   return nullptr;
 }
 
-// Reads a float32/float64 field of point `index`; nullopt for other datatypes.
-std::optional<double> read_value(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField& f,
-                                 std::size_t index) {
-  const std::uint8_t* at = cloud.data.data() + index * cloud.point_step + f.offset;
-  if (f.datatype == pcl::PCLPointField::FLOAT32) {
-    float v;
-    std::memcpy(&v, at, sizeof(v));
-    return v;
-  }
-  if (f.datatype == pcl::PCLPointField::FLOAT64) {
-    double v;
-    std::memcpy(&v, at, sizeof(v));
-    return v;
-  }
-  return std::nullopt;
-}
-
-// PCL's reader crashes on some malformed files (seen: a header without WIDTH/HEIGHT, text that is
-// no PCD at all), so the header and the data size are checked here first, with messages that
-// name the file and line.
-Status check_pcd_header(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::string line;
-  std::size_t line_number = 0, fields = 0, sizes = 0, types = 0, counts = 0;
-  std::size_t width = 0, height = 0, points = 0, point_bytes = 0, value_columns = 0;
-  bool have_width = false, have_height = false, have_points = false;
-  std::string data;
-  auto error = [&](const std::string& what) {
-    return invalid_input(path + ":" + std::to_string(line_number) + ": " + what);
-  };
-  auto count_tokens = [](const std::string& rest) {
-    std::istringstream in(rest);
-    std::string token;
-    std::size_t n = 0;
-    while (in >> token) ++n;
-    return n;
-  };
-  std::vector<std::size_t> size_values, count_values;
-  while (data.empty() && std::getline(file, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream in(line);
-    std::string key;
-    in >> key;
-    const std::string rest = line.substr(std::min(line.size(), key.size()));
-    auto read_count = [&](std::size_t& out) {
-      std::istringstream values(rest);
-      long long v = -1;
-      if (!(values >> v) || v < 0) return false;
-      out = static_cast<std::size_t>(v);
-      return true;
-    };
-    if (key == "VERSION" || key == "VIEWPOINT") {
-      continue;
-    } else if (key == "FIELDS") {
-      fields = count_tokens(rest);
-    } else if (key == "SIZE") {
-      std::istringstream values(rest);
-      std::size_t v;
-      while (values >> v) {
-        if (v != 1 && v != 2 && v != 4 && v != 8) return error("SIZE must be 1, 2, 4 or 8");
-        size_values.push_back(v);
-      }
-      sizes = size_values.size();
-    } else if (key == "TYPE") {
-      types = count_tokens(rest);
-    } else if (key == "COUNT") {
-      std::istringstream values(rest);
-      std::size_t v;
-      while (values >> v) count_values.push_back(v);
-      counts = count_values.size();
-    } else if (key == "WIDTH") {
-      if (!read_count(width)) return error("WIDTH must be a non-negative integer");
-      have_width = true;
-    } else if (key == "HEIGHT") {
-      if (!read_count(height)) return error("HEIGHT must be a non-negative integer");
-      have_height = true;
-    } else if (key == "POINTS") {
-      if (!read_count(points)) return error("POINTS must be a non-negative integer");
-      have_points = true;
-    } else if (key == "DATA") {
-      std::istringstream values(rest);
-      values >> data;
-      if (data != "ascii" && data != "binary" && data != "binary_compressed") {
-        return error("DATA must be ascii, binary or binary_compressed");
-      }
-    } else {
-      return error("not a PCD header line: '" + line.substr(0, 40) + "'");
-    }
-  }
-  if (data.empty()) return invalid_input(path + ": PCD header has no DATA line");
-  if (fields == 0) return invalid_input(path + ": PCD header has no FIELDS");
-  if (sizes != fields || types != fields || (counts != 0 && counts != fields)) {
-    return invalid_input(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
-  }
-  if (!have_width || !have_height) return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
-  if (have_points && points != width * height) {
-    return invalid_input(path + ": PCD header: POINTS " + std::to_string(points) +
-                         " != WIDTH x HEIGHT " + std::to_string(width * height));
-  }
-  for (std::size_t k = 0; k < fields; ++k) {
-    const std::size_t c = counts == 0 ? 1 : count_values[k];
-    point_bytes += size_values[k] * c;
-    value_columns += c;
-  }
-  const std::size_t n = width * height;
-  if (data == "binary") {
-    const std::streampos start = file.tellg();
-    file.seekg(0, std::ios::end);
-    const auto available = static_cast<std::size_t>(file.tellg() - start);
-    if (available < n * point_bytes) {
-      return invalid_input(path + ": binary PCD data truncated: " + std::to_string(available) +
-                           " bytes for " + std::to_string(n) + " points of " +
-                           std::to_string(point_bytes) + " bytes");
-    }
-  } else if (data == "ascii") {
-    std::size_t rows = 0;
-    while (rows < n && std::getline(file, line)) {
-      ++line_number;
-      if (line.empty() || line == "\r") continue;
-      if (count_tokens(line) != value_columns) {
-        return error("expected " + std::to_string(value_columns) + " values per point");
-      }
-      ++rows;
-    }
-    if (rows < n) {
-      return invalid_input(path + ": ASCII PCD has " + std::to_string(rows) + " points, header " +
-                           "declares " + std::to_string(n));
-    }
-  }
-  return ok_status();
-}
-
 }  // namespace
 
 Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& options) {
   if (!std::filesystem::is_regular_file(path)) return io_error(path + ": no such file");
-  if (!std::ifstream(path)) return io_error(path + ": cannot open file");
-  if (Status s = check_pcd_header(path); !s.ok()) return s;
-  pcl::PCLPointCloud2 cloud;
-  pcl::PCDReader reader;
-  if (reader.read(path, cloud) < 0) return invalid_input(path + ": not a readable PCD file");
-  const pcl::PCLPointField* fx = find_field(cloud, {"x"});
-  const pcl::PCLPointField* fy = find_field(cloud, {"y"});
-  const pcl::PCLPointField* fz = find_field(cloud, {"z"});
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return io_error(path + ": cannot open file");
+  std::ostringstream buffer;
+  buffer << file.rdbuf();
+  const std::string bytes = buffer.str();
+  Result<PcdHeader> parsed = parse_header(bytes, path);
+  if (!parsed.ok()) return parsed.status();
+  const PcdHeader& h = *parsed;
+  const PcdField* fx = find_field(h, {"x"});
+  const PcdField* fy = find_field(h, {"y"});
+  const PcdField* fz = find_field(h, {"z"});
   if (!fx || !fy || !fz) return invalid_input(path + ": PCD has no x, y, z fields");
-  const pcl::PCLPointField* fi = find_field(cloud, {"intensity"});
-  const pcl::PCLPointField* fd = find_field(cloud, {"doppler", "velocity", "v_r"});
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (cloud.data.size() < n * cloud.point_step) {
-    return invalid_input(path + ": PCD data shorter than its header declares");
+  if (fx->type != 'F' || fy->type != 'F' || fz->type != 'F') {
+    return invalid_input(path + ": x, y, z must be float fields (TYPE F)");
   }
+  const PcdField* fi = find_field(h, {"intensity"});
+  const PcdField* fd = find_field(h, {"doppler", "velocity", "v_r"});
+  const std::size_t n = h.points();
+
+  // Bring every layout to "value k of point i" access.
+  std::vector<std::uint8_t> records;  // binary: row-major records
+  std::vector<std::uint8_t> columns;  // binary_compressed: field-major
+  std::vector<std::size_t> column_start;
+  std::vector<double> ascii;          // ascii: all values, point-major
+  std::size_t values_per_point = 0;
+  for (const PcdField& f : h.fields) values_per_point += f.count;
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data()) + h.header_bytes;
+  const std::size_t available = bytes.size() - h.header_bytes;
+  if (h.data == "binary") {
+    if (available < n * h.point_bytes) {
+      return invalid_input(path + ": binary PCD data truncated: " + std::to_string(available) +
+                           " bytes for " + std::to_string(n) + " points of " +
+                           std::to_string(h.point_bytes) + " bytes");
+    }
+  } else if (h.data == "binary_compressed") {
+    std::uint32_t compressed = 0, uncompressed = 0;
+    if (available < 8) return invalid_input(path + ": binary_compressed PCD has no size words");
+    std::memcpy(&compressed, data, 4);
+    std::memcpy(&uncompressed, data + 4, 4);
+    if (compressed > available - 8 || uncompressed != n * h.point_bytes) {
+      return invalid_input(path + ": binary_compressed PCD sizes do not match the header");
+    }
+    columns.resize(uncompressed);
+    if (n > 0 && !lzf_decompress(data + 8, compressed, columns.data(), uncompressed)) {
+      return invalid_input(path + ": corrupt LZF data");
+    }
+    std::size_t start = 0;
+    for (const PcdField& f : h.fields) {
+      column_start.push_back(start);
+      start += n * f.size * f.count;
+    }
+  } else {
+    std::istringstream in(bytes.substr(h.header_bytes));
+    std::string line;
+    std::size_t line_number = h.data_line;
+    ascii.reserve(n * values_per_point);
+    std::size_t rows = 0;
+    while (rows < n && std::getline(in, line)) {
+      ++line_number;
+      const std::vector<std::string> w = words(line);
+      if (w.empty()) continue;
+      if (w.size() != values_per_point) {
+        return invalid_input(path + ":" + std::to_string(line_number) + ": expected " +
+                             std::to_string(values_per_point) + " values per point");
+      }
+      for (const std::string& v : w) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0') {
+          return invalid_input(path + ":" + std::to_string(line_number) + ": '" + v +
+                               "' is not a number");
+        }
+        ascii.push_back(x);
+      }
+      ++rows;
+    }
+    if (rows < n) {
+      return invalid_input(path + ": ASCII PCD has " + std::to_string(rows) +
+                           " points, header declares " + std::to_string(n));
+    }
+  }
+  std::vector<std::size_t> ascii_index(h.fields.size(), 0);
+  for (std::size_t k = 1; k < h.fields.size(); ++k) {
+    ascii_index[k] = ascii_index[k - 1] + h.fields[k - 1].count;
+  }
+  auto value = [&](std::size_t i, const PcdField& f) {
+    const std::size_t k = static_cast<std::size_t>(&f - h.fields.data());
+    if (h.data == "ascii") {
+      // Text values take the declared type, as a binary file would store them.
+      const double v = ascii[i * values_per_point + ascii_index[k]];
+      return f.type == 'F' && f.size == 4 ? static_cast<double>(static_cast<float>(v)) : v;
+    }
+    if (h.data == "binary") return decode(data + i * h.point_bytes + f.offset, f);
+    return decode(columns.data() + column_start[k] + i * f.size * f.count, f);
+  };
+
   PointCloud out;
   out.points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::optional<double> x = read_value(cloud, *fx, i), y = read_value(cloud, *fy, i),
-                                z = read_value(cloud, *fz, i);
-    if (!x || !y || !z) return invalid_input(path + ": x, y, z must be float32 or float64");
-    const Eigen::Vector3d p(*x, *y, *z);
+    const Eigen::Vector3d p(value(i, *fx), value(i, *fy), value(i, *fz));
     if (!p.allFinite()) {
       if (options.drop_non_finite) continue;
       return invalid_input(path + ": point " + std::to_string(i) +
@@ -191,8 +315,8 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
                            "clouds)");
     }
     out.points.push_back(p);
-    if (fi) out.intensity.push_back(static_cast<float>(read_value(cloud, *fi, i).value_or(0.0)));
-    if (fd) out.doppler.push_back(static_cast<float>(read_value(cloud, *fd, i).value_or(0.0)));
+    if (fi) out.intensity.push_back(static_cast<float>(value(i, *fi)));
+    if (fd) out.doppler.push_back(static_cast<float>(value(i, *fd)));
   }
   if (Status s = out.validate(path); !s.ok()) return s;
   return out;
@@ -200,34 +324,24 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
 
 Status write_pcd(const PointCloud& cloud, const std::string& path) {
   if (Status s = cloud.validate(path); !s.ok()) return s;
-  pcl::PCLPointCloud2 out;
-  out.height = 1;
-  out.width = static_cast<std::uint32_t>(cloud.size());
-  out.is_dense = true;
-  std::vector<std::string> names{"x", "y", "z"};
-  if (cloud.has_intensity()) names.push_back("intensity");
-  if (cloud.has_doppler()) names.push_back("doppler");
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    pcl::PCLPointField f;
-    f.name = names[k];
-    f.offset = static_cast<std::uint32_t>(4 * k);
-    f.datatype = pcl::PCLPointField::FLOAT32;
-    f.count = 1;
-    out.fields.push_back(f);
-  }
-  out.point_step = static_cast<std::uint32_t>(4 * names.size());
-  out.row_step = out.point_step * out.width;
-  out.data.resize(static_cast<std::size_t>(out.row_step));
+  std::ofstream file(path, std::ios::binary);
+  if (!file) return io_error(path + ": cannot open for writing");
+  std::string fields = "x y z", sizes = "4 4 4", types = "F F F", counts = "1 1 1";
+  if (cloud.has_intensity()) fields += " intensity", sizes += " 4", types += " F", counts += " 1";
+  if (cloud.has_doppler()) fields += " doppler", sizes += " 4", types += " F", counts += " 1";
+  file << "# .PCD v0.7 - Point Cloud Data file format (written by concord)\nVERSION 0.7\n"
+       << "FIELDS " << fields << "\nSIZE " << sizes << "\nTYPE " << types << "\nCOUNT "
+       << counts << "\nWIDTH " << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+       << "POINTS " << cloud.size() << "\nDATA binary\n";
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    float values[5];
+    float record[5];
     std::size_t k = 0;
-    for (int c = 0; c < 3; ++c) values[k++] = static_cast<float>(cloud.points[i][c]);
-    if (cloud.has_intensity()) values[k++] = cloud.intensity[i];
-    if (cloud.has_doppler()) values[k++] = cloud.doppler[i];
-    std::memcpy(out.data.data() + i * out.point_step, values, 4 * k);
+    for (int c = 0; c < 3; ++c) record[k++] = static_cast<float>(cloud.points[i][c]);
+    if (cloud.has_intensity()) record[k++] = cloud.intensity[i];
+    if (cloud.has_doppler()) record[k++] = cloud.doppler[i];
+    file.write(reinterpret_cast<const char*>(record), static_cast<std::streamsize>(4 * k));
   }
-  pcl::PCDWriter writer;
-  if (writer.writeBinary(path, out) < 0) return io_error(path + ": cannot write PCD file");
+  if (!file) return io_error(path + ": write error");
   return ok_status();
 }
 
