@@ -22,6 +22,13 @@
 namespace concord::solvers {
 namespace {
 
+// Re-NUMBER costs O(classes^2 x words) per vertex it tries to move. It pays off on dense graphs
+// of moderate clique number (DIMACS brock/san/sanr: 2-5x fewer nodes); on registration graphs
+// with cliques of hundreds or thousands of inliers the plain colouring bound is already tight
+// and Re-NUMBER would dominate the run time (N = 5000 at 50% outliers: 0.1 s -> 24 s), so it is
+// only used while the incumbent needs fewer than this many kept classes.
+constexpr std::size_t kMaxRenumberClasses = 128;
+
 class BranchAndBound {
  public:
   // max_clique_size bounds the recursion depth (max_core + 1 suffices).
@@ -101,7 +108,10 @@ class BranchAndBound {
           uncoloured_[word] &= ~bit;
           klass_[word] &= ~bit;
           remaining -= uncoloured_[word] == 0;
-          if (k >= kmin && low_classes >= 2 && renumber(v, low_classes)) continue;
+          if (k >= kmin && low_classes >= 2 && low_classes <= kMaxRenumberClasses &&
+              renumber(v, low_classes)) {
+            continue;
+          }
           const std::uint64_t* row = adj(v);
           for (std::size_t k2 = word; k2 < words_; ++k2) klass_[k2] &= ~row[k2];
           if (k < kmin) {
