@@ -41,8 +41,6 @@ endif()
 
 # --- install / export: find_package(concord) + concord::core from outside --------------------
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY solvers/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT concordTargets NAMESPACE concord:: FILE concordTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
 configure_package_config_file(cmake/concordConfig.cmake.in

@@ -21,9 +21,11 @@ concord::CorrespondenceSet make_set(std::size_t n) {
   return concord::registration::make_synthetic_correspondences(params)->set;
 }
 
-void BM_EuclideanGraph(benchmark::State& state) {
+// Graph build time for an invariant made by make(set).
+template <class MakeInvariant>
+void run_graph_benchmark(benchmark::State& state, MakeInvariant make) {
   const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
-  const auto invariant = concord::EuclideanInvariant::create(set, {0.03});
+  const auto invariant = make(set);
   const int threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
     auto graph = concord::build_consistency_graph(*invariant, {threads});
@@ -31,6 +33,18 @@ void BM_EuclideanGraph(benchmark::State& state) {
   }
   state.counters["pairs/s"] = benchmark::Counter(
       0.5 * state.range(0) * (state.range(0) - 1), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_EuclideanGraph(benchmark::State& state) {
+  run_graph_benchmark(state, [](const concord::CorrespondenceSet& set) {
+    return concord::EuclideanInvariant::create(set, {0.03});
+  });
+}
+
+void BM_MahalanobisGraph(benchmark::State& state) {
+  run_graph_benchmark(state, [](const concord::CorrespondenceSet& set) {
+    return concord::MahalanobisInvariant::create(set, {6.63});
+  });
 }
 
 // Same-process reference: the textbook double-precision loop over pairs with Eigen norms and one
@@ -49,18 +63,6 @@ void BM_NaiveEuclideanGraph(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(graph);
   }
-}
-
-void BM_MahalanobisGraph(benchmark::State& state) {
-  const concord::CorrespondenceSet set = make_set(static_cast<std::size_t>(state.range(0)));
-  const auto invariant = concord::MahalanobisInvariant::create(set, {6.63});
-  const int threads = static_cast<int>(state.range(1));
-  for (auto _ : state) {
-    auto graph = concord::build_consistency_graph(*invariant, {threads});
-    benchmark::DoNotOptimize(graph);
-  }
-  state.counters["pairs/s"] = benchmark::Counter(
-      0.5 * state.range(0) * (state.range(0) - 1), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 }  // namespace

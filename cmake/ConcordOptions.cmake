@@ -16,3 +16,23 @@ endif()
 function(concord_target_defaults target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:concord_build_options>)
 endfunction()
+
+# Adds library concord_<name> (alias and exported name concord::<name>) from the given sources,
+# with its public headers in <include_dir> (installed too) and concord's compile settings.
+function(concord_add_library name include_dir)
+  add_library(concord_${name} ${ARGN})
+  add_library(concord::${name} ALIAS concord_${name})
+  set_target_properties(concord_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME concord_${name})
+  target_include_directories(concord_${name} PUBLIC
+    $<BUILD_INTERFACE:${include_dir}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  concord_target_defaults(concord_${name})
+  install(TARGETS concord_${name} EXPORT concordTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  get_property(installed GLOBAL PROPERTY CONCORD_INSTALLED_INCLUDE_DIRS)
+  if(NOT include_dir IN_LIST installed)  # core and io share include/
+    install(DIRECTORY ${include_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    set_property(GLOBAL APPEND PROPERTY CONCORD_INSTALLED_INCLUDE_DIRS ${include_dir})
+  endif()
+endfunction()

@@ -8,7 +8,7 @@
 
 #include "concord/solvers/boost_graph_view.h"
 #include "concord/solvers/clique_solvers.h"
-#include "stopwatch.h"
+#include "timed_solver.h"
 
 namespace concord::solvers {
 namespace {
@@ -31,18 +31,13 @@ struct LargestCliqueVisitor {
   }
 };
 
-class BronKerboschCliqueSolver final : public MaxCliqueSolver {
+class BronKerboschCliqueSolver final : public TimedCliqueSolver {
  public:
   std::string name() const override { return "bron-kerbosch"; }
   bool is_exact() const override { return true; }
 
-  CliqueResult solve(const ConsistencyGraph& graph, const CliqueOptions& options) const override {
-    const Stopwatch clock;
-    CliqueResult result;
-    if (Status s = options.validate(); !s.ok()) {
-      result.status = s;
-      return result;
-    }
+  void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
+           CliqueResult& result) const override {
     const BoostGraph g = to_boost_graph(graph);
     LargestCliqueVisitor visitor{&result.vertices, &result.nodes_explored, &clock,
                                  options.time_limit_s};
@@ -61,8 +56,6 @@ class BronKerboschCliqueSolver final : public MaxCliqueSolver {
       result.status = Status(StatusCode::kTimeLimit, "bron-kerbosch enumeration stopped by the "
                                                      "time limit; clique is the best found so far");
     }
-    result.seconds = clock.seconds();
-    return result;
   }
 };
 

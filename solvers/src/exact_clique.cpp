@@ -17,7 +17,7 @@
 #include "concord/solvers/clique_solvers.h"
 #include "concord/solvers/degeneracy.h"
 #include "greedy_clique.h"
-#include "stopwatch.h"
+#include "timed_solver.h"
 
 namespace concord::solvers {
 namespace {
@@ -213,18 +213,13 @@ class BranchAndBound {
   std::uint64_t nodes_ = 0;
 };
 
-class ExactCliqueSolver final : public MaxCliqueSolver {
+class ExactCliqueSolver final : public TimedCliqueSolver {
  public:
   std::string name() const override { return "exact"; }
   bool is_exact() const override { return true; }
 
-  CliqueResult solve(const ConsistencyGraph& graph, const CliqueOptions& options) const override {
-    const Stopwatch clock;
-    CliqueResult result;
-    if (Status s = options.validate(); !s.ok()) {
-      result.status = s;
-      return result;
-    }
+  void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
+           CliqueResult& result) const override {
     const Degeneracy degeneracy = compute_degeneracy(graph);
     result.vertices = greedy_max_clique(graph, degeneracy, kGreedyRestarts);
     const std::size_t core_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
@@ -260,8 +255,6 @@ class ExactCliqueSolver final : public MaxCliqueSolver {
       result.upper_bound = result.vertices.size();
     }
     result.proven_optimal = result.upper_bound == result.vertices.size();
-    result.seconds = clock.seconds();
-    return result;
   }
 };
 

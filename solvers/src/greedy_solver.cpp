@@ -2,30 +2,23 @@
 #include "concord/solvers/clique_solvers.h"
 #include "concord/solvers/degeneracy.h"
 #include "greedy_clique.h"
-#include "stopwatch.h"
+#include "timed_solver.h"
 
 namespace concord::solvers {
 namespace {
 
-class GreedyCliqueSolver final : public MaxCliqueSolver {
+class GreedyCliqueSolver final : public TimedCliqueSolver {
  public:
   std::string name() const override { return "greedy"; }
   bool is_exact() const override { return false; }
 
-  CliqueResult solve(const ConsistencyGraph& graph, const CliqueOptions& options) const override {
-    const Stopwatch clock;
-    CliqueResult result;
-    if (Status s = options.validate(); !s.ok()) {
-      result.status = s;
-      return result;
-    }
+  void run(const ConsistencyGraph& graph, const CliqueOptions& /*options*/,
+           const Stopwatch& /*clock*/, CliqueResult& result) const override {
     const Degeneracy degeneracy = compute_degeneracy(graph);
     result.vertices = greedy_max_clique(graph, degeneracy, kGreedyRestarts);
     result.upper_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.proven_optimal = result.vertices.size() == result.upper_bound;
     result.nodes_explored = kGreedyRestarts;
-    result.seconds = clock.seconds();
-    return result;
   }
 };
 

@@ -7,27 +7,22 @@
 
 #include "concord/solvers/boost_graph_view.h"
 #include "concord/solvers/clique_solvers.h"
-#include "stopwatch.h"
+#include "timed_solver.h"
 
 namespace concord::solvers {
 namespace {
 
-class KCoreCliqueSolver final : public MaxCliqueSolver {
+class KCoreCliqueSolver final : public TimedCliqueSolver {
  public:
   std::string name() const override { return "kcore"; }
   bool is_exact() const override { return false; }
 
-  CliqueResult solve(const ConsistencyGraph& graph, const CliqueOptions& options) const override {
-    const Stopwatch clock;
-    CliqueResult result;
-    if (Status s = options.validate(); !s.ok()) {
-      result.status = s;
-      return result;
-    }
+  void run(const ConsistencyGraph& graph, const CliqueOptions& /*options*/,
+           const Stopwatch& /*clock*/, CliqueResult& result) const override {
     const std::size_t n = graph.num_vertices();
     if (n == 0) {
       result.proven_optimal = true;
-      return result;
+      return;
     }
     const std::vector<std::size_t> core = boost_core_numbers(graph);
     const std::size_t k_max = *std::max_element(core.begin(), core.end());
@@ -67,8 +62,6 @@ class KCoreCliqueSolver final : public MaxCliqueSolver {
     }
     result.upper_bound = k_max + 1;
     result.proven_optimal = result.vertices.size() == result.upper_bound;
-    result.seconds = clock.seconds();
-    return result;
   }
 };
 

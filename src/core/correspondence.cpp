@@ -34,6 +34,16 @@ void CorrespondenceSet::add(const Eigen::Vector3d& source_point,
   target_covariance.push_back(target_cov);
 }
 
+std::pair<Eigen::Vector3d, Eigen::Vector3d> CorrespondenceSet::centroids() const {
+  Eigen::Vector3d source_sum = Eigen::Vector3d::Zero(), target_sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < size(); ++i) {
+    source_sum += source[i];
+    target_sum += target[i];
+  }
+  if (empty()) return {source_sum, target_sum};
+  return {source_sum / static_cast<double>(size()), target_sum / static_cast<double>(size())};
+}
+
 CorrespondenceSet CorrespondenceSet::subset(const std::vector<std::size_t>& indices) const {
   CorrespondenceSet out;
   out.source.reserve(indices.size());

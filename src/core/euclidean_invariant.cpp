@@ -29,16 +29,7 @@ Result<EuclideanInvariant> EuclideanInvariant::create(const CorrespondenceSet& s
   EuclideanInvariant inv;
   inv.epsilon_f_ = static_cast<float>(params.epsilon_m);
   const std::size_t n = set.size();
-  Eigen::Vector3d source_centroid = Eigen::Vector3d::Zero();
-  Eigen::Vector3d target_centroid = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    source_centroid += set.source[i];
-    target_centroid += set.target[i];
-  }
-  if (n > 0) {
-    source_centroid /= static_cast<double>(n);
-    target_centroid /= static_cast<double>(n);
-  }
+  const auto [source_centroid, target_centroid] = set.centroids();
   for (auto* v : {&inv.px_, &inv.py_, &inv.pz_, &inv.qx_, &inv.qy_, &inv.qz_}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f p = (set.source[i] - source_centroid).cast<float>();

@@ -87,16 +87,7 @@ Result<MahalanobisInvariant> MahalanobisInvariant::create(
   for (auto& v : inv.q_) v.resize(n);
   for (auto& v : inv.cp_) v.resize(n);
   for (auto& v : inv.cq_) v.resize(n);
-  Eigen::Vector3d source_centroid = Eigen::Vector3d::Zero();
-  Eigen::Vector3d target_centroid = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    source_centroid += set.source[i];
-    target_centroid += set.target[i];
-  }
-  if (n > 0) {
-    source_centroid /= static_cast<double>(n);
-    target_centroid /= static_cast<double>(n);
-  }
+  const auto [source_centroid, target_centroid] = set.centroids();
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) {
       inv.p_[k][i] = static_cast<float>(set.source[i][k] - source_centroid[k]);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "concord/core/result.h"
@@ -30,6 +31,9 @@ struct CorrespondenceSet {
   void add(const Eigen::Vector3d& source_point, const Eigen::Vector3d& target_point);
   void add(const Eigen::Vector3d& source_point, const Eigen::Vector3d& target_point,
            const Eigen::Matrix3d& source_cov, const Eigen::Matrix3d& target_cov);
+
+  // Mean of the source points and of the target points (zero for an empty set).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> centroids() const;
 
   // The subset at the given indices (in that order), with covariances and weights.
   CorrespondenceSet subset(const std::vector<std::size_t>& indices) const;
