@@ -1,27 +1,34 @@
 #include "concord/io/dimacs.h"
 
 #include <charconv>
+#include <cstring>
+#include <string_view>
 #include <fstream>
 #include <sstream>
 
 namespace concord::io {
 namespace {
 
-std::vector<std::string_view> tokens(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
+// A cursor over one line: whitespace-separated tokens without allocating.
+class LineTokens {
+ public:
+  LineTokens(const char* begin, const char* end) : p_(begin), end_(end) {}
+  // Next token, or an empty view at the end of the line.
+  std::string_view next() {
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
+    const char* start = p_;
+    while (p_ < end_ && *p_ != ' ' && *p_ != '\t' && *p_ != '\r') ++p_;
+    return {start, static_cast<std::size_t>(p_ - start)};
   }
-  return out;
-}
+
+ private:
+  const char* p_;
+  const char* end_;
+};
 
 bool parse_count(std::string_view token, std::size_t& value) {
   const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  return ec == std::errc() && end == token.data() + token.size();
+  return !token.empty() && ec == std::errc() && end == token.data() + token.size();
 }
 
 }  // namespace
@@ -31,30 +38,24 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
   bool have_problem = false;
   std::size_t n = 0, line_number = 0, edges_read = 0, duplicates = 0, self_loops = 0;
   std::size_t first_duplicate = 0, first_self_loop = 0;
-  std::istringstream stream(text);
-  std::string line;
   auto error = [&](const std::string& what) {
     return invalid_input(name + ":" + std::to_string(line_number) + ": " + what);
   };
-  while (std::getline(stream, line)) {
+  const char* p = text.data();
+  const char* const end = text.data() + text.size();
+  while (p < end) {
+    const char* line_end = static_cast<const char*>(std::memchr(p, '\n', end - p));
+    if (line_end == nullptr) line_end = end;
     ++line_number;
-    const std::vector<std::string_view> t = tokens(line);
-    if (t.empty() || t[0] == "c") continue;
-    if (t[0] == "p") {
-      if (have_problem) return error("second 'p' line");
-      if (t.size() != 4 || (t[1] != "edge" && t[1] != "col")) {
-        return error("expected 'p edge <vertices> <edges>'");
-      }
-      if (!parse_count(t[2], n) || !parse_count(t[3], out.declared_edges)) {
-        return error("vertex and edge counts must be non-negative integers");
-      }
-      if (n > (std::size_t{1} << 20)) return error("more than 2^20 vertices is not supported");
-      out.graph = ConsistencyGraph(n);
-      have_problem = true;
-    } else if (t[0] == "e") {
+    LineTokens tokens(p, line_end);
+    p = line_end + 1;
+    const std::string_view kind = tokens.next();
+    if (kind.empty() || kind == "c") continue;
+    if (kind == "e") {
       if (!have_problem) return error("edge line before the 'p edge' line");
       std::size_t u = 0, v = 0;
-      if (t.size() != 3 || !parse_count(t[1], u) || !parse_count(t[2], v)) {
+      if (!parse_count(tokens.next(), u) || !parse_count(tokens.next(), v) ||
+          !tokens.next().empty()) {
         return error("expected 'e <u> <v>' with integer vertices");
       }
       if (u < 1 || u > n || v < 1 || v > n) {
@@ -70,8 +71,21 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
         continue;
       }
       out.graph.add_edge(u - 1, v - 1);
+    } else if (kind == "p") {
+      if (have_problem) return error("second 'p' line");
+      const std::string_view format = tokens.next();
+      const std::string_view vertices = tokens.next(), edges = tokens.next();
+      if ((format != "edge" && format != "col") || edges.empty() || !tokens.next().empty()) {
+        return error("expected 'p edge <vertices> <edges>'");
+      }
+      if (!parse_count(vertices, n) || !parse_count(edges, out.declared_edges)) {
+        return error("vertex and edge counts must be non-negative integers");
+      }
+      if (n > (std::size_t{1} << 20)) return error("more than 2^20 vertices is not supported");
+      out.graph = ConsistencyGraph(n);
+      have_problem = true;
     } else {
-      return error("unknown line type '" + std::string(t[0]) + "' (expected c, p or e)");
+      return error("unknown line type '" + std::string(kind) + "' (expected c, p or e)");
     }
   }
   if (!have_problem) return invalid_input(name + ": no 'p edge' line");
