@@ -13,6 +13,7 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   core/rejection.cpp
   geometry/se3.cpp
   geometry/point_cloud.cpp
+  geometry/kdtree.cpp
   radar/measurement_model.cpp
 )
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)

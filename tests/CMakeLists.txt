@@ -19,6 +19,7 @@ concord_test_executable(core_tests
   core/test_robust_loss.cpp
   core/test_rejection.cpp
   radar/test_measurement_model.cpp
+  core/test_kdtree.cpp
 )
 target_link_libraries(core_tests PRIVATE concord_core)
 

@@ -1,0 +1,71 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "concord/core/random.h"
+#include "concord/geometry/kdtree.h"
+
+namespace concord::geometry {
+namespace {
+
+std::vector<Neighbor> brute_force_knn(const std::vector<Eigen::Vector3d>& points,
+                                      const Eigen::Vector3d& q, std::size_t k) {
+  std::vector<Neighbor> all;
+  for (std::uint32_t i = 0; i < points.size(); ++i) all.push_back({i, (points[i] - q).squaredNorm()});
+  std::sort(all.begin(), all.end(), [](const Neighbor& a, const Neighbor& b) {
+    return a.squared_distance < b.squared_distance ||
+           (a.squared_distance == b.squared_distance && a.index < b.index);
+  });
+  all.resize(std::min(k, all.size()));
+  return all;
+}
+
+TEST(KdTree, KnnEqualsBruteForce) {
+  Rng rng(1);
+  for (const std::size_t n : {1u, 5u, 9u, 100u, 2000u}) {
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i < n; ++i) {
+      // A grid with duplicates and ties as well as random points.
+      if (i % 3 == 0) {
+        points.emplace_back(std::floor(rng.uniform(0, 5)), std::floor(rng.uniform(0, 5)), 0.0);
+      } else {
+        points.emplace_back(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-1, 1));
+      }
+    }
+    const KdTree tree(points);
+    for (int q = 0; q < 200; ++q) {
+      const Eigen::Vector3d query(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-2, 2));
+      for (const std::size_t k : {1u, 7u, 20u}) {
+        const std::vector<Neighbor> got = tree.knn(query, k);
+        const std::vector<Neighbor> want = brute_force_knn(points, query, k);
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          ASSERT_EQ(got[i].index, want[i].index) << "n " << n << " k " << k;
+          ASSERT_EQ(got[i].squared_distance, want[i].squared_distance);
+        }
+      }
+      const Neighbor nn = tree.nearest(query);
+      EXPECT_EQ(nn.index, brute_force_knn(points, query, 1)[0].index);
+    }
+  }
+}
+
+TEST(KdTree, NearestRespectsTheGate) {
+  const std::vector<Eigen::Vector3d> points{{0, 0, 0}, {10, 0, 0}};
+  const KdTree tree(points);
+  EXPECT_EQ(tree.nearest({1, 0, 0}, 2.0).index, 0u);
+  EXPECT_EQ(tree.nearest({5, 0, 0}, 2.0).index, UINT32_MAX);
+  EXPECT_EQ(KdTree().nearest({0, 0, 0}).index, UINT32_MAX);
+  EXPECT_TRUE(KdTree().knn({0, 0, 0}, 3).empty());
+}
+
+TEST(KdTree, AllIdenticalPoints) {
+  const std::vector<Eigen::Vector3d> points(50, Eigen::Vector3d(1, 2, 3));
+  const KdTree tree(points);
+  const std::vector<Neighbor> got = tree.knn({0, 0, 0}, 5);
+  ASSERT_EQ(got.size(), 5u);
+  for (std::uint32_t i = 0; i < 5; ++i) EXPECT_EQ(got[i].index, i);  // ties -> smaller index
+}
+
+}  // namespace
+}  // namespace concord::geometry
