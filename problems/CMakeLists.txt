@@ -2,3 +2,4 @@
 # pose_graph, sim. They are added here as they land.
 add_subdirectory(registration)
 add_subdirectory(sim)
+add_subdirectory(radar_gicp)

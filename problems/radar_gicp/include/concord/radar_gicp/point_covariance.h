@@ -1,0 +1,32 @@
+// Per-point covariances for GICP (DESIGN.md §3): the local surface covariance from the k nearest
+// neighbours, plane-regularised (its eigenvalues replaced by (1, 1, epsilon) so every point is a
+// small disc tangent to the surface, as in Segal et al.'s GICP), optionally plus the radar
+// measurement covariance of the detection.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "concord/core/result.h"
+#include "concord/geometry/kdtree.h"
+#include "concord/radar/measurement_model.h"
+
+namespace concord::radar_gicp {
+
+struct CovarianceParams {
+  int k_neighbors = 10;              // neighbours for the surface covariance (incl. the point)
+  double plane_epsilon = 1e-3;       // the flat axis' variance relative to the in-plane ones
+  double surface_scale_m2 = 0.0;     // 0: keep the in-plane variance of the neighbourhood; >0:
+                                     // set it to this (m^2)
+  bool add_measurement = false;      // add the radar measurement covariance of each point
+  radar::RadarNoise noise;           // used when add_measurement
+  Status validate() const;
+};
+
+// One 3x3 covariance per point (sensor frame of the points). Points with fewer than 3
+// neighbours get an isotropic covariance of the neighbourhood scale.
+std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
+                                                  const geometry::KdTree& tree,
+                                                  const CovarianceParams& params);
+
+}  // namespace concord::radar_gicp

@@ -1,0 +1,55 @@
+#include "concord/radar_gicp/point_covariance.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace concord::radar_gicp {
+
+Status CovarianceParams::validate() const {
+  if (k_neighbors < 3) return invalid_argument("covariance k_neighbors must be >= 3");
+  if (!(plane_epsilon > 0.0 && plane_epsilon <= 1.0)) {
+    return invalid_argument("covariance plane_epsilon must be in (0, 1]");
+  }
+  if (!(surface_scale_m2 >= 0.0) || !std::isfinite(surface_scale_m2)) {
+    return invalid_argument("covariance surface_scale_m2 must be >= 0");
+  }
+  return add_measurement ? noise.validate() : ok_status();
+}
+
+std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
+                                                  const geometry::KdTree& tree,
+                                                  const CovarianceParams& params) {
+  std::vector<Eigen::Matrix3d> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::vector<geometry::Neighbor> nn =
+        tree.knn(points[i], static_cast<std::size_t>(params.k_neighbors));
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const geometry::Neighbor& n : nn) mean += points[n.index];
+    mean /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const geometry::Neighbor& n : nn) {
+      const Eigen::Vector3d d = points[n.index] - mean;
+      scatter += d * d.transpose();
+    }
+    scatter /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
+    Eigen::Matrix3d cov;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    // In-plane variance: the neighbourhood's own (mean of the two largest eigenvalues), a floor
+    // of 1 mm^2 for degenerate neighbourhoods, or the user's fixed scale.
+    const double in_plane =
+        params.surface_scale_m2 > 0.0
+            ? params.surface_scale_m2
+            : std::max(1e-6, 0.5 * (eig.eigenvalues()(1) + eig.eigenvalues()(2)));
+    if (nn.size() < 3) {
+      cov = Eigen::Matrix3d::Identity() * in_plane;
+    } else {
+      const Eigen::Vector3d values(params.plane_epsilon * in_plane, in_plane, in_plane);
+      cov = eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
+    }
+    if (params.add_measurement) cov += radar::measurement_covariance(points[i], params.noise);
+    out[i] = cov;
+  }
+  return out;
+}
+
+}  // namespace concord::radar_gicp

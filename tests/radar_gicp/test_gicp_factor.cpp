@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "concord/core/random.h"
+#include "concord/radar_gicp/gicp_factor.h"
+#include "concord/radar_gicp/point_covariance.h"
+#include "support/test_support.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+// The same residual written plainly, for Ceres' numeric differentiation.
+struct PlainResidual {
+  Eigen::Vector3d p, q;
+  Eigen::Matrix3d l;
+  bool operator()(const double* quat, const double* trans, double* r) const {
+    const Eigen::Map<const Eigen::Quaterniond> rot(quat);
+    const Eigen::Map<const Eigen::Vector3d> t(trans);
+    Eigen::Map<Eigen::Vector3d> out(r);
+    out = l * (q - (rot.normalized() * p + t));
+    return true;
+  }
+};
+
+TEST(GicpFactor, AnalyticJacobiansMatchNumericDifferentiation) {
+  Rng rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Quaterniond rot(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    rot.normalize();
+    double quat[4] = {rot.x(), rot.y(), rot.z(), rot.w()};
+    double trans[3] = {rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const Eigen::Vector3d p(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-5, 5));
+    const Eigen::Vector3d q(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-5, 5));
+    Eigen::Matrix3d l;
+    ASSERT_TRUE(GicpFactor::sqrt_information(test::random_covariance(rng, 0.05, 1.0),
+                                             test::random_covariance(rng, 0.05, 1.0),
+                                             rot.toRotationMatrix(), &l));
+    const GicpFactor analytic(p, q, l);
+    ceres::NumericDiffOptions options;
+    const ceres::NumericDiffCostFunction<PlainResidual, ceres::RIDDERS, 3, 4, 3> numeric(
+        new PlainResidual{p, q, l}, ceres::TAKE_OWNERSHIP, 3, options);
+    const double* params[2] = {quat, trans};
+    double r1[3], r2[3], jq1[12], jt1[9], jq2[12], jt2[9];
+    double* j1[2] = {jq1, jt1};
+    double* j2[2] = {jq2, jt2};
+    ASSERT_TRUE(analytic.Evaluate(params, r1, j1));
+    ASSERT_TRUE(numeric.Evaluate(params, r2, j2));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(r1[k], r2[k], 1e-9);
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(jt1[k], jt2[k], 1e-6);
+    // On the unit sphere the plain residual's normalisation removes the radial direction, so
+    // compare along tangent directions (what the quaternion manifold uses): J * (dq) for
+    // dq orthogonal to q.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> a(jq1), b(jq2);
+    const Eigen::Vector4d qv(quat[0], quat[1], quat[2], quat[3]);
+    for (int d = 0; d < 4; ++d) {
+      Eigen::Vector4d dq = Eigen::Vector4d::Unit(d);
+      dq -= qv * qv.dot(dq);
+      const double scale = std::max(1.0, (b * dq).norm());
+      EXPECT_LT(((a - b) * dq).norm() / scale, 1e-6) << "trial " << trial;
+    }
+  }
+}
+
+TEST(GicpFactor, RotatePointJacobianAtIdentity) {
+  // At q = identity, d(Rp)/dv = -2 [p]x (a rotation by a small axis-angle 2 dv).
+  const Eigen::Vector3d p(1, 2, 3);
+  const Eigen::Matrix<double, 3, 4> j = rotate_point_jacobian(Eigen::Quaterniond::Identity(), p);
+  Eigen::Matrix3d expected;
+  expected << 0, 6, -4, -6, 0, 2, 4, -2, 0;  // -2 [p]x
+  EXPECT_TRUE(j.leftCols<3>().isApprox(expected));
+  EXPECT_TRUE(j.col(3).isZero());
+}
+
+TEST(GicpFactor, SqrtInformationWhitens) {
+  Rng rng(4);
+  const Eigen::Matrix3d cp = test::random_covariance(rng, 0.1, 0.5);
+  const Eigen::Matrix3d cq = test::random_covariance(rng, 0.1, 0.5);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Matrix3d l;
+  ASSERT_TRUE(GicpFactor::sqrt_information(cp, cq, r, &l));
+  const Eigen::Matrix3d combined = cq + r * cp * r.transpose();
+  EXPECT_TRUE((l * combined * l.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_FALSE(GicpFactor::sqrt_information(Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), r, &l));
+}
+
+TEST(PointCovariance, PlaneRegularisedOnAPlane) {
+  std::vector<Eigen::Vector3d> points;
+  for (int x = 0; x < 10; ++x) {
+    for (int y = 0; y < 10; ++y) points.emplace_back(0.1 * x, 0.1 * y, 0.0);
+  }
+  const geometry::KdTree tree(points);
+  CovarianceParams params;
+  const std::vector<Eigen::Matrix3d> covs = estimate_covariances(points, tree, params);
+  for (const Eigen::Matrix3d& c : covs) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
+    // Normal along z with relative variance plane_epsilon.
+    EXPECT_NEAR(std::abs(eig.eigenvectors().col(0).z()), 1.0, 1e-6);
+    EXPECT_NEAR(eig.eigenvalues()(0) / eig.eigenvalues()(2), params.plane_epsilon, 1e-9);
+  }
+  params.add_measurement = true;
+  const std::vector<Eigen::Matrix3d> with_radar = estimate_covariances(points, tree, params);
+  EXPECT_GT(with_radar[5].trace(), covs[5].trace());
+  params.k_neighbors = 2;
+  EXPECT_FALSE(params.validate().ok());
+}
+
+}  // namespace
+}  // namespace concord::radar_gicp
