@@ -14,6 +14,7 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   geometry/se3.cpp
   geometry/point_cloud.cpp
   geometry/kdtree.cpp
+  geometry/voxel_grid.cpp
   radar/measurement_model.cpp
 )
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,248 @@
+#include "concord/radar_gicp/gicp.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+
+#include "concord/core/euclidean_invariant.h"
+#include "concord/core/mahalanobis_invariant.h"
+#include "concord/geometry/se3.h"
+#include "concord/radar_gicp/gicp_factor.h"
+#include "concord/solvers/ceres_loss.h"
+#include "concord/solvers/clique_solvers.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Match {
+  std::size_t source, target;
+};
+
+// Relative eigenvalue below which a Hessian direction counts as unconstrained.
+constexpr double kDegenerateRatio = 1e-6;
+
+// The PCM stage: the matches in the largest mutually consistent subset.
+Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
+                                      const PreparedCloud& source, const PreparedCloud& target,
+                                      const GicpParams& params, GicpTimings& timings) {
+  const PcmStage& pcm = *params.strategy.pcm;
+  // Deterministic cap: every k-th match, so the O(N^2) graph stays bounded.
+  std::vector<Match> tested;
+  const std::size_t stride = (matches.size() + params.max_graph_size - 1) / params.max_graph_size;
+  for (std::size_t i = 0; i < matches.size(); i += std::max<std::size_t>(1, stride)) {
+    tested.push_back(matches[i]);
+  }
+  CorrespondenceSet set;
+  for (const Match& m : tested) {
+    set.add(source.points[m.source], target.points[m.target], source.covariances[m.source],
+            target.covariances[m.target]);
+  }
+  const auto graph_start = Clock::now();
+  Result<ConsistencyGraph> graph = invalid_argument("unknown invariant '" + pcm.invariant +
+                                                    "' (valid: euclidean, mahalanobis)");
+  if (pcm.invariant == "euclidean") {
+    Result<EuclideanInvariant> inv =
+        EuclideanInvariant::create(set, {pcm.threshold.value_or(params.euclidean_epsilon_m)});
+    if (!inv.ok()) return inv.status();
+    graph = build_consistency_graph(*inv, {1});
+  } else if (pcm.invariant == "mahalanobis") {
+    Result<MahalanobisInvariant> inv =
+        MahalanobisInvariant::create(set, {pcm.threshold.value_or(params.mahalanobis_tau)});
+    if (!inv.ok()) return inv.status();
+    graph = build_consistency_graph(*inv, {1});
+  }
+  if (!graph.ok()) return graph.status();
+  timings.graph_s += since(graph_start);
+  const auto clique_start = Clock::now();
+  CliqueOptions options;
+  options.time_limit_s = params.clique_time_limit_s;
+  const CliqueResult clique = solvers::solve_max_clique(*graph, pcm.solver, options);
+  timings.clique_s += since(clique_start);
+  if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) {
+    return clique.status;
+  }
+  std::vector<Match> kept;
+  for (const std::size_t v : clique.vertices) kept.push_back(tested[v]);
+  return kept;
+}
+
+}  // namespace
+
+Result<PreparedCloud> prepare_cloud(const PointCloud& cloud, const CovarianceParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  if (Status s = cloud.validate("cloud"); !s.ok()) return s;
+  if (cloud.size() < 3) {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  "a cloud needs at least 3 points, got " + std::to_string(cloud.size()));
+  }
+  PreparedCloud out;
+  out.points = cloud.points;
+  out.tree = geometry::KdTree(out.points);
+  out.covariances = estimate_covariances(out.points, out.tree, params);
+  return out;
+}
+
+Status GicpParams::validate() const {
+  if (max_iterations < 1) return invalid_argument("gicp max_iterations must be >= 1");
+  if (!(max_correspondence_distance_m > 0.0)) {
+    return invalid_argument("gicp max_correspondence_distance_m must be > 0");
+  }
+  if (min_correspondences < 3) return invalid_argument("gicp min_correspondences must be >= 3");
+  if (max_graph_size < 3) return invalid_argument("gicp max_graph_size must be >= 3");
+  if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc) {
+    return invalid_argument("strategy '" + strategy.to_string() +
+                            "': GNC is not available in radar GICP yet");
+  }
+  if (strategy.pcm) {
+    if (strategy.pcm->invariant != "euclidean" && strategy.pcm->invariant != "mahalanobis") {
+      return invalid_argument("unknown invariant '" + strategy.pcm->invariant +
+                              "' (valid: euclidean, mahalanobis)");
+    }
+    if (!solvers::clique_solvers().contains(strategy.pcm->solver)) {
+      return solvers::clique_solvers().create(strategy.pcm->solver).status();
+    }
+  }
+  return ok_status();
+}
+
+GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
+                 const Eigen::Isometry3d& initial_guess, const GicpParams& params) {
+  const auto start = Clock::now();
+  GicpResult result;
+  result.T_target_source = initial_guess;
+  if (Status s = params.validate(); !s.ok()) {
+    result.status = s;
+    return result;
+  }
+  if (!initial_guess.matrix().allFinite()) {
+    result.status = invalid_argument("initial guess is not finite");
+    return result;
+  }
+  Eigen::Quaterniond q(initial_guess.linear());
+  q.normalize();
+  Eigen::Vector3d t = initial_guess.translation();
+  const double gate2 = params.max_correspondence_distance_m * params.max_correspondence_distance_m;
+  bool converged = false;
+  std::vector<Match> kept;
+  for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
+    result.iterations = iteration + 1;
+    // 1. Associate.
+    const auto association_start = Clock::now();
+    std::vector<Match> matches;
+    for (std::size_t i = 0; i < source.size(); ++i) {
+      const geometry::Neighbor nn =
+          target.tree.nearest(q * source.points[i] + t, params.max_correspondence_distance_m);
+      if (nn.index != UINT32_MAX && nn.squared_distance <= gate2) matches.push_back({i, nn.index});
+    }
+    result.timings.association_s += since(association_start);
+    result.correspondences = matches.size();
+    if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
+      result.status = Status(StatusCode::kTooFewCorrespondences,
+                             std::to_string(matches.size()) + " matches within " +
+                                 std::to_string(params.max_correspondence_distance_m) +
+                                 " m (need " + std::to_string(params.min_correspondences) + ")");
+      break;
+    }
+    // 2. Reject.
+    kept = matches;
+    if (params.strategy.pcm) {
+      Result<std::vector<Match>> filtered = pcm_filter(matches, source, target, params,
+                                                       result.timings);
+      if (!filtered.ok()) {
+        result.status = filtered.status();
+        break;
+      }
+      kept = std::move(*filtered);
+      if (kept.size() < static_cast<std::size_t>(params.min_correspondences)) {
+        result.status = Status(StatusCode::kTooFewCorrespondences,
+                               "the maximum clique has " + std::to_string(kept.size()) +
+                                   " matches (need " +
+                                   std::to_string(params.min_correspondences) + ")");
+        break;
+      }
+    }
+    // 3. Refine.
+    const auto solve_start = Clock::now();
+    double qp[4] = {q.x(), q.y(), q.z(), q.w()};
+    double tp[3] = {t.x(), t.y(), t.z()};
+    ceres::Problem problem;
+    const Eigen::Matrix3d r0 = q.toRotationMatrix();
+    for (const Match& m : kept) {
+      Eigen::Matrix3d l;
+      if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target],
+                                        r0, &l)) {
+        continue;
+      }
+      ceres::LossFunction* loss =
+          params.strategy.loss ? solvers::make_ceres_loss(params.strategy.loss->loss()).release()
+                               : nullptr;
+      problem.AddResidualBlock(new GicpFactor(source.points[m.source], target.points[m.target], l),
+                               loss, qp, tp);
+    }
+    if (problem.NumResidualBlocks() == 0) {
+      result.status = Status(StatusCode::kDegenerate, "no match has a usable covariance");
+      break;
+    }
+    problem.SetManifold(qp, new ceres::EigenQuaternionManifold);
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.max_num_iterations = 10;
+    options.num_threads = 1;
+    options.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    result.timings.solve_s += since(solve_start);
+    const Eigen::Quaterniond q_new = Eigen::Quaterniond(qp[3], qp[0], qp[1], qp[2]).normalized();
+    const Eigen::Vector3d t_new(tp[0], tp[1], tp[2]);
+    if (!q_new.coeffs().allFinite() || !t_new.allFinite() || t_new.norm() > 1e6) {
+      result.status = Status(StatusCode::kDiverged, "the estimate became non-finite or exploded");
+      break;
+    }
+    const double dt = (t_new - t).norm();
+    const double dr = q_new.angularDistance(q);
+    q = q_new;
+    t = t_new;
+    converged = dt < params.translation_tolerance_m && dr < params.rotation_tolerance_rad;
+  }
+  result.T_target_source.linear() = q.toRotationMatrix();
+  result.T_target_source.translation() = t;
+  result.inliers.clear();
+  for (const Match& m : kept) result.inliers.push_back(m.source);
+  // Hessian of the whitened residuals w.r.t. the right perturbation [dt; dtheta].
+  Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  for (const Match& m : kept) {
+    Eigen::Matrix3d l;
+    if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target],
+                                      r, &l)) {
+      continue;
+    }
+    Eigen::Matrix<double, 3, 6> a;
+    a.leftCols<3>() = -l * r;  // t <- t + R dt
+    a.rightCols<3>() = l * r * geometry::skew(source.points[m.source]);
+    if (params.strategy.loss) {
+      const Eigen::Vector3d e = target.points[m.target] - (r * source.points[m.source] + t);
+      a *= std::sqrt(params.strategy.loss->loss().weight((l * e).squaredNorm()));
+    }
+    h += a.transpose() * a;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
+  result.hessian_eigenvalues = eig.eigenvalues();
+  const double largest = std::max(1e-300, eig.eigenvalues()(5));
+  result.degenerate = eig.eigenvalues()(0) < kDegenerateRatio * largest;
+  if (!result.degenerate) result.covariance = h.inverse();
+  if (result.status.ok() && !converged) {
+    result.status = Status(StatusCode::kNotConverged,
+                           "stopped at the iteration limit (" +
+                               std::to_string(params.max_iterations) + ")");
+  }
+  result.timings.total_s = since(start);
+  return result;
+}
+
+}  // namespace concord::radar_gicp

@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+
+#include "concord/core/random.h"
+#include "concord/geometry/se3.h"
+#include "concord/geometry/voxel_grid.h"
+#include "concord/io/pcd.h"
+#include "concord/radar_gicp/gicp.h"
+#include "support/test_support.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+// A corner of a room: floor and two walls, plus a few boxes; seeded.
+PointCloud structured_scene(std::uint64_t seed, double noise) {
+  Rng rng(seed);
+  PointCloud c;
+  for (int i = 0; i < 1500; ++i) {
+    const double u = rng.uniform(0, 20), v = rng.uniform(-10, 10), h = rng.uniform(0, 4);
+    switch (i % 3) {
+      case 0: c.points.emplace_back(u, v, 0.0); break;
+      case 1: c.points.emplace_back(20.0, v, h); break;
+      default: c.points.emplace_back(u, -10.0 + 0.05 * u, h); break;
+    }
+  }
+  for (int b = 0; b < 4; ++b) {
+    const Eigen::Vector3d corner(rng.uniform(3, 15), rng.uniform(-6, 6), 0.0);
+    for (int i = 0; i < 100; ++i) {
+      c.points.push_back(corner + Eigen::Vector3d(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)));
+    }
+  }
+  for (Eigen::Vector3d& p : c.points) p += noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+  return c;
+}
+
+PointCloud transformed(const PointCloud& c, const Eigen::Isometry3d& t) {
+  PointCloud out = c;
+  for (Eigen::Vector3d& p : out.points) p = t * p;
+  return out;
+}
+
+TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
+  const PointCloud target = structured_scene(1, 0.01);
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(0.4, -0.3, 0.05) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ());
+  // source = truth^{-1} target (re-noised), so T_target_source = truth.
+  const PointCloud source = transformed(structured_scene(1, 0.01), truth.inverse());
+  const CovarianceParams cp;
+  const Result<PreparedCloud> s = prepare_cloud(source, cp), t = prepare_cloud(target, cp);
+  ASSERT_TRUE(s.ok() && t.ok());
+  for (const char* strategy : {"none", "mest:huber", "pcm:euclidean:exact:0.1"}) {
+    GicpParams params;
+    params.strategy = *RejectionStrategy::parse(strategy);
+    const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
+    EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
+        << strategy << ": " << r.status.to_string();
+    const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+    EXPECT_LT(error.translation().norm(), 0.01) << strategy;
+    EXPECT_LT(geometry::rotation_angle(error.linear()), 0.1 * M_PI / 180) << strategy;
+    EXPECT_FALSE(r.degenerate) << strategy;
+    EXPECT_GT(r.inliers.size(), 100u) << strategy;
+  }
+}
+
+// The real Velodyne pair (shared/data/velodyne_pair): target 251370668, source 251371071,
+// relative.txt = T_target_source. Issue #5 target: within 5 cm and 0.6 deg (PCL GICP: 2.6 cm /
+// 0.47 deg), voxel 0.25 m as in its PEERS.md, identity initial guess.
+TEST(Gicp, VelodynePairWithinTolerance) {
+  const Result<PointCloud> target = io::read_pcd(test::shared_data("velodyne_pair/251370668.pcd"));
+  const Result<PointCloud> source = io::read_pcd(test::shared_data("velodyne_pair/251371071.pcd"));
+  ASSERT_TRUE(target.ok() && source.ok());
+  Eigen::Matrix4d truth_m;
+  std::ifstream f(test::shared_data("velodyne_pair/relative.txt"));
+  for (int i = 0; i < 16; ++i) f >> truth_m(i / 4, i % 4);
+  ASSERT_TRUE(f) << "relative.txt";
+  Eigen::Isometry3d truth;
+  truth.matrix() = truth_m;
+  CovarianceParams cp;
+  cp.k_neighbors = 20;
+  const Result<PreparedCloud> s = prepare_cloud(geometry::voxel_downsample(*source, 0.25), cp);
+  const Result<PreparedCloud> t = prepare_cloud(geometry::voxel_downsample(*target, 0.25), cp);
+  ASSERT_TRUE(s.ok() && t.ok());
+  const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), GicpParams{});
+  ASSERT_TRUE(r.status.ok()) << r.status.to_string();
+  const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+  EXPECT_LT(error.translation().norm(), 0.05);
+  EXPECT_LT(geometry::rotation_angle(error.linear()), 0.6 * M_PI / 180);
+}
+
+TEST(Gicp, BadInputGivesAStatusNotACrash) {
+  const CovarianceParams cp;
+  PointCloud tiny;
+  tiny.points = {{0, 0, 0}, {1, 0, 0}};
+  EXPECT_EQ(prepare_cloud(tiny, cp).status().code(), StatusCode::kTooFewCorrespondences);
+  PointCloud with_nan = structured_scene(2, 0.0);
+  with_nan.points[10].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(prepare_cloud(with_nan, cp).status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(prepare_cloud(PointCloud{}, cp).status().code(), StatusCode::kTooFewCorrespondences);
+
+  const Result<PreparedCloud> scene = prepare_cloud(structured_scene(3, 0.01), cp);
+  ASSERT_TRUE(scene.ok());
+  // Far away: no match inside the gate.
+  const Eigen::Isometry3d far(Eigen::Translation3d(500, 0, 0));
+  const GicpResult none = align(*scene, *scene, far, GicpParams{});
+  EXPECT_EQ(none.status.code(), StatusCode::kTooFewCorrespondences);
+  EXPECT_TRUE(none.T_target_source.matrix().allFinite());
+  // All points identical: every covariance is the isotropic floor; no crash, finite pose.
+  PointCloud same;
+  same.points.assign(50, Eigen::Vector3d(1, 2, 3));
+  const Result<PreparedCloud> same_prepared = prepare_cloud(same, cp);
+  ASSERT_TRUE(same_prepared.ok());
+  const GicpResult degenerate = align(*same_prepared, *same_prepared, Eigen::Isometry3d::Identity(),
+                                      GicpParams{});
+  EXPECT_TRUE(degenerate.T_target_source.matrix().allFinite());
+  EXPECT_TRUE(degenerate.degenerate);
+  // Unknown strategy parts are reported.
+  GicpParams bad;
+  bad.strategy = *RejectionStrategy::parse("pcm:banana:exact");
+  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad).status.message().find(
+                "unknown invariant 'banana'"),
+            std::string::npos);
+  bad.strategy = *RejectionStrategy::parse("pcm:euclidean:pmc");
+  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad).status.message().find(
+                "unknown clique solver 'pmc'"),
+            std::string::npos);
+  Eigen::Isometry3d nan_guess = Eigen::Isometry3d::Identity();
+  nan_guess(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(align(*scene, *scene, nan_guess, GicpParams{}).status.code(),
+            StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace concord::radar_gicp
