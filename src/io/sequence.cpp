@@ -276,6 +276,13 @@ Status write_sequence(const std::string& directory, const SequenceMeta& meta,
   }
   std::error_code ec;
   const fs::path dir(directory);
+  // Overwriting an existing sequence: drop its scans and labels, so no stale files of a longer
+  // earlier run remain. Only folders that already hold a meta.yaml are touched.
+  if (fs::exists(dir / "meta.yaml")) {
+    fs::remove_all(dir / "scans", ec);
+    fs::remove_all(dir / "labels", ec);
+    fs::remove(dir / "groundtruth.txt", ec);
+  }
   fs::create_directories(dir / "scans", ec);
   if (ec) return io_error(directory + ": cannot create folder: " + ec.message());
   if (Status s = write_sequence_meta(meta, (dir / "meta.yaml").string()); !s.ok()) return s;

@@ -118,6 +118,16 @@ TEST_F(SequenceFolder, WriteOpenLoad) {
   EXPECT_TRUE(fs::exists(fs::path(dir_) / "scans" / "000002.bin"));
 }
 
+TEST_F(SequenceFolder, RewritingLeavesNoStaleFiles) {
+  ASSERT_TRUE(write_sequence(dir_, SequenceMeta{}, times_, scans_, groundtruth_, labels_).ok());
+  const std::vector<double> one_time{times_[0]};
+  ASSERT_TRUE(write_sequence(dir_, SequenceMeta{}, one_time, {scans_[0]}, {}, {}).ok());
+  EXPECT_FALSE(fs::exists(fs::path(dir_) / "scans" / "000002.bin"));
+  EXPECT_FALSE(fs::exists(fs::path(dir_) / "labels"));
+  EXPECT_FALSE(fs::exists(fs::path(dir_) / "groundtruth.txt"));
+  EXPECT_EQ(Sequence::open(dir_)->size(), 1u);
+}
+
 TEST_F(SequenceFolder, PcdScansAndNoGroundTruth) {
   SequenceMeta meta;
   meta.scan_format = "pcd";
