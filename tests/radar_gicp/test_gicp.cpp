@@ -82,11 +82,15 @@ TEST(Gicp, VelodynePairWithinTolerance) {
   const Result<PreparedCloud> s = prepare_cloud(geometry::voxel_downsample(*source, 0.25), cp);
   const Result<PreparedCloud> t = prepare_cloud(geometry::voxel_downsample(*target, 0.25), cp);
   ASSERT_TRUE(s.ok() && t.ok());
-  const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), GicpParams{});
-  ASSERT_TRUE(r.status.ok()) << r.status.to_string();
-  const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
-  EXPECT_LT(error.translation().norm(), 0.05);
-  EXPECT_LT(geometry::rotation_angle(error.linear()), 0.6 * M_PI / 180);
+  for (const char* strategy : {"none", "pcm:euclidean:exact", "pcm:mahalanobis:greedy"}) {
+    GicpParams params;
+    params.strategy = *RejectionStrategy::parse(strategy);
+    const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
+    ASSERT_TRUE(r.status.ok()) << strategy << ": " << r.status.to_string();
+    const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+    EXPECT_LT(error.translation().norm(), 0.05) << strategy;
+    EXPECT_LT(geometry::rotation_angle(error.linear()), 0.6 * M_PI / 180) << strategy;
+  }
 }
 
 TEST(Gicp, BadInputGivesAStatusNotACrash) {

@@ -31,11 +31,14 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
                                       const PreparedCloud& source, const PreparedCloud& target,
                                       const GicpParams& params, GicpTimings& timings) {
   const PcmStage& pcm = *params.strategy.pcm;
-  // Deterministic cap: every k-th match, so the O(N^2) graph stays bounded.
+  // Deterministic cap that stays put across iterations: only source points whose index is a
+  // multiple of the stride take part, so the O(N^2) graph is bounded and the tested subset does
+  // not shift when a few matches enter or leave the gate.
   std::vector<Match> tested;
-  const std::size_t stride = (matches.size() + params.max_graph_size - 1) / params.max_graph_size;
-  for (std::size_t i = 0; i < matches.size(); i += std::max<std::size_t>(1, stride)) {
-    tested.push_back(matches[i]);
+  const std::size_t stride =
+      std::max<std::size_t>(1, (source.size() + params.max_graph_size - 1) / params.max_graph_size);
+  for (const Match& m : matches) {
+    if (m.source % stride == 0) tested.push_back(m);
   }
   CorrespondenceSet set;
   for (const Match& m : tested) {
