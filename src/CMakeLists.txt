@@ -34,4 +34,10 @@ concord_add_library(io ${PROJECT_SOURCE_DIR}/include
 )
 target_link_libraries(concord_io PUBLIC concord_core)
 
+# concord::eval — trajectory metrics (RPE, ATE) as the KITTI devkit and evo define them.
+concord_add_library(eval ${PROJECT_SOURCE_DIR}/include
+  eval/trajectory_metrics.cpp
+)
+target_link_libraries(concord_eval PUBLIC concord_core concord_io)
+
 install(TARGETS concord_build_options EXPORT concordTargets)

@@ -7,11 +7,12 @@ add_executable(concord
   cmd_clique.cpp
   cmd_bench_clique.cpp
   cmd_simulate.cpp
+  cmd_eval.cpp
   cmd_planned.cpp
   progress.cpp
 )
 target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
-                      concord_sim
+                      concord_sim concord_eval
                       CLI11::CLI11)
 concord_target_defaults(concord)
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -35,6 +35,10 @@ void add_info_command(CLI::App& app, Action& action);
 void add_clique_command(CLI::App& app, Action& action);
 void add_bench_clique_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
+void add_eval_command(CLI::App& app, Action& action);
+
+// Segment lengths as JSON keys: "1", "10", "0.5".
+std::string format_length(double length);
 void add_planned_commands(CLI::App& app, Action& action);
 
 }  // namespace concord::cli

@@ -47,13 +47,6 @@ void add_planned_commands(CLI::App& app, Action& action) {
   compare->add_option("--out", s[3], "Output folder");
   compare->add_flag("--json", args->json, "Print one JSON object");
 
-  auto* eval = planned(app, action, args, "eval", "Trajectory metrics (RPE, ATE)", "issue #6");
-  eval->add_option("--gt", s[0], "Ground-truth trajectory");
-  eval->add_option("--est", s[1], "Estimated trajectory");
-  eval->add_option("--format", s[2], "tum | kitti");
-  eval->add_option("--lengths", s[3], "Segment lengths in metres");
-  eval->add_flag("--json", args->json, "Print one JSON object");
-
   auto* reg = planned(app, action, args, "register", "Register two point clouds (GICP, GICP+PCM)",
                       "issue #5");
   reg->add_option("--source", s[0], "Source cloud");

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -195,6 +196,53 @@ TEST(Cli, SimulateWritesASequenceAndAPlot) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("radar.ghost_rate"), std::string::npos);
   std::filesystem::remove_all(out);
+}
+
+// A KITTI-format pair with analytically known RPE: the estimate has 2% scale drift along a
+// straight drive, so every 10 m segment is 0.2 m off (2.0 %), and no rotation error.
+TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("concord_cli_eval_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream gt(dir / "gt.txt"), est(dir / "est.txt"), gt_tum(dir / "gt.tum"),
+        est_tum(dir / "est.tum");
+    for (int k = 0; k <= 100; ++k) {
+      gt << "1 0 0 " << k << " 0 1 0 0 0 0 1 0\n";
+      est << "1 0 0 " << 1.02 * k << " 0 1 0 0 0 0 1 0\n";
+      gt_tum << 0.1 * k << " " << k << " 0 0 0 0 0 1\n";
+      est_tum << 0.1 * k + 0.004 << " " << k + 5 << " 1 0 0 0 0 1\n";  // rigidly shifted
+    }
+  }
+  CliRun r = run_cli("eval --gt " + (dir / "gt.txt").string() + " --est " +
+                     (dir / "est.txt").string() + " --format kitti --lengths 10,50 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  io::Json j = parse_json_line(r.out);
+  const io::Json& ten = field(field(j, "rpe"), "10");
+  EXPECT_NEAR(field(ten, "trans_pct").as_number(), 2.0, 1e-9);
+  EXPECT_NEAR(field(ten, "trans_rmse_m").as_number(), 0.2, 1e-9);
+  EXPECT_NEAR(field(ten, "rot_deg_per_m").as_number(), 0.0, 1e-9);
+  EXPECT_EQ(field(ten, "segments").as_number(), 91);
+  EXPECT_EQ(field(field(field(j, "rpe"), "50"), "segments").as_number(), 51);
+
+  r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
+              " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = parse_json_line(r.out);
+  EXPECT_NEAR(field(j, "ate_rmse_m").as_number(), 0.0, 1e-9);  // SE(3)-aligned away
+  EXPECT_EQ(field(j, "poses").as_number(), 101);
+  r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
+              " --align none --json");
+  EXPECT_NEAR(field(parse_json_line(r.out), "ate_rmse_m").as_number(), std::sqrt(26.0), 1e-9);
+
+  r = run_cli("eval --gt " + (dir / "missing.tum").string() + " --est " + (dir / "est.tum").string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "missing.tum: cannot open file");
+  r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
+              " --align umeyama");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "valid: none, se3, sim3");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, PlannedCommandsFailClearly) {

@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "concord/eval/trajectory_metrics.h"
+#include "concord/geometry/se3.h"
+
+namespace concord::eval {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+io::Trajectory straight_line(std::size_t n, double step) {
+  io::Trajectory t;
+  for (std::size_t k = 0; k < n; ++k) {
+    io::StampedPose p;
+    p.time = 0.1 * static_cast<double>(k);
+    p.T_world_sensor.translation() = Eigen::Vector3d(step * static_cast<double>(k), 0, 0);
+    t.push_back(p);
+  }
+  return t;
+}
+
+// 1% scale drift: every 10 m segment is estimated 10.1 m long -> 0.1 m error, 1.0 %.
+TEST(Rpe, ScaleDriftGivesTheDevkitPercentage) {
+  const io::Trajectory gt = straight_line(201, 1.0);
+  const io::Trajectory est = straight_line(201, 1.01);
+  const Result<std::vector<SegmentErrors>> rpe = relative_pose_error(gt, est, {10.0, 100.0, 500.0});
+  ASSERT_TRUE(rpe.ok()) << rpe.status().message();
+  const SegmentErrors& ten = (*rpe)[0];
+  EXPECT_EQ(ten.segments, 191u);  // starts 0..190
+  EXPECT_NEAR(ten.trans_rmse_m, 0.1, 1e-12);
+  EXPECT_NEAR(ten.trans_mean_m, 0.1, 1e-12);
+  EXPECT_NEAR(ten.trans_median_m, 0.1, 1e-12);
+  EXPECT_NEAR(ten.trans_pct, 1.0, 1e-10);
+  EXPECT_NEAR(ten.rot_rmse_deg, 0.0, 1e-12);
+  EXPECT_EQ((*rpe)[1].segments, 101u);
+  EXPECT_NEAR((*rpe)[1].trans_pct, 1.0, 1e-10);
+  EXPECT_EQ((*rpe)[2].segments, 0u);  // longer than the drive
+}
+
+// A constant yaw error of delta per frame: a segment of k frames has rotation error k * delta.
+TEST(Rpe, YawDriftGivesTheAnalyticRotationRate) {
+  const double delta = 0.002;
+  const io::Trajectory gt = straight_line(101, 1.0);
+  io::Trajectory est;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (std::size_t k = 0; k < 101; ++k) {
+    est.push_back({gt[k].time, pose});
+    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
+    increment.linear() = Eigen::AngleAxisd(delta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    increment.translation() = Eigen::Vector3d(1, 0, 0);
+    pose = pose * increment;
+  }
+  const Result<std::vector<SegmentErrors>> rpe = relative_pose_error(gt, est, {10.0});
+  ASSERT_TRUE(rpe.ok());
+  EXPECT_NEAR((*rpe)[0].rot_mean_deg, 10 * delta * kDeg, 1e-9);
+  EXPECT_NEAR((*rpe)[0].rot_deg_per_m, delta * kDeg, 1e-10);
+  EXPECT_NEAR((*rpe)[0].rot_rmse_deg, 10 * delta * kDeg, 1e-9);
+}
+
+TEST(Rpe, IdenticalTrajectoriesHaveZeroError) {
+  io::Trajectory gt;
+  for (int k = 0; k < 50; ++k) {
+    geometry::Vector6d xi;
+    xi << k, 0.3 * k, 0.1, 0.0, 0.0, 0.05 * k;
+    gt.push_back({0.1 * k, geometry::se3_from_vector(xi)});
+  }
+  const Result<std::vector<SegmentErrors>> rpe = relative_pose_error(gt, gt, {1.0, 10.0});
+  ASSERT_TRUE(rpe.ok());
+  for (const SegmentErrors& e : *rpe) {
+    EXPECT_GT(e.segments, 0u);
+    EXPECT_NEAR(e.trans_rmse_m, 0.0, 1e-9);
+    EXPECT_NEAR(e.rot_rmse_deg, 0.0, 1e-6);
+  }
+}
+
+TEST(Rpe, BadInput) {
+  const io::Trajectory a = straight_line(10, 1.0), b = straight_line(9, 1.0);
+  EXPECT_NE(relative_pose_error(a, b, {1.0}).status().message().find("associate them first"),
+            std::string::npos);
+  EXPECT_FALSE(relative_pose_error(a, a, {-1.0}).ok());
+  EXPECT_FALSE(relative_pose_error(straight_line(1, 1.0), straight_line(1, 1.0), {1.0}).ok());
+}
+
+// The estimate is the ground truth moved rigidly (and scaled): aligned ATE vanishes.
+TEST(Ate, AlignmentRemovesRigidAndSimilarityOffsets) {
+  io::Trajectory gt;
+  for (int k = 0; k < 40; ++k) {
+    io::StampedPose p;
+    p.time = k;
+    p.T_world_sensor.translation() = Eigen::Vector3d(10 * std::cos(0.1 * k), 5 * std::sin(0.13 * k), 0.2 * k);
+    gt.push_back(p);
+  }
+  const Eigen::Isometry3d g =
+      Eigen::Translation3d(3, -2, 1) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized());
+  io::Trajectory rigid = gt, scaled = gt;
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    rigid[k].T_world_sensor = g * gt[k].T_world_sensor;
+    scaled[k].T_world_sensor.translation() = 2.0 * (g * gt[k].T_world_sensor.translation());
+  }
+  EXPECT_NEAR(absolute_trajectory_error(gt, rigid, Alignment::kSE3)->rmse_m, 0.0, 1e-9);
+  EXPECT_GT(absolute_trajectory_error(gt, rigid, Alignment::kNone)->rmse_m, 1.0);
+  const Result<AteResult> sim = absolute_trajectory_error(gt, scaled, Alignment::kSim3);
+  ASSERT_TRUE(sim.ok());
+  EXPECT_NEAR(sim->rmse_m, 0.0, 1e-9);
+  EXPECT_NEAR(sim->scale, 0.5, 1e-12);
+  EXPECT_GT(absolute_trajectory_error(gt, scaled, Alignment::kSE3)->rmse_m, 1.0);
+  // A pure offset without alignment: every error is |offset|.
+  io::Trajectory shifted = gt;
+  for (io::StampedPose& p : shifted) p.T_world_sensor.translation() += Eigen::Vector3d(3, 4, 0);
+  EXPECT_NEAR(absolute_trajectory_error(gt, shifted, Alignment::kNone)->rmse_m, 5.0, 1e-12);
+  EXPECT_EQ(parse_alignment("umeyama").status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(Associate, NearestWithinTolerance) {
+  const io::Trajectory gt = straight_line(50, 1.0);
+  io::Trajectory est = straight_line(50, 1.0);
+  for (io::StampedPose& p : est) p.time += 0.004;
+  const auto pairs = associate(gt, est, 0.01);
+  ASSERT_TRUE(pairs.ok());
+  EXPECT_EQ(pairs->second.size(), 50u);
+  EXPECT_EQ(pairs->first[7].time, gt[7].time);
+  for (io::StampedPose& p : est) p.time += 0.05;  // now 0.054 s off: the nearest is too far
+  EXPECT_NE(associate(gt, est, 0.01).status().message().find("same clock"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace concord::eval
