@@ -8,11 +8,12 @@ add_executable(concord
   cmd_bench_clique.cpp
   cmd_simulate.cpp
   cmd_eval.cpp
+  cmd_register.cpp
   cmd_planned.cpp
   progress.cpp
 )
 target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
-                      concord_sim concord_eval
+                      concord_sim concord_eval concord_radar_gicp
                       CLI11::CLI11)
 concord_target_defaults(concord)
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

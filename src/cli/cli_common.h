@@ -36,6 +36,7 @@ void add_clique_command(CLI::App& app, Action& action);
 void add_bench_clique_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
+void add_register_command(CLI::App& app, Action& action);
 
 // Segment lengths as JSON keys: "1", "10", "0.5".
 std::string format_length(double length);

@@ -47,17 +47,6 @@ void add_planned_commands(CLI::App& app, Action& action) {
   compare->add_option("--out", s[3], "Output folder");
   compare->add_flag("--json", args->json, "Print one JSON object");
 
-  auto* reg = planned(app, action, args, "register", "Register two point clouds (GICP, GICP+PCM)",
-                      "issue #5");
-  reg->add_option("--source", s[0], "Source cloud");
-  reg->add_option("--target", s[1], "Target cloud");
-  reg->add_option("--method", s[2], "gicp | gicp-pcm | pcl-gicp");
-  reg->add_option("--strategy", s[3], "Rejection strategy");
-  reg->add_option("--voxel", s[4], "Voxel leaf size (m)");
-  reg->add_option("--max-correspondence-distance", s[5], "Association gate (m)");
-  reg->add_option("--threads", s[6], "Worker threads");
-  reg->add_flag("--json", args->json, "Print one JSON object");
-
   auto* match = planned(app, action, args, "match", "Registration from putative 3D correspondences",
                         "issue #7");
   match->add_option("--correspondences", s[0], "File of rows xs ys zs xt yt zt");

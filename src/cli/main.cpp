@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_bench_clique_command(app, action);
   add_simulate_command(app, action);
   add_eval_command(app, action);
+  add_register_command(app, action);
   add_planned_commands(app, action);
   try {
     app.parse(argc, argv);

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <array>
 #include <cstdio>
 #include <cmath>
@@ -243,6 +245,36 @@ TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "valid: none, se3, sim3");
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, RegisterTheVelodynePair) {
+  const std::string pair = test::shared_data("velodyne_pair/");
+  CliRun r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+                     "251370668.pcd --voxel 0.25 --neighbors 20 --method gicp-pcm --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const io::Json::Array& m = field(j, "T_target_source").as_array();
+  ASSERT_EQ(m.size(), 16u);
+  Eigen::Matrix4d estimate, truth;
+  for (int k = 0; k < 16; ++k) estimate(k / 4, k % 4) = m[k].as_number();
+  std::ifstream f(pair + "relative.txt");
+  for (int k = 0; k < 16; ++k) f >> truth(k / 4, k % 4);
+  const Eigen::Matrix4d error = truth.inverse() * estimate;
+  const double translation_error = error.topRightCorner(3, 1).norm();
+  const double rotation_error =
+      std::acos(std::min(1.0, 0.5 * (error.topLeftCorner(3, 3).trace() - 1.0)));
+  EXPECT_LT(translation_error, 0.05);
+  EXPECT_LT(rotation_error, 0.6 * M_PI / 180.0);
+  EXPECT_EQ(field(j, "strategy").as_string(), "pcm:mahalanobis:exact");
+  EXPECT_GT(field(j, "inliers").as_number(), 100);
+
+  r = run_cli("register --source " + pair + "nope.pcd --target " + pair + "251370668.pcd");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "nope.pcd: no such file");
+  r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+              "251370668.pcd --strategy pcm:euclidean:pmc");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "unknown clique solver 'pmc'");
 }
 
 TEST(Cli, PlannedCommandsFailClearly) {

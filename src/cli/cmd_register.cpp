@@ -1,0 +1,144 @@
+// `concord register --source A --target B [--method gicp|gicp-pcm|pcl-gicp] [--strategy STR]
+//  [--voxel LEAF_M] [--max-correspondence-distance M] [--neighbors K] [--initial FILE] [--json]`
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli_common.h"
+#include "concord/geometry/se3.h"
+#include "concord/geometry/voxel_grid.h"
+#include "concord/io/pcd.h"
+#include "concord/io/scan_io.h"
+#include "concord/radar_gicp/gicp.h"
+#include "table.h"
+
+namespace concord::cli {
+namespace {
+
+struct RegisterArgs {
+  std::string source, target, method = "gicp", strategy, initial;
+  double voxel_m = 0.0;
+  double max_distance_m = 1.0;
+  int neighbors = 10;
+  int threads = 1;
+  bool drop_non_finite = false;
+  bool json = false;
+};
+
+// By extension: .pcd (PCD), .csv (header naming x,y,z[,doppler,intensity]), otherwise KITTI .bin.
+Result<PointCloud> read_cloud(const std::string& path, bool drop_non_finite) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".pcd") return io::read_pcd(path, {drop_non_finite});
+  if (ext == ".csv") return io::read_csv_scan(path);
+  return io::read_bin_scan(path, io::kitti_bin_fields());
+}
+
+Result<Eigen::Isometry3d> read_matrix(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) return io_error(path + ": cannot open file");
+  Eigen::Matrix4d m;
+  for (int k = 0; k < 16; ++k) {
+    if (!(file >> m(k / 4, k % 4))) {
+      return invalid_input(path + ": expected 16 numbers (a row-major 4x4 transform)");
+    }
+  }
+  Eigen::Isometry3d t;
+  t.matrix() = m;
+  return t;
+}
+
+int run_register(const RegisterArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  if (args.method == "pcl-gicp") {
+    return report_error("--method pcl-gicp is not implemented yet (issue #5)");
+  }
+  radar_gicp::GicpParams params;
+  params.max_correspondence_distance_m = args.max_distance_m;
+  const std::string strategy_text =
+      !args.strategy.empty() ? args.strategy
+                             : (args.method == "gicp-pcm" ? "pcm:mahalanobis:exact" : "none");
+  Result<RejectionStrategy> strategy = RejectionStrategy::parse(strategy_text);
+  if (!strategy.ok()) return report_error(strategy.status());
+  params.strategy = *strategy;
+  if (Status s = params.validate(); !s.ok()) return report_error(s);
+  Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
+  if (!args.initial.empty()) {
+    Result<Eigen::Isometry3d> m = read_matrix(args.initial);
+    if (!m.ok()) return report_error(m.status());
+    initial = *m;
+  }
+  Result<PointCloud> source = read_cloud(args.source, args.drop_non_finite);
+  if (!source.ok()) return report_error(source.status());
+  Result<PointCloud> target = read_cloud(args.target, args.drop_non_finite);
+  if (!target.ok()) return report_error(target.status());
+  radar_gicp::CovarianceParams cp;
+  cp.k_neighbors = args.neighbors;
+  Result<radar_gicp::PreparedCloud> s =
+      radar_gicp::prepare_cloud(geometry::voxel_downsample(*source, args.voxel_m), cp);
+  if (!s.ok()) return report_error(args.source + ": " + s.status().message());
+  Result<radar_gicp::PreparedCloud> t =
+      radar_gicp::prepare_cloud(geometry::voxel_downsample(*target, args.voxel_m), cp);
+  if (!t.ok()) return report_error(args.target + ": " + t.status().message());
+  const radar_gicp::GicpResult r = radar_gicp::align(*s, *t, initial, params);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!r.status.ok() && r.status.code() != StatusCode::kNotConverged) return report_error(r.status);
+  if (!r.status.ok()) report_warning(r.status.message());
+  if (r.degenerate) report_warning("the registration is degenerate: a direction is unconstrained");
+  const Eigen::Matrix4d m = r.T_target_source.matrix();
+  if (args.json) {
+    io::Json out = io::Json::object();
+    io::Json matrix = io::Json::array();
+    for (int k = 0; k < 16; ++k) matrix.push_back(m(k / 4, k % 4));
+    out["T_target_source"] = matrix;
+    out["inliers"] = r.inliers.size();
+    out["correspondences"] = r.correspondences;
+    out["iterations"] = r.iterations;
+    out["strategy"] = params.strategy.to_string();
+    out["status"] = std::string(to_string(r.status.code()));
+    out["degenerate"] = r.degenerate;
+    out["source_points"] = s->size();
+    out["target_points"] = t->size();
+    out["seconds"] = seconds;
+    out["align_seconds"] = r.timings.total_s;
+    print_json(out);
+    return kExitOk;
+  }
+  std::cout << "T_target_source (" << params.strategy.to_string() << ", " << r.iterations
+            << " iterations, " << r.inliers.size() << "/" << r.correspondences
+            << " matches kept, " << fixed(seconds * 1e3, 1) << " ms):\n";
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 4; ++col) std::cout << (col ? " " : "  ") << fixed(m(row, col), 6);
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_register_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("register", "Register two point clouds (GICP, GICP + PCM)");
+  auto args = std::make_shared<RegisterArgs>();
+  cmd->add_option("--source", args->source, "Source cloud (.pcd, .csv, or KITTI .bin)")->required();
+  cmd->add_option("--target", args->target, "Target cloud")->required();
+  cmd->add_option("--method", args->method, "gicp | gicp-pcm | pcl-gicp")
+      ->check(CLI::IsMember({"gicp", "gicp-pcm", "pcl-gicp"}))
+      ->capture_default_str();
+  cmd->add_option("--strategy", args->strategy,
+                  "Rejection strategy (default: none for gicp, pcm:mahalanobis:exact for gicp-pcm)");
+  cmd->add_option("--voxel", args->voxel_m, "Voxel leaf size in m (0 = none)")->capture_default_str();
+  cmd->add_option("--max-correspondence-distance", args->max_distance_m, "Association gate (m)")
+      ->capture_default_str();
+  cmd->add_option("--neighbors", args->neighbors, "k for the k-NN point covariances")
+      ->capture_default_str();
+  cmd->add_option("--initial", args->initial, "Initial guess: file with a row-major 4x4 matrix");
+  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  cmd->add_flag("--drop-non-finite", args->drop_non_finite,
+                "Drop NaN/Inf points of PCD files (organised clouds) instead of failing");
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->callback([&action, args] { action = [args] { return run_register(*args); }; });
+}
+
+}  // namespace concord::cli
