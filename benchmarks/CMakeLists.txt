@@ -10,3 +10,7 @@ add_executable(bench_clique bench_clique.cpp)
 target_link_libraries(bench_clique PRIVATE concord_core concord_solvers concord_registration
                       benchmark::benchmark)
 concord_target_defaults(bench_clique)
+
+add_executable(radar_pairs radar_pairs.cpp)
+target_link_libraries(radar_pairs PRIVATE concord_radar_gicp concord_sim)
+concord_target_defaults(radar_pairs)

@@ -1,0 +1,125 @@
+// Radar scan pairs from the simulator with controlled outlier rates: each rejection strategy's
+// relative-pose error against ground truth (issue #5: "with 0/30/60% gross outliers and
+// anisotropic radar noise, gicp-pcm recovers the pose better than plain GICP and than the best
+// M-estimator").
+//
+//   build/bin/radar_pairs [--seeds N] [--frames-apart K]
+//
+// For each outlier level the simulator's ghost and clutter rates are set equal to
+// r = f / (2 (1 - f)), which makes the expected outlier fraction f with no trucks; the levels
+// with trucks add their moving detections on top. Pairs (k, k + K) every 10 frames of a 60-frame
+// drive per seed; initial guess = ground-truth relative pose perturbed by 0.5 m and 1 deg (an
+// odometry prediction); clouds get k-NN plane covariances plus the radar measurement covariance.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "concord/core/random.h"
+#include "concord/geometry/se3.h"
+#include "concord/radar_gicp/gicp.h"
+#include "concord/sim/simulator.h"
+
+using namespace concord;
+
+namespace {
+
+struct Errors {
+  std::vector<double> trans, rot;
+  int failures = 0;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (const double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 5, apart = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--seeds") seeds = std::atoi(argv[i + 1]);
+    if (a == "--frames-apart") apart = std::atoi(argv[i + 1]);
+  }
+  const std::vector<std::string> strategies{
+      "none", "mest:huber", "mest:cauchy", "mest:gm", "mest:tukey",
+      "pcm:euclidean:exact", "pcm:mahalanobis:exact", "pcm:mahalanobis:exact+mest:cauchy"};
+  struct Level {
+    const char* name;
+    double fraction;
+    int trucks;
+  };
+  const std::vector<Level> levels{{"0%", 0.0, 0}, {"30%", 0.3, 0}, {"60%", 0.6, 0},
+                                  {"30%+trucks", 0.3, 6}};
+  std::printf("| outliers | measured | strategy | pairs | failed | trans mean m | trans median m | "
+              "rot mean deg |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Level& level : levels) {
+    std::map<std::string, Errors> errors;
+    double outlier_sum = 0.0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      sim::SimParams p;
+      p.seed = static_cast<std::uint64_t>(seed);
+      p.frames = 60;
+      const double r = level.fraction / (2.0 * (1.0 - level.fraction));
+      p.radar.ghost_rate = r;
+      p.radar.clutter_rate = r;
+      p.radar.trucks = level.trucks;
+      const Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
+      if (!seq.ok()) {
+        std::fprintf(stderr, "error: %s\n", seq.status().message().c_str());
+        return 1;
+      }
+      const sim::SimStats& st = seq->stats;
+      outlier_sum += double(st.ghost_count + st.clutter_count + st.dynamic_count) / st.detections;
+      radar_gicp::CovarianceParams cp;
+      cp.add_measurement = true;
+      cp.noise = radar::RadarNoise::from_degrees(p.radar.sigma_range_m, p.radar.sigma_azimuth_deg,
+                                                 p.radar.sigma_elevation_deg);
+      Rng rng(static_cast<std::uint64_t>(seed) * 7919);
+      for (int k = 0; k + apart < p.frames; k += 10) {
+        const auto source = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
+        const auto target = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp);
+        if (!source.ok() || !target.ok()) continue;
+        const Eigen::Isometry3d truth = seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
+                                        seq->groundtruth[static_cast<std::size_t>(k + apart)].T_world_sensor;
+        geometry::Vector6d noise;
+        for (int d = 0; d < 3; ++d) noise[d] = 0.5 / std::sqrt(3.0) * rng.normal();
+        for (int d = 3; d < 6; ++d) noise[d] = (1.0 * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
+        const Eigen::Isometry3d guess = truth * geometry::se3_from_vector(noise);
+        for (const std::string& s : strategies) {
+          radar_gicp::GicpParams gp;
+          gp.strategy = *RejectionStrategy::parse(s);
+          gp.max_correspondence_distance_m = 2.0;
+          const radar_gicp::GicpResult res = radar_gicp::align(*source, *target, guess, gp);
+          Errors& e = errors[s];
+          if (!res.status.ok() && res.status.code() != StatusCode::kNotConverged) {
+            ++e.failures;
+            continue;
+          }
+          const Eigen::Isometry3d err = truth.inverse() * res.T_target_source;
+          e.trans.push_back(err.translation().norm());
+          e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
+        }
+      }
+    }
+    for (const std::string& s : strategies) {
+      const Errors& e = errors[s];
+      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f | %.3f | %.3f |\n", level.name,
+                  100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures, e.failures,
+                  mean(e.trans), median(e.trans), mean(e.rot));
+    }
+  }
+  return 0;
+}
