@@ -134,7 +134,11 @@ void add_register_command(CLI::App& app, Action& action) {
   cmd->add_option("--neighbors", args->neighbors, "k for the k-NN point covariances")
       ->capture_default_str();
   cmd->add_option("--initial", args->initial, "Initial guess: file with a row-major 4x4 matrix");
-  cmd->add_option("--threads", args->threads, "Worker threads")->capture_default_str();
+  // Part of the DESIGN §6 interface; radar GICP runs on one thread so far, so any value gives
+  // the same (single-threaded) result.
+  cmd->add_option("--threads", args->threads,
+                  "Worker threads (accepted; registration is single-threaded for now)")
+      ->capture_default_str();
   cmd->add_flag("--drop-non-finite", args->drop_non_finite,
                 "Drop NaN/Inf points of PCD files (organised clouds) instead of failing");
   cmd->add_flag("--json", args->json, "Print one JSON object");
