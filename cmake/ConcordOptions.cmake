@@ -10,6 +10,8 @@ if(CONCORD_SANITIZE)
   target_compile_options(concord_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(concord_build_options INTERFACE -fsanitize=address,undefined)
+  # Lets time-budgeted tests scale their budgets for instrumented (slower) code.
+  target_compile_definitions(concord_build_options INTERFACE CONCORD_SANITIZED=1)
 endif()
 
 # Gives a concord target its warnings/sanitizer flags without exporting them to consumers.

@@ -41,7 +41,13 @@ TEST(DimacsInstances, ExactNeverContradictsKnownOmega) {
   const std::vector<Instance> instances = read_instances();
   ASSERT_EQ(instances.size(), 61u) << "OMEGA.tsv not found or changed";
   CliqueOptions options;
+  // 0.4 s per instance in an optimised build; sanitizer instrumentation makes the solver ~3-5x
+  // slower, so its budget is scaled to keep the "most are proven" check meaningful there too.
+#ifdef CONCORD_SANITIZED
+  options.time_limit_s = 0.4 * 5.0;
+#else
   options.time_limit_s = 0.4;
+#endif
   int proven = 0;
   for (const Instance& inst : instances) {
     Result<io::DimacsGraph> g = io::read_dimacs(test::shared_data("dimacs/" + inst.name + ".clq"));
