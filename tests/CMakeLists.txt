@@ -52,8 +52,9 @@ target_link_libraries(sim_tests PRIVATE concord_sim)
 concord_test_executable(eval_tests eval/test_trajectory_metrics.cpp)
 target_link_libraries(eval_tests PRIVATE concord_eval)
 
-concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp)
-target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_io)
+concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp
+                        radar_gicp/test_odometry.cpp)
+target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io)
 
 concord_test_executable(cli_tests cli/test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE concord_io)

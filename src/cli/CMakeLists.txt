@@ -10,10 +10,18 @@ add_executable(concord
   cmd_eval.cpp
   cmd_register.cpp
   cmd_planned.cpp
+  cmd_odometry.cpp
+  cmd_compare.cpp
+  compare_plots.cpp
+  odometry_options.cpp
+  odometry_runner.cpp
+  sequence_source.cpp
+  metrics_json.cpp
+  interrupt.cpp
   progress.cpp
 )
 target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
-                      concord_sim concord_eval concord_radar_gicp
+                      concord_sim concord_eval concord_radar_gicp concord_pcl_gicp
                       CLI11::CLI11)
 concord_target_defaults(concord)
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli_common.h"
+#include "metrics_json.h"
 #include "concord/eval/trajectory_metrics.h"
 #include "concord/core/rejection.h"
 #include "table.h"
@@ -45,20 +46,7 @@ int run_eval(const EvalArgs& args) {
   if (!ate.ok()) return report_error(ate.status());
   if (args.json) {
     io::Json out = io::Json::object();
-    io::Json rpe_json = io::Json::object();
-    for (const eval::SegmentErrors& s : *rpe) {
-      io::Json j = io::Json::object();
-      j["trans_rmse_m"] = s.trans_rmse_m;
-      j["trans_mean_m"] = s.trans_mean_m;
-      j["trans_median_m"] = s.trans_median_m;
-      j["trans_pct"] = s.trans_pct;
-      j["rot_rmse_deg"] = s.rot_rmse_deg;
-      j["rot_mean_deg"] = s.rot_mean_deg;
-      j["rot_deg_per_m"] = s.rot_deg_per_m;
-      j["segments"] = s.segments;
-      rpe_json[format_length(s.length_m)] = j;
-    }
-    out["rpe"] = rpe_json;
+    out["rpe"] = rpe_to_json(*rpe);
     out["ate_rmse_m"] = ate->rmse_m;
     out["ate_mean_m"] = ate->mean_m;
     out["ate_max_m"] = ate->max_m;

@@ -32,21 +32,6 @@ void add_planned_commands(CLI::App& app, Action& action) {
   auto args = std::make_shared<PlannedArgs>();
   auto& s = args->strings;
 
-  auto* odometry = planned(app, action, args, "odometry", "Radar odometry on a sequence", "issue #6");
-  odometry->add_option("--sequence", s[0], "Sequence folder or sim:open_pit[?seed=S&frames=N]");
-  odometry->add_option("--strategy", s[1], "Rejection strategy");
-  odometry->add_option("--out", s[2], "Output folder");
-  odometry->add_flag("--json", args->json, "Print one JSON object");
-
-  auto* compare = planned(app, action, args, "compare",
-                          "Run every strategy on a sequence and print the comparison table",
-                          "issue #6");
-  compare->add_option("--sequence", s[0], "Sequence folder or sim:open_pit");
-  compare->add_option("--strategies", s[1], "Comma-separated strategies");
-  compare->add_option("--seed", s[2], "Simulator seed");
-  compare->add_option("--out", s[3], "Output folder");
-  compare->add_flag("--json", args->json, "Print one JSON object");
-
   auto* match = planned(app, action, args, "match", "Registration from putative 3D correspondences",
                         "issue #7");
   match->add_option("--correspondences", s[0], "File of rows xs ys zs xt yt zt");

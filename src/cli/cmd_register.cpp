@@ -12,6 +12,7 @@
 #include "concord/io/pcd.h"
 #include "concord/io/scan_io.h"
 #include "concord/radar_gicp/gicp.h"
+#include "concord/radar_gicp/pcl_gicp.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -51,9 +52,6 @@ Result<Eigen::Isometry3d> read_matrix(const std::string& path) {
 
 int run_register(const RegisterArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  if (args.method == "pcl-gicp") {
-    return report_error("--method pcl-gicp is not implemented yet (issue #5)");
-  }
   radar_gicp::GicpParams params;
   params.max_correspondence_distance_m = args.max_distance_m;
   const std::string strategy_text =
@@ -73,15 +71,34 @@ int run_register(const RegisterArgs& args) {
   if (!source.ok()) return report_error(source.status());
   Result<PointCloud> target = read_cloud(args.target, args.drop_non_finite);
   if (!target.ok()) return report_error(target.status());
-  radar_gicp::CovarianceParams cp;
-  cp.k_neighbors = args.neighbors;
-  Result<radar_gicp::PreparedCloud> s =
-      radar_gicp::prepare_cloud(geometry::voxel_downsample(*source, args.voxel_m), cp);
-  if (!s.ok()) return report_error(args.source + ": " + s.status().message());
-  Result<radar_gicp::PreparedCloud> t =
-      radar_gicp::prepare_cloud(geometry::voxel_downsample(*target, args.voxel_m), cp);
-  if (!t.ok()) return report_error(args.target + ": " + t.status().message());
-  const radar_gicp::GicpResult r = radar_gicp::align(*s, *t, initial, params);
+  radar_gicp::GicpResult r;
+  std::size_t source_points = 0, target_points = 0;
+  const PointCloud source_cloud = geometry::voxel_downsample(*source, args.voxel_m);
+  const PointCloud target_cloud = geometry::voxel_downsample(*target, args.voxel_m);
+  if (args.method == "pcl-gicp") {
+    // The peer baseline in the same process: PCL's own covariances, trees and optimiser.
+    radar_gicp::PclGicpParams pcl;
+    pcl.max_correspondence_distance_m = args.max_distance_m;
+    pcl.k_neighbors = args.neighbors;
+    if (Status st = pcl.validate(); !st.ok()) return report_error(st);
+    if (Status st = source_cloud.validate(args.source); !st.ok()) return report_error(st);
+    if (Status st = target_cloud.validate(args.target); !st.ok()) return report_error(st);
+    r = radar_gicp::pcl_gicp_align(source_cloud.points, target_cloud.points, initial, pcl);
+    source_points = source_cloud.size();
+    target_points = target_cloud.size();
+  } else {
+    radar_gicp::CovarianceParams cp;
+    cp.k_neighbors = args.neighbors;
+    Result<radar_gicp::PreparedCloud> s = radar_gicp::prepare_cloud(source_cloud, cp);
+    if (!s.ok()) return report_error(args.source + ": " + s.status().message());
+    Result<radar_gicp::PreparedCloud> t = radar_gicp::prepare_cloud(target_cloud, cp);
+    if (!t.ok()) return report_error(args.target + ": " + t.status().message());
+    r = radar_gicp::align(*s, *t, initial, params);
+    source_points = s->size();
+    target_points = t->size();
+  }
+  const std::string method_label =
+      args.method == "pcl-gicp" ? std::string("pcl-gicp") : params.strategy.to_string();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!r.status.ok() && r.status.code() != StatusCode::kNotConverged) return report_error(r.status);
@@ -96,17 +113,18 @@ int run_register(const RegisterArgs& args) {
     out["inliers"] = r.inliers.size();
     out["correspondences"] = r.correspondences;
     out["iterations"] = r.iterations;
-    out["strategy"] = params.strategy.to_string();
+    out["method"] = args.method;
+    out["strategy"] = method_label;
     out["status"] = std::string(to_string(r.status.code()));
     out["degenerate"] = r.degenerate;
-    out["source_points"] = s->size();
-    out["target_points"] = t->size();
+    out["source_points"] = source_points;
+    out["target_points"] = target_points;
     out["seconds"] = seconds;
     out["align_seconds"] = r.timings.total_s;
     print_json(out);
     return kExitOk;
   }
-  std::cout << "T_target_source (" << params.strategy.to_string() << ", " << r.iterations
+  std::cout << "T_target_source (" << method_label << ", " << r.iterations
             << " iterations, " << r.inliers.size() << "/" << r.correspondences
             << " matches kept, " << fixed(seconds * 1e3, 1) << " ms):\n";
   for (int row = 0; row < 4; ++row) {
@@ -119,7 +137,7 @@ int run_register(const RegisterArgs& args) {
 }  // namespace
 
 void add_register_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("register", "Register two point clouds (GICP, GICP + PCM)");
+  auto* cmd = app.add_subcommand("register", "Register two point clouds (GICP, GICP + PCM, PCL's GICP)");
   auto args = std::make_shared<RegisterArgs>();
   cmd->add_option("--source", args->source, "Source cloud (.pcd, .csv, or KITTI .bin)")->required();
   cmd->add_option("--target", args->target, "Target cloud")->required();

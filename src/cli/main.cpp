@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   add_simulate_command(app, action);
   add_eval_command(app, action);
   add_register_command(app, action);
+  add_odometry_command(app, action);
+  add_compare_command(app, action);
   add_planned_commands(app, action);
   try {
     app.parse(argc, argv);

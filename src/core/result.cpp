@@ -13,6 +13,7 @@ std::string_view to_string(StatusCode code) {
     case StatusCode::kTimeLimit: return "time_limit";
     case StatusCode::kNotConverged: return "not_converged";
     case StatusCode::kDiverged: return "diverged";
+    case StatusCode::kCancelled: return "cancelled";
     case StatusCode::kInternal: return "internal";
   }
   return "unknown";

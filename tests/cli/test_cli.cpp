@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "concord/io/json.h"
+#include "concord/io/trajectory.h"
 #include "support/test_support.h"
 
 namespace concord {
@@ -277,8 +278,142 @@ TEST(Cli, RegisterTheVelodynePair) {
   expect_one_line_error(r, "unknown clique solver 'pmc'");
 }
 
+TEST(Cli, PclGicpBaselineOnTheVelodynePair) {
+  // PEERS.md: PCL's GICP lands at 2.6 cm / 0.47 deg on this pair; run in-process here.
+  const std::string pair = test::shared_data("velodyne_pair/");
+  const CliRun r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+                           "251370668.pcd --voxel 0.25 --neighbors 20 --method pcl-gicp --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "strategy").as_string(), "pcl-gicp");
+  const io::Json::Array& m = field(j, "T_target_source").as_array();
+  ASSERT_EQ(m.size(), 16u);
+  Eigen::Matrix4d estimate, truth;
+  for (int k = 0; k < 16; ++k) estimate(k / 4, k % 4) = m[k].as_number();
+  std::ifstream f(pair + "relative.txt");
+  for (int k = 0; k < 16; ++k) f >> truth(k / 4, k % 4);
+  const Eigen::Matrix4d error = truth.inverse() * estimate;
+  EXPECT_LT(error.topRightCorner(3, 1).norm(), 0.05);
+  EXPECT_LT(std::acos(std::min(1.0, 0.5 * (error.topLeftCorner(3, 3).trace() - 1.0))),
+            0.6 * M_PI / 180.0);
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(Cli, OdometryOnAShortSimulatedDrive) {
+  const auto dir = std::filesystem::temp_directory_path() / "concord_cli_odometry";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run_cli("odometry --sequence 'sim:open_pit?frames=30&radar.trucks=0' "
+                           "--strategy pcm:mahalanobis:greedy --doppler-prior --out " +
+                           dir.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "scans").as_number(), 30);
+  EXPECT_TRUE(field(j, "rpe").contains("1"));
+  // 30 frames at 8 m/s: a 24 m drive; with the Doppler prior the drift stays well below it.
+  EXPECT_LT(field(j, "ate_rmse_m").as_number(), 2.0);
+  const Result<io::Trajectory> tum = io::read_tum((dir / "trajectory.tum").string());
+  ASSERT_TRUE(tum.ok()) << tum.status().message();
+  EXPECT_EQ(tum->size(), 30u);
+  const Result<io::Trajectory> kitti = io::read_kitti((dir / "trajectory.kitti").string());
+  ASSERT_TRUE(kitti.ok()) << kitti.status().message();
+  EXPECT_EQ(kitti->size(), 30u);
+  const std::optional<io::Json> stats = io::Json::parse(read_text(dir / "stats.json"));
+  ASSERT_TRUE(stats.has_value());
+  EXPECT_EQ(field(*stats, "frames").as_array().size(), 30u);
+  EXPECT_EQ(field(*stats, "strategy").as_string(), "pcm:mahalanobis:greedy");
+
+  CliRun bad = run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " +
+                       dir.string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "unknown invariant 'bogus'");
+  bad = run_cli("odometry --sequence sim:open_pit --strategy mest:nope --out " + dir.string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "pcl-gicp, oracle");
+  bad = run_cli("odometry --sequence " + (dir / "missing").string() + " --out " + dir.string());
+  EXPECT_EQ(bad.code, 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, CompareWritesTablesAndPlotsIndependentOfJobs) {
+  const auto dir = std::filesystem::temp_directory_path() / "concord_cli_compare";
+  std::filesystem::remove_all(dir);
+  const std::string common = "compare --sequence 'sim:open_pit?frames=25' --lengths 1,10 "
+                             "--strategies none,mest:tukey,pcm:euclidean:greedy,oracle --out ";
+  CliRun one = run_cli(common + (dir / "one").string() + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.err;
+  CliRun two = run_cli(common + (dir / "two").string() + " --jobs 3 --json");
+  ASSERT_EQ(two.code, 0) << two.err;
+  // The table: one row per strategy, the change vs plain GICP, the plot paths.
+  for (const char* name : {"none", "mest:tukey", "pcm:euclidean:greedy", "oracle"}) {
+    EXPECT_NE(one.out.find(std::string("\n") + name + " "), std::string::npos) << name;
+  }
+  EXPECT_NE(one.out.find("vs none"), std::string::npos);
+  EXPECT_NE(one.out.find("rpe.svg"), std::string::npos);
+  // Same trajectories whatever --jobs.
+  for (const char* folder : {"none", "mest_tukey", "pcm_euclidean_greedy", "oracle"}) {
+    const std::string a = read_text(dir / "one" / folder / "trajectory.tum");
+    EXPECT_FALSE(a.empty()) << folder;
+    EXPECT_EQ(a, read_text(dir / "two" / folder / "trajectory.tum")) << folder;
+  }
+  const io::Json j = parse_json_line(two.out);
+  ASSERT_EQ(field(j, "strategies").as_array().size(), 4u);
+  const io::Json& first = field(j, "strategies").as_array()[0];
+  EXPECT_EQ(field(first, "name").as_string(), "none");
+  EXPECT_TRUE(field(field(first, "rpe"), "10").contains("trans_rmse_m"));
+  // summary.json on disk parses; summary.csv has a header and one row per strategy.
+  EXPECT_TRUE(io::Json::parse(read_text(dir / "one" / "summary.json")).has_value());
+  EXPECT_EQ(count(read_text(dir / "one" / "summary.csv"), "\n"), 5u);
+  // Each plot is an SVG document with one series per strategy.
+  for (const char* plot : {"trajectories.svg", "rpe.svg", "error_time.svg"}) {
+    const std::string svg = read_text(dir / "one" / plot);
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << plot;
+    EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+    EXPECT_EQ(count(svg, "<g "), count(svg, "</g>")) << plot;
+    for (const char* name : {"none", "mest:tukey", "pcm:euclidean:greedy", "oracle"}) {
+      EXPECT_EQ(count(svg, std::string("id=\"series-") + name + "\""), 1u) << plot << " " << name;
+    }
+  }
+  const CliRun bad = run_cli("compare --sequence 'sim:open_pit?frames=5' --strategies none,magic "
+                             "--out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "pcl-gicp, oracle");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
+  const auto dir = std::filesystem::temp_directory_path() / "concord_cli_compare_nogt";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run_cli("simulate --frames 12 --out " + (dir / "seq").string()).code, 0);
+  std::filesystem::remove(dir / "seq" / "groundtruth.txt");
+  const CliRun r = run_cli("compare --sequence " + (dir / "seq").string() +
+                           " --strategies none,pcm:mahalanobis:greedy --out " +
+                           (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("no ground truth"), std::string::npos);
+  EXPECT_EQ(r.out.find("RPE"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "none" / "trajectory.tum"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "rpe.svg"));
+  // The oracle needs labels; this folder still has them, so it is accepted.
+  std::filesystem::remove_all(dir / "seq" / "labels");
+  const CliRun oracle = run_cli("compare --sequence " + (dir / "seq").string() +
+                                " --strategies oracle --out " + (dir / "out2").string());
+  EXPECT_EQ(oracle.code, 1);
+  expect_one_line_error(oracle, "needs detection labels");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, PlannedCommandsFailClearly) {
-  const CliRun r = run_cli("odometry --sequence sim:open_pit --out /tmp/x");
+  const CliRun r = run_cli("match --correspondences /tmp/x");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "not implemented yet");
 }

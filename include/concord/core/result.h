@@ -22,6 +22,7 @@ enum class StatusCode {
   kTimeLimit,               // a time limit was hit; the result holds the best answer so far
   kNotConverged,            // an iterative method stopped at its iteration limit
   kDiverged,                // an iterative method produced a non-finite or exploding estimate
+  kCancelled,               // the caller asked a long run to stop (Ctrl-C); no result
   kInternal,                // a bug: an invariant of concord itself was broken
 };
 

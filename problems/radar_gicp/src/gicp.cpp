@@ -23,6 +23,22 @@ struct Match {
   std::size_t source, target;
 };
 
+// The Doppler motion prior as a Ceres residual on (q, t), differentiated automatically.
+struct MotionPriorCost {
+  explicit MotionPriorCost(const MotionPrior& prior) : prior_(prior) {}
+  template <typename T>
+  bool operator()(const T* q, const T* t, T* residual) const {
+    const Eigen::Quaternion<T> rotation(q[3], q[0], q[1], q[2]);
+    const Eigen::Matrix<T, 3, 1> predicted =
+        prior_.origin.cast<T>() + rotation * prior_.body_offset.cast<T>();
+    const Eigen::Matrix<T, 3, 1> error = Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t) - predicted;
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = prior_.sqrt_information.cast<T>() * error;
+    return true;
+  }
+  MotionPrior prior_;
+};
+
 // Relative eigenvalue below which a Hessian direction counts as unconstrained.
 constexpr double kDegenerateRatio = 1e-6;
 
@@ -40,10 +56,19 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   for (const Match& m : matches) {
     if (m.source % stride == 0) tested.push_back(m);
   }
+  // The invariant's covariances: measurement plus association (GicpParams), or the GICP
+  // covariances when the clouds carry no measurement model.
+  const Eigen::Matrix3d association =
+      params.association_sigma_m * params.association_sigma_m * Eigen::Matrix3d::Identity();
+  auto invariant_covariance = [&](const PreparedCloud& cloud, std::size_t i) -> Eigen::Matrix3d {
+    return cloud.measurement_covariances.empty()
+               ? cloud.covariances[i]
+               : Eigen::Matrix3d(cloud.measurement_covariances[i] + association);
+  };
   CorrespondenceSet set;
   for (const Match& m : tested) {
-    set.add(source.points[m.source], target.points[m.target], source.covariances[m.source],
-            target.covariances[m.target]);
+    set.add(source.points[m.source], target.points[m.target],
+            invariant_covariance(source, m.source), invariant_covariance(target, m.target));
   }
   const auto graph_start = Clock::now();
   Result<ConsistencyGraph> graph = invalid_argument("unknown invariant '" + pcm.invariant +
@@ -76,18 +101,45 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
 
 }  // namespace
 
+Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
+                                     std::vector<Eigen::Matrix3d> measurement_covariances,
+                                     const CovarianceParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  if (points.size() < 3) {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  "a cloud needs at least 3 points, got " + std::to_string(points.size()));
+  }
+  if (!measurement_covariances.empty() && measurement_covariances.size() != points.size()) {
+    return invalid_argument("prepare_points: " + std::to_string(measurement_covariances.size()) +
+                            " measurement covariances for " + std::to_string(points.size()) +
+                            " points");
+  }
+  PreparedCloud out;
+  out.points = std::move(points);
+  out.tree = geometry::KdTree(out.points);
+  CovarianceParams surface = params;
+  surface.add_measurement = false;
+  out.covariances = estimate_covariances(out.points, out.tree, surface);
+  if (params.add_measurement && !measurement_covariances.empty()) {
+    for (std::size_t i = 0; i < out.points.size(); ++i) {
+      out.covariances[i] += measurement_covariances[i];
+    }
+    out.measurement_covariances = std::move(measurement_covariances);
+  }
+  return out;
+}
+
 Result<PreparedCloud> prepare_cloud(const PointCloud& cloud, const CovarianceParams& params) {
   if (Status s = params.validate(); !s.ok()) return s;
   if (Status s = cloud.validate("cloud"); !s.ok()) return s;
-  if (cloud.size() < 3) {
-    return Status(StatusCode::kTooFewCorrespondences,
-                  "a cloud needs at least 3 points, got " + std::to_string(cloud.size()));
+  std::vector<Eigen::Matrix3d> measurement;
+  if (params.add_measurement) {
+    measurement.reserve(cloud.size());
+    for (const Eigen::Vector3d& p : cloud.points) {
+      measurement.push_back(radar::measurement_covariance(p, params.noise));
+    }
   }
-  PreparedCloud out;
-  out.points = cloud.points;
-  out.tree = geometry::KdTree(out.points);
-  out.covariances = estimate_covariances(out.points, out.tree, params);
-  return out;
+  return prepare_points(cloud.points, std::move(measurement), params);
 }
 
 Status GicpParams::validate() const {
@@ -97,6 +149,9 @@ Status GicpParams::validate() const {
   }
   if (min_correspondences < 3) return invalid_argument("gicp min_correspondences must be >= 3");
   if (max_graph_size < 3) return invalid_argument("gicp max_graph_size must be >= 3");
+  if (!(association_sigma_m >= 0.0) || !std::isfinite(association_sigma_m)) {
+    return invalid_argument("gicp association_sigma_m must be >= 0");
+  }
   if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc) {
     return invalid_argument("strategy '" + strategy.to_string() +
                             "': GNC is not available in radar GICP yet");
@@ -120,6 +175,12 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   result.T_target_source = initial_guess;
   if (Status s = params.validate(); !s.ok()) {
     result.status = s;
+    return result;
+  }
+  if (params.motion_prior &&
+      !(params.motion_prior->origin.allFinite() && params.motion_prior->body_offset.allFinite() &&
+        params.motion_prior->sqrt_information.allFinite())) {
+    result.status = invalid_argument("the motion prior is not finite");
     return result;
   }
   if (!initial_guess.matrix().allFinite()) {
@@ -187,6 +248,11 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       problem.AddResidualBlock(new GicpFactor(source.points[m.source], target.points[m.target], l),
                                loss, qp, tp);
     }
+    if (params.motion_prior) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionPriorCost, 3, 4, 3>(
+                                   new MotionPriorCost(*params.motion_prior)),
+                               nullptr, qp, tp);
+    }
     if (problem.NumResidualBlocks() == 0) {
       result.status = Status(StatusCode::kDegenerate, "no match has a usable covariance");
       break;
@@ -232,6 +298,14 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       const Eigen::Vector3d e = target.points[m.target] - (r * source.points[m.source] + t);
       a *= std::sqrt(params.strategy.loss->loss().weight((l * e).squaredNorm()));
     }
+    h += a.transpose() * a;
+  }
+  if (params.motion_prior) {
+    // r = L (t - origin - R b): dr/d(dt) = L R, dr/d(dtheta) = L R [b]x.
+    const MotionPrior& prior = *params.motion_prior;
+    Eigen::Matrix<double, 3, 6> a;
+    a.leftCols<3>() = prior.sqrt_information * r;
+    a.rightCols<3>() = prior.sqrt_information * r * geometry::skew(prior.body_offset);
     h += a.transpose() * a;
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <vector>
 
 #include "concord/core/rejection.h"
@@ -21,12 +22,36 @@ namespace concord::radar_gicp {
 // scan once and reuse it as source or target.
 struct PreparedCloud {
   std::vector<Eigen::Vector3d> points;
+  // GICP covariances: surface (k-NN, plane-regularised) plus measurement when configured.
   std::vector<Eigen::Matrix3d> covariances;
+  // The radar measurement covariance alone (empty unless CovarianceParams::add_measurement):
+  // what the uncertainty-aware PCM invariant uses, since the surface covariance describes where
+  // on a plane a point might be, not how far a detection is from where it was measured.
+  std::vector<Eigen::Matrix3d> measurement_covariances;
   geometry::KdTree tree;
   std::size_t size() const { return points.size(); }
 };
 
+// Points in the sensor frame (the measurement covariance is computed from their direction).
 Result<PreparedCloud> prepare_cloud(const PointCloud& cloud, const CovarianceParams& params);
+
+// Points in any frame with their measurement covariances already expressed in it (empty when
+// there are none), e.g. a submap merged from keyframes. Surface covariances come from these
+// points; `params.add_measurement` says whether the given measurement covariances are added.
+Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
+                                     std::vector<Eigen::Matrix3d> measurement_covariances,
+                                     const CovarianceParams& params);
+
+// A prior on where the source origin lands in the target frame, from Doppler ego-velocity
+// (odometry): the residual  L (t - origin - R body_offset)  with t, R the estimate. With
+// trapezoidal integration over one frame interval dt, origin = t_prev + R_prev v_prev dt / 2 and
+// body_offset = v dt / 2 (v in the source sensor frame). It constrains the along-track motion
+// that geometry alone leaves free on long uniform walls and in tunnels.
+struct MotionPrior {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d body_offset = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L, with L^T L = Sigma^-1
+};
 
 struct GicpParams {
   int max_iterations = 30;
@@ -38,8 +63,14 @@ struct GicpParams {
   // PCM settings used when the strategy has a pcm stage.
   double euclidean_epsilon_m = 0.5;  // default threshold of the euclidean invariant
   double mahalanobis_tau = 6.63;     // default threshold of the mahalanobis invariant (chi2(1) 0.99)
+  // The mahalanobis invariant's per-point covariance is the measurement covariance plus
+  // association_sigma_m^2 I: a nearest neighbour is another detection of the same surface, off
+  // from the true point by up to half the target's point spacing. 0.25 m is half the spacing of
+  // a radar submap at 30-50 m (1 deg rays, several keyframes); lower it for dense lidar targets.
+  double association_sigma_m = 0.25;
   std::size_t max_graph_size = 600;  // matches tested pairwise at most (deterministic stride)
   double clique_time_limit_s = 0.05; // per iteration; the best clique so far is used
+  std::optional<MotionPrior> motion_prior;  // unset: geometry only (the paper configuration)
   Status validate() const;
 };
 

@@ -1,0 +1,136 @@
+// RadarOdometry: scan-to-submap (default) or scan-to-scan radar odometry on top of align().
+//
+// Per scan: preprocess (range crop, optional voxel grid, optional Doppler moving-detection
+// removal) -> predict the pose (constant velocity) -> align the scan to the target (the last
+// keyframes merged in the world frame, or the previous scan) with the configured rejection
+// strategy -> accept the estimate (or keep the prediction when registration fails, flagged) ->
+// add a keyframe when the vehicle moved or turned enough. Sparse radar scans need the submap:
+// a single previous scan has too few detections per surface for its nearest neighbours to be
+// the same physical points.
+//
+// Deterministic: the output depends only on the scans and the parameters.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "concord/core/result.h"
+#include "concord/geometry/point_cloud.h"
+#include "concord/radar_gicp/ego_velocity.h"
+#include "concord/radar_gicp/gicp.h"
+
+namespace concord::radar_gicp {
+
+enum class OdometryMode { kScanToSubmap, kScanToScan };
+Result<OdometryMode> parse_odometry_mode(const std::string& name);  // submap | scan
+std::string to_string(OdometryMode mode);
+
+struct ScanFilterParams {
+  double min_range_m = 1.0;   // closer returns are the vehicle itself and near-field clutter
+  double max_range_m = 0.0;   // 0: no far limit
+  double voxel_m = 0.0;       // 0: keep every detection (radar scans are already sparse)
+  bool remove_moving = false; // drop detections whose Doppler disagrees with the ego-velocity
+                              // (off in the paper configuration)
+  EgoVelocityParams ego_velocity;
+  Status validate() const;
+};
+
+struct OdometryParams {
+  OdometryMode mode = OdometryMode::kScanToSubmap;
+  ScanFilterParams filter;
+  CovarianceParams covariance{.add_measurement = true, .noise = {}};
+  GicpParams gicp;
+  // Doppler motion constraint (beyond the reference method, off in the paper configuration):
+  // the ego-velocities of this and the previous scan, integrated over the frame interval,
+  // become a prior on the translation (GicpParams::motion_prior) and the prediction.
+  bool doppler_prior = false;
+  double doppler_model_sigma_m = 0.02;  // per-frame error of the trapezoid integration and of
+                                        // velocity biases (2.5% of a 0.8 m step at 8 m/s, 10 Hz)
+  int submap_keyframes = 10;          // sliding window of keyframes merged into the target
+  double keyframe_distance_m = 2.0;   // a new keyframe after this much travel ...
+  double keyframe_angle_deg = 5.0;    // ... or this much rotation
+  Status validate() const;
+};
+
+struct OdometryFrame {
+  double time = 0.0;
+  Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
+  Status status;                 // of the registration; not ok: the prediction was kept
+  std::size_t detections = 0;    // in the raw scan
+  std::size_t points = 0;        // after filtering
+  std::size_t correspondences = 0, inliers = 0;
+  int iterations = 0;
+  bool degenerate = false;
+  bool keyframe = false;
+  std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
+  GicpTimings timings;
+  double seconds = 0.0;          // everything for this scan, filtering included
+};
+
+// The preprocessing alone (also used by baselines that bring their own registration).
+struct FilteredScan {
+  PointCloud cloud;
+  std::optional<EgoVelocity> ego_velocity;
+};
+// The ego-velocity is estimated when params.remove_moving or `estimate_velocity` asks for it.
+Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams& params,
+                                 bool estimate_velocity = false);
+
+// The registration step, swappable: concord's align() by default; baselines such as PCL's GICP
+// plug in here and run on the same filtered scans and the same submap.
+class ScanAligner {
+ public:
+  virtual ~ScanAligner() = default;
+  // Called whenever the target changes (a keyframe was added); `target` outlives the next
+  // set_target call.
+  virtual void set_target(const PreparedCloud& target) = 0;
+  // `prior` is the Doppler motion prior when enabled (baselines that cannot use it ignore it).
+  virtual GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
+                           const std::optional<MotionPrior>& prior) = 0;
+};
+
+// concord's GICP with the rejection strategy of `params`.
+std::unique_ptr<ScanAligner> make_gicp_aligner(const GicpParams& params);
+
+class RadarOdometry {
+ public:
+  // `params.covariance.noise` is the sensor's measurement model (from the sequence's meta.yaml);
+  // `initial_pose` the world pose of the first scan (ground truth when known, else identity);
+  // `aligner` replaces concord's GICP (params.gicp is then unused).
+  static Result<RadarOdometry> create(const OdometryParams& params,
+                                      const Eigen::Isometry3d& initial_pose,
+                                      std::unique_ptr<ScanAligner> aligner = nullptr);
+
+  // Processes the next scan (times strictly increasing). Fails only on invalid input (NaN
+  // points, time going backwards); registration failures are reported in the frame.
+  Result<OdometryFrame> process(const PointCloud& scan, double time);
+
+ private:
+  struct Keyframe {
+    std::vector<Eigen::Vector3d> points;        // world frame
+    std::vector<Eigen::Matrix3d> measurement;   // world frame (empty without the radar model)
+  };
+  explicit RadarOdometry(const OdometryParams& params) : params_(params) {}
+  Eigen::Isometry3d predict(double time) const;
+  std::optional<MotionPrior> motion_prior(const EgoVelocity& velocity, const Eigen::Isometry3d& predicted,
+                                          double time) const;
+  void add_keyframe(const PreparedCloud& scan, const Eigen::Isometry3d& T_world_sensor);
+  Status rebuild_target();
+
+  OdometryParams params_;
+  std::unique_ptr<ScanAligner> aligner_;
+  std::size_t frames_ = 0;
+  double last_time_ = 0.0, previous_time_ = 0.0;
+  Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
+  std::optional<EgoVelocity> last_velocity_;  // of the last scan, sensor frame
+  std::deque<Keyframe> keyframes_;
+  std::unique_ptr<PreparedCloud> target_;  // world frame; on the heap so ScanAligner pointers
+                                          // survive moving the odometry
+};
+
+}  // namespace concord::radar_gicp

@@ -1,0 +1,136 @@
+#include "concord/radar_gicp/ego_velocity.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "concord/core/params.h"
+#include "concord/core/random.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+struct DopplerRow {
+  Eigen::Vector3d u;  // unit direction; the model is  -u . v = d
+  double d;
+};
+
+// Least squares over the rows flagged in `use`; false when the normal matrix is singular.
+bool fit(const std::vector<DopplerRow>& rows, const std::vector<bool>& use, Eigen::Vector3d* v,
+         Eigen::Matrix3d* normal) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!use[i]) continue;
+    a += rows[i].u * rows[i].u.transpose();
+    b -= rows[i].u * rows[i].d;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  if (!(eig.eigenvalues()(0) > 1e-9 * std::max(1.0, eig.eigenvalues()(2)))) return false;
+  *v = a.ldlt().solve(b);
+  *normal = a;
+  return v->allFinite();
+}
+
+}  // namespace
+
+Status EgoVelocityParams::validate() const {
+  if (Status s = validate_positive(inlier_threshold_mps, "ego_velocity inlier_threshold_mps");
+      !s.ok()) {
+    return s;
+  }
+  if (ransac_iterations < 1) return invalid_argument("ego_velocity ransac_iterations must be >= 1");
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
+    return invalid_argument("ego_velocity min_inlier_fraction must be in [0, 1]");
+  }
+  if (!(min_range_m >= 0.0) || !std::isfinite(min_range_m)) {
+    return invalid_argument("ego_velocity min_range_m must be >= 0");
+  }
+  return ok_status();
+}
+
+Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
+                                          const EgoVelocityParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  if (!cloud.has_doppler()) {
+    return Status(StatusCode::kInvalidInput, "the scan has no Doppler values");
+  }
+  std::vector<DopplerRow> rows;
+  std::vector<std::size_t> row_point;  // rows[k] comes from point row_point[k]
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const double r = cloud.points[i].norm();
+    if (!(r > params.min_range_m) || !std::isfinite(cloud.doppler[i])) continue;
+    rows.push_back({cloud.points[i] / r, static_cast<double>(cloud.doppler[i])});
+    row_point.push_back(i);
+  }
+  if (rows.size() < 3) {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  std::to_string(rows.size()) + " detections with Doppler beyond " +
+                      std::to_string(params.min_range_m) + " m (need 3)");
+  }
+  const double threshold = params.inlier_threshold_mps;
+  auto consensus = [&](const Eigen::Vector3d& v, std::vector<bool>& in) {
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      in[k] = std::abs(rows[k].d + rows[k].u.dot(v)) <= threshold;
+      count += in[k] ? 1 : 0;
+    }
+    return count;
+  };
+  Rng rng(params.seed);
+  std::vector<bool> best(rows.size(), false), current(rows.size(), false);
+  std::size_t best_count = 0;
+  for (int it = 0; it < params.ransac_iterations; ++it) {
+    std::vector<bool> sample(rows.size(), false);
+    for (int picked = 0; picked < 3;) {
+      const std::size_t k = rng.below(rows.size());
+      if (!sample[k]) {
+        sample[k] = true;
+        ++picked;
+      }
+    }
+    Eigen::Vector3d v;
+    Eigen::Matrix3d normal;
+    if (!fit(rows, sample, &v, &normal)) continue;
+    const std::size_t count = consensus(v, current);
+    if (count > best_count) {
+      best_count = count;
+      best.swap(current);
+    }
+  }
+  if (best_count < 3) {
+    return Status(StatusCode::kDegenerate, "no three detections with Doppler span 3D directions");
+  }
+  // Refit on the consensus set and re-select once, so the result does not depend on which
+  // minimal set happened to win.
+  Eigen::Vector3d v;
+  Eigen::Matrix3d normal;
+  if (!fit(rows, best, &v, &normal)) {
+    return Status(StatusCode::kDegenerate,
+                  "the static-looking detections do not span 3D directions");
+  }
+  best_count = consensus(v, best);
+  if (!fit(rows, best, &v, &normal)) {
+    return Status(StatusCode::kDegenerate,
+                  "the static-looking detections do not span 3D directions");
+  }
+  const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
+  if (best_count < 4 || fraction < params.min_inlier_fraction) {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  std::to_string(best_count) + " of " + std::to_string(cloud.size()) +
+                      " detections agree on one ego-velocity");
+  }
+  double sse = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (best[k]) sse += std::pow(rows[k].d + rows[k].u.dot(v), 2);
+  }
+  const double variance = sse / static_cast<double>(best_count - 3);
+  EgoVelocity out;
+  out.velocity = v;
+  out.covariance = variance * normal.inverse();
+  out.inliers = best_count;
+  out.is_static.assign(cloud.size(), false);
+  for (std::size_t k = 0; k < rows.size(); ++k) out.is_static[row_point[k]] = best[k];
+  return out;
+}
+
+}  // namespace concord::radar_gicp

@@ -1,0 +1,272 @@
+#include "concord/radar_gicp/odometry.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "concord/core/params.h"
+#include "concord/geometry/voxel_grid.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The motion `delta` scaled to a different time interval (rotation angle and translation alike).
+Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& delta, double factor) {
+  const Eigen::AngleAxisd aa(delta.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * factor, aa.axis()).toRotationMatrix();
+  out.translation() = delta.translation() * factor;
+  return out;
+}
+
+double rotation_angle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+class GicpAligner final : public ScanAligner {
+ public:
+  explicit GicpAligner(const GicpParams& params) : params_(params) {}
+  void set_target(const PreparedCloud& target) override { target_ = &target; }
+  GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
+                   const std::optional<MotionPrior>& prior) override {
+    GicpParams params = params_;
+    params.motion_prior = prior;
+    return radar_gicp::align(source, *target_, guess, params);
+  }
+
+ private:
+  GicpParams params_;
+  const PreparedCloud* target_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanAligner> make_gicp_aligner(const GicpParams& params) {
+  return std::make_unique<GicpAligner>(params);
+}
+
+Result<OdometryMode> parse_odometry_mode(const std::string& name) {
+  if (name == "submap") return OdometryMode::kScanToSubmap;
+  if (name == "scan") return OdometryMode::kScanToScan;
+  return invalid_argument("unknown odometry mode '" + name + "' (valid: submap, scan)");
+}
+
+std::string to_string(OdometryMode mode) {
+  return mode == OdometryMode::kScanToSubmap ? "submap" : "scan";
+}
+
+Status ScanFilterParams::validate() const {
+  if (!(min_range_m >= 0.0) || !std::isfinite(min_range_m)) {
+    return invalid_argument("filter min_range_m must be >= 0");
+  }
+  if (!(max_range_m >= 0.0) || !std::isfinite(max_range_m)) {
+    return invalid_argument("filter max_range_m must be >= 0 (0: no limit)");
+  }
+  if (max_range_m > 0.0 && max_range_m <= min_range_m) {
+    return invalid_argument("filter max_range_m must exceed min_range_m");
+  }
+  if (!(voxel_m >= 0.0) || !std::isfinite(voxel_m)) {
+    return invalid_argument("filter voxel_m must be >= 0");
+  }
+  return remove_moving ? ego_velocity.validate() : ok_status();
+}
+
+Status OdometryParams::validate() const {
+  if (Status s = filter.validate(); !s.ok()) return s;
+  if (Status s = covariance.validate(); !s.ok()) return s;
+  if (Status s = gicp.validate(); !s.ok()) return s;
+  if (submap_keyframes < 1) return invalid_argument("odometry submap_keyframes must be >= 1");
+  if (!(keyframe_distance_m >= 0.0) || !std::isfinite(keyframe_distance_m)) {
+    return invalid_argument("odometry keyframe_distance_m must be >= 0");
+  }
+  if (!(keyframe_angle_deg >= 0.0) || !std::isfinite(keyframe_angle_deg)) {
+    return invalid_argument("odometry keyframe_angle_deg must be >= 0");
+  }
+  if (doppler_prior) {
+    if (Status s = validate_positive(doppler_model_sigma_m, "odometry doppler_model_sigma_m");
+        !s.ok()) {
+      return s;
+    }
+    return filter.ego_velocity.validate();
+  }
+  return ok_status();
+}
+
+Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams& params,
+                                 bool estimate_velocity) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  if (estimate_velocity) {
+    if (Status s = params.ego_velocity.validate(); !s.ok()) return s;
+  }
+  if (Status s = scan.validate("scan"); !s.ok()) return s;
+  FilteredScan out;
+  std::vector<bool> keep(scan.size(), true);
+  if ((params.remove_moving || estimate_velocity) && scan.has_doppler()) {
+    // A failed estimate (too few agreeing detections) keeps every detection: better a few
+    // moving points than an empty scan.
+    Result<EgoVelocity> ego = estimate_ego_velocity(scan, params.ego_velocity);
+    if (ego.ok()) {
+      if (params.remove_moving) keep = ego->is_static;
+      out.ego_velocity = std::move(*ego);
+    }
+  }
+  PointCloud kept;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double r = scan.points[i].norm();
+    if (!keep[i] || r < params.min_range_m) continue;
+    if (params.max_range_m > 0.0 && r > params.max_range_m) continue;
+    kept.points.push_back(scan.points[i]);
+    if (scan.has_intensity()) kept.intensity.push_back(scan.intensity[i]);
+    if (scan.has_doppler()) kept.doppler.push_back(scan.doppler[i]);
+  }
+  out.cloud = geometry::voxel_downsample(kept, params.voxel_m);
+  return out;
+}
+
+Result<RadarOdometry> RadarOdometry::create(const OdometryParams& params,
+                                            const Eigen::Isometry3d& initial_pose,
+                                            std::unique_ptr<ScanAligner> aligner) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  if (!initial_pose.matrix().allFinite()) return invalid_argument("initial pose is not finite");
+  RadarOdometry odometry(params);
+  odometry.aligner_ = aligner ? std::move(aligner) : make_gicp_aligner(params.gicp);
+  if (params.mode == OdometryMode::kScanToScan) {
+    odometry.params_.submap_keyframes = 1;
+    odometry.params_.keyframe_distance_m = 0.0;
+    odometry.params_.keyframe_angle_deg = 0.0;
+  }
+  odometry.last_pose_ = odometry.previous_pose_ = initial_pose;
+  return odometry;
+}
+
+Eigen::Isometry3d RadarOdometry::predict(double time) const {
+  if (frames_ < 2) return last_pose_;
+  const double dt_previous = last_time_ - previous_time_;
+  const double factor = dt_previous > 0.0 ? (time - last_time_) / dt_previous : 1.0;
+  return last_pose_ * scale_motion(previous_pose_.inverse() * last_pose_, factor);
+}
+
+std::optional<MotionPrior> RadarOdometry::motion_prior(const EgoVelocity& velocity,
+                                                       const Eigen::Isometry3d& predicted,
+                                                       double time) const {
+  if (!last_velocity_ || frames_ == 0) return std::nullopt;
+  const double half = 0.5 * (time - last_time_);
+  const Eigen::Matrix3d r_prev = last_pose_.linear(), r_pred = predicted.linear();
+  MotionPrior prior;
+  prior.origin = last_pose_.translation() + r_prev * last_velocity_->velocity * half;
+  prior.body_offset = velocity.velocity * half;
+  const Eigen::Matrix3d covariance =
+      half * half *
+          (r_prev * last_velocity_->covariance * r_prev.transpose() +
+           r_pred * velocity.covariance * r_pred.transpose()) +
+      params_.doppler_model_sigma_m * params_.doppler_model_sigma_m * Eigen::Matrix3d::Identity();
+  // L = C^-1 for covariance = C C^T, so that L^T L = covariance^-1.
+  const Eigen::Matrix3d c = covariance.llt().matrixL();
+  prior.sqrt_information = c.inverse();
+  if (!prior.sqrt_information.allFinite()) return std::nullopt;
+  return prior;
+}
+
+void RadarOdometry::add_keyframe(const PreparedCloud& scan,
+                                 const Eigen::Isometry3d& T_world_sensor) {
+  Keyframe keyframe;
+  const Eigen::Matrix3d r = T_world_sensor.linear();
+  keyframe.points.reserve(scan.size());
+  for (const Eigen::Vector3d& p : scan.points) keyframe.points.push_back(T_world_sensor * p);
+  for (const Eigen::Matrix3d& c : scan.measurement_covariances) {
+    keyframe.measurement.push_back(r * c * r.transpose());
+  }
+  keyframes_.push_back(std::move(keyframe));
+  while (keyframes_.size() > static_cast<std::size_t>(params_.submap_keyframes)) {
+    keyframes_.pop_front();
+  }
+  last_keyframe_pose_ = T_world_sensor;
+}
+
+Status RadarOdometry::rebuild_target() {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Matrix3d> measurement;
+  bool all_measured = true;
+  for (const Keyframe& k : keyframes_) {
+    points.insert(points.end(), k.points.begin(), k.points.end());
+    measurement.insert(measurement.end(), k.measurement.begin(), k.measurement.end());
+    all_measured = all_measured && k.measurement.size() == k.points.size();
+  }
+  if (!all_measured) measurement.clear();
+  Result<PreparedCloud> target = prepare_points(std::move(points), std::move(measurement),
+                                                params_.covariance);
+  if (!target.ok()) return target.status();
+  target_ = std::make_unique<PreparedCloud>(std::move(*target));
+  aligner_->set_target(*target_);
+  return ok_status();
+}
+
+Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time) {
+  const auto start = Clock::now();
+  if (!std::isfinite(time)) return invalid_argument("scan time is not finite");
+  if (frames_ > 0 && !(time > last_time_)) {
+    return invalid_argument("scan times must increase (" + std::to_string(time) + " after " +
+                            std::to_string(last_time_) + ")");
+  }
+  Result<FilteredScan> filtered = filter_scan(scan, params_.filter, params_.doppler_prior);
+  if (!filtered.ok()) return filtered.status();
+
+  OdometryFrame frame;
+  frame.time = time;
+  frame.detections = scan.size();
+  frame.points = filtered->cloud.size();
+  if (filtered->ego_velocity) frame.ego_velocity = filtered->ego_velocity->velocity;
+  Eigen::Isometry3d predicted = predict(time);
+  std::optional<MotionPrior> prior;
+  if (params_.doppler_prior && filtered->ego_velocity) {
+    prior = motion_prior(*filtered->ego_velocity, predicted, time);
+    // The Doppler displacement is a better guess than constant velocity.
+    if (prior) predicted.translation() = prior->origin + predicted.linear() * prior->body_offset;
+  }
+  frame.T_world_sensor = predicted;
+
+  Result<PreparedCloud> source = prepare_cloud(filtered->cloud, params_.covariance);
+  if (!source.ok()) {
+    frame.status = source.status();
+  } else if (!target_) {
+    frame.status = ok_status();  // the first usable scan starts the map at the initial pose
+  } else {
+    GicpResult aligned = aligner_->align(*source, predicted, prior);
+    frame.status = aligned.status;
+    frame.correspondences = aligned.correspondences;
+    frame.inliers = aligned.inliers.size();
+    frame.iterations = aligned.iterations;
+    frame.degenerate = aligned.degenerate;
+    frame.timings = aligned.timings;
+    // Hitting the iteration limit still leaves a refined estimate; anything else keeps the
+    // prediction.
+    if (aligned.status.ok() || aligned.status.code() == StatusCode::kNotConverged) {
+      frame.T_world_sensor = aligned.T_target_source;
+    }
+  }
+  if (source.ok()) {
+    const bool moved =
+        !target_ ||
+        (frame.T_world_sensor.translation() - last_keyframe_pose_.translation()).norm() >=
+            params_.keyframe_distance_m ||
+        rotation_angle(frame.T_world_sensor, last_keyframe_pose_) * 180.0 / std::numbers::pi >=
+            params_.keyframe_angle_deg;
+    if (moved) {
+      add_keyframe(*source, frame.T_world_sensor);
+      if (Status s = rebuild_target(); !s.ok()) return s;
+      frame.keyframe = true;
+    }
+  }
+  last_velocity_ = filtered->ego_velocity;
+  previous_pose_ = last_pose_;
+  previous_time_ = last_time_;
+  last_pose_ = frame.T_world_sensor;
+  last_time_ = time;
+  ++frames_;
+  frame.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return frame;
+}
+
+}  // namespace concord::radar_gicp

@@ -1,0 +1,123 @@
+#include "concord/radar_gicp/pcl_gicp.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/gicp.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "concord/core/params.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+
+Cloud::Ptr to_pcl(const std::vector<Eigen::Vector3d>& points) {
+  Cloud::Ptr cloud(new Cloud);
+  cloud->reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                   static_cast<float>(p.z())));
+  }
+  return cloud;
+}
+
+void configure(Gicp& gicp, const PclGicpParams& params) {
+  gicp.setMaximumIterations(params.max_iterations);
+  gicp.setMaxCorrespondenceDistance(params.max_correspondence_distance_m);
+  gicp.setCorrespondenceRandomness(params.k_neighbors);
+  gicp.setTransformationEpsilon(params.transformation_epsilon);
+}
+
+GicpResult run(Gicp& gicp, std::size_t source_size, std::size_t target_size,
+               const Eigen::Isometry3d& guess, const PclGicpParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  GicpResult result;
+  result.T_target_source = guess;
+  const std::size_t needed = static_cast<std::size_t>(params.k_neighbors);
+  if (source_size < needed || target_size < needed) {
+    result.status = Status(StatusCode::kTooFewCorrespondences,
+                           "PCL GICP needs at least k_neighbors = " +
+                               std::to_string(params.k_neighbors) + " points per cloud");
+    return result;
+  }
+  Cloud aligned;
+  gicp.align(aligned, guess.matrix().cast<float>());
+  const Eigen::Matrix4d t = gicp.getFinalTransformation().cast<double>();
+  if (!t.allFinite()) {
+    result.status = Status(StatusCode::kDiverged, "PCL GICP returned a non-finite transform");
+  } else {
+    result.T_target_source.matrix() = t;
+    // PCL works in float; re-orthonormalise so the pose is a proper rotation.
+    result.T_target_source.linear() =
+        Eigen::Quaterniond(result.T_target_source.linear()).normalized().toRotationMatrix();
+    if (!gicp.hasConverged()) {
+      result.status = Status(StatusCode::kNotConverged, "PCL GICP did not converge");
+    }
+  }
+  result.correspondences = source_size;
+  result.timings.total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.timings.solve_s = result.timings.total_s;
+  return result;
+}
+
+class PclGicpAligner final : public ScanAligner {
+ public:
+  explicit PclGicpAligner(const PclGicpParams& params) : params_(params) { configure(gicp_, params); }
+  void set_target(const PreparedCloud& target) override {
+    target_size_ = target.size();
+    gicp_.setInputTarget(to_pcl(target.points));
+  }
+  GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
+                   const std::optional<MotionPrior>&) override {
+    gicp_.setInputSource(to_pcl(source.points));
+    return run(gicp_, source.size(), target_size_, guess, params_);
+  }
+
+ private:
+  PclGicpParams params_;
+  Gicp gicp_;
+  std::size_t target_size_ = 0;
+};
+
+}  // namespace
+
+Status PclGicpParams::validate() const {
+  if (max_iterations < 1) return invalid_argument("pcl-gicp max_iterations must be >= 1");
+  if (Status s = validate_positive(max_correspondence_distance_m,
+                                   "pcl-gicp max_correspondence_distance_m");
+      !s.ok()) {
+    return s;
+  }
+  if (k_neighbors < 3) return invalid_argument("pcl-gicp k_neighbors must be >= 3");
+  return validate_positive(transformation_epsilon, "pcl-gicp transformation_epsilon");
+}
+
+GicpResult pcl_gicp_align(const std::vector<Eigen::Vector3d>& source,
+                          const std::vector<Eigen::Vector3d>& target,
+                          const Eigen::Isometry3d& initial_guess, const PclGicpParams& params) {
+  if (Status s = params.validate(); !s.ok()) {
+    GicpResult result;
+    result.status = s;
+    return result;
+  }
+  Gicp gicp;
+  configure(gicp, params);
+  const auto start = std::chrono::steady_clock::now();
+  gicp.setInputSource(to_pcl(source));
+  gicp.setInputTarget(to_pcl(target));
+  GicpResult result = run(gicp, source.size(), target.size(), initial_guess, params);
+  result.timings.total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::unique_ptr<ScanAligner> make_pcl_gicp_aligner(const PclGicpParams& params) {
+  return std::make_unique<PclGicpAligner>(params);
+}
+
+}  // namespace concord::radar_gicp

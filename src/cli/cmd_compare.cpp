@@ -1,0 +1,498 @@
+// `concord compare --sequence DIR|sim:open_pit [--strategies LIST] [--seed S] [--repeat K]
+//  [--jobs N] --out DIR [odometry options] [--json]`: the main job. Runs every strategy (and seed)
+// through the same odometry, evaluates each against ground truth, prints the table (best per
+// column marked, change vs plain GICP in %) and writes summary.json, summary.csv, one folder of
+// trajectories and stats per strategy, and trajectories.svg / rpe.svg / error_time.svg.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.h"
+#include "compare_plots.h"
+#include "concord/core/params.h"
+#include "interrupt.h"
+#include "metrics_json.h"
+#include "odometry_options.h"
+#include "odometry_runner.h"
+#include "progress.h"
+#include "table.h"
+
+namespace concord::cli {
+namespace {
+
+// The default matrix of issue #6: plain GICP, each M-estimator, PCM with both invariants and
+// both clique solvers, PCL's GICP, and the label oracle (dropped when there are no labels).
+const std::vector<std::string> kDefaultStrategies{
+    "none",        "mest:huber",          "mest:cauchy",         "mest:gm",
+    "mest:tukey",  "pcm:euclidean:exact", "pcm:euclidean:greedy", "pcm:mahalanobis:exact",
+    "pcm:mahalanobis:greedy", "pcl-gicp", "oracle"};
+
+struct CompareArgs {
+  std::string sequence = "sim:open_pit";
+  std::vector<std::string> strategies;
+  std::optional<std::uint64_t> seed;
+  int repeat = 1;
+  int jobs = 0;
+  std::string out;
+  std::vector<double> lengths{1, 10, 50, 100};
+  OdometryOptions options;
+  bool json = false;
+};
+
+// One (strategy, seed) cell of the matrix, evaluated.
+struct Cell {
+  std::size_t strategy = 0, run = 0;
+  std::optional<OdometryRun> odometry;
+  std::vector<eval::SegmentErrors> rpe;
+  double ate_rmse_m = NAN;
+  Status status;
+};
+
+// Mean and standard deviation over a strategy's runs.
+struct Stat {
+  double mean = NAN, std = NAN;
+};
+Stat stat(const std::vector<double>& values) {
+  Stat s;
+  if (values.empty()) return s;
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  s.mean = sum / static_cast<double>(values.size());
+  double sq = 0.0;
+  for (const double v : values) sq += (v - s.mean) * (v - s.mean);
+  s.std = values.size() > 1 ? std::sqrt(sq / static_cast<double>(values.size() - 1)) : 0.0;
+  return s;
+}
+
+std::string folder_name(const std::string& strategy) {
+  std::string out;
+  for (const char c : strategy) out += (c == ':' || c == '+' || c == '/') ? '_' : c;
+  return out;
+}
+
+std::string csv_escape(const std::string& text) {
+  return text.find_first_of(",\"") == std::string::npos ? text : "\"" + text + "\"";
+}
+
+struct StrategySummary {
+  std::string name;
+  std::vector<Stat> rpe_trans, rpe_rot;  // per length: trans RMSE m, rot deg/m
+  std::vector<eval::SegmentErrors> mean_rpe;
+  Stat ate, ms, inlier;
+  std::size_t failed_scans = 0;
+  bool has_metrics = false;
+};
+
+StrategySummary summarise(const std::string& name, const std::vector<const Cell*>& cells,
+                          const std::vector<double>& lengths) {
+  StrategySummary s;
+  s.name = name;
+  std::vector<double> ate, ms, inlier;
+  for (const Cell* c : cells) {
+    ms.push_back(c->odometry->ms_per_scan());
+    inlier.push_back(c->odometry->mean_inlier_ratio());
+    s.failed_scans += c->odometry->failed_frames;
+    if (!c->rpe.empty()) ate.push_back(c->ate_rmse_m);
+  }
+  s.ms = stat(ms);
+  s.inlier = stat(inlier);
+  s.has_metrics = !ate.empty();
+  if (!s.has_metrics) return s;
+  s.ate = stat(ate);
+  for (std::size_t l = 0; l < lengths.size(); ++l) {
+    std::vector<double> trans, rot;
+    eval::SegmentErrors mean;
+    mean.length_m = lengths[l];
+    for (const Cell* c : cells) {
+      const eval::SegmentErrors& e = c->rpe[l];
+      if (e.segments == 0) continue;
+      trans.push_back(e.trans_rmse_m);
+      rot.push_back(e.rot_deg_per_m);
+      mean.segments += e.segments;
+      mean.trans_mean_m += e.trans_mean_m;
+      mean.trans_median_m += e.trans_median_m;
+      mean.trans_pct += e.trans_pct;
+      mean.rot_rmse_deg += e.rot_rmse_deg;
+      mean.rot_mean_deg += e.rot_mean_deg;
+      mean.rot_median_deg += e.rot_median_deg;
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(1, trans.size()));
+    s.rpe_trans.push_back(stat(trans));
+    s.rpe_rot.push_back(stat(rot));
+    mean.trans_rmse_m = s.rpe_trans.back().mean;
+    mean.rot_deg_per_m = s.rpe_rot.back().mean;
+    mean.trans_mean_m /= n;
+    mean.trans_median_m /= n;
+    mean.trans_pct /= n;
+    mean.rot_rmse_deg /= n;
+    mean.rot_mean_deg /= n;
+    mean.rot_median_deg /= n;
+    if (trans.empty()) mean = eval::SegmentErrors{.length_m = lengths[l]};
+    s.mean_rpe.push_back(mean);
+  }
+  return s;
+}
+
+std::string cell_text(const Stat& s, int digits, bool repeated) {
+  if (std::isnan(s.mean)) return "-";
+  return repeated ? fixed(s.mean, digits) + "±" + fixed(s.std, digits) : fixed(s.mean, digits);
+}
+
+std::string percent_change(double value, double reference) {
+  if (std::isnan(value) || std::isnan(reference) || reference <= 0.0) return "-";
+  const double change = 100.0 * (value - reference) / reference;
+  return (change > 0 ? "+" : "") + fixed(change, 1) + "%";
+}
+
+int run_compare(const CompareArgs& args) {
+  if (args.out.empty()) return report_error("--out DIR is required");
+  if (args.repeat < 1) return report_error("--repeat must be >= 1");
+  if (Status s = validate_thread_count(args.jobs, "--jobs"); !s.ok()) return report_error(s);
+  Result<radar_gicp::OdometryParams> params = to_odometry_params(args.options);
+  if (!params.ok()) return report_error(params.status());
+  const bool show = !args.json && stderr_is_terminal();
+  const bool simulated = args.sequence.rfind("sim:", 0) == 0;
+  if (args.repeat > 1 && !simulated) {
+    return report_error("--repeat needs a sim: sequence (a recording has one realisation)");
+  }
+
+  for (const std::string& s : args.strategies) {
+    if (Status status = validate_strategy_name(s); !status.ok()) return report_error(status);
+  }
+  // Load every realisation (one per seed).
+  std::vector<LoadedSequence> sequences;
+  std::vector<std::optional<std::uint64_t>> seeds;
+  const std::uint64_t first_seed = args.seed.value_or(1);
+  for (int r = 0; r < args.repeat; ++r) {
+    const std::optional<std::uint64_t> seed =
+        simulated && (args.seed || args.repeat > 1)
+            ? std::optional<std::uint64_t>(first_seed + static_cast<std::uint64_t>(r))
+            : std::nullopt;
+    Progress loading(simulated ? "simulating seed " + std::to_string(seed.value_or(1))
+                               : "loading",
+                     0, show);
+    Result<LoadedSequence> sequence = load_sequence_source(
+        args.sequence, seed, [&](std::size_t done, std::size_t) { loading.update(done); });
+    loading.finish();
+    if (!sequence.ok()) return report_error(sequence.status());
+    sequences.push_back(std::move(*sequence));
+    seeds.push_back(seed);
+  }
+  const LoadedSequence& reference = sequences.front();
+  std::vector<std::string> strategies = args.strategies;
+  if (strategies.empty()) {
+    for (const std::string& s : kDefaultStrategies) {
+      if (s == "oracle" && reference.labels.empty()) continue;
+      strategies.push_back(s);
+    }
+  }
+  for (const std::string& s : strategies) {
+    if (Status status = validate_strategy_name(s, &reference); !status.ok()) {
+      return report_error(status);
+    }
+  }
+  const bool has_groundtruth = reference.groundtruth.has_value();
+  if (!has_groundtruth) {
+    report_warning(args.sequence + " has no ground truth: metrics are omitted, only timings and "
+                   "inlier ratios are reported");
+  }
+
+  // Run the matrix: cells pulled by workers; each result lands in its own slot, so the output
+  // does not depend on --jobs.
+  std::vector<Cell> cells;
+  for (std::size_t r = 0; r < sequences.size(); ++r) {
+    for (std::size_t s = 0; s < strategies.size(); ++s) cells.push_back({s, r, {}, {}, NAN, {}});
+  }
+  const InterruptGuard interrupt;
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> scans_done{0};
+  std::size_t scans_total = 0;
+  for (const Cell& c : cells) scans_total += sequences[c.run].size();
+  std::mutex progress_mutex;
+  Progress progress("compare", scans_total, show);
+  auto worker = [&] {
+    for (std::size_t i = next++; i < cells.size(); i = next++) {
+      Cell& cell = cells[i];
+      const LoadedSequence& sequence = sequences[cell.run];
+      std::size_t reported = 0;
+      Result<OdometryRun> run = run_odometry(
+          sequence, strategies[cell.strategy], *params, &interrupt.flag(), [&](std::size_t done) {
+            const std::size_t total = scans_done += done - reported;
+            reported = done;
+            if (done % 25 == 0) {
+              const std::lock_guard lock(progress_mutex);
+              progress.update(total);
+            }
+          });
+      if (!run.ok()) {
+        cell.status = run.status();
+        continue;
+      }
+      if (sequence.groundtruth) {
+        Result<std::vector<eval::SegmentErrors>> rpe =
+            eval::relative_pose_error(*sequence.groundtruth, run->trajectory, args.lengths);
+        Result<eval::AteResult> ate = eval::absolute_trajectory_error(
+            *sequence.groundtruth, run->trajectory, eval::Alignment::kSE3);
+        if (!rpe.ok() || !ate.ok()) {
+          cell.status = rpe.ok() ? ate.status() : rpe.status();
+          continue;
+        }
+        cell.rpe = std::move(*rpe);
+        cell.ate_rmse_m = ate->rmse_m;
+      }
+      // Per-strategy files are complete or absent: written (atomically) only after the run.
+      std::string dir = (std::filesystem::path(args.out) / folder_name(strategies[cell.strategy]))
+                            .string();
+      if (sequences.size() > 1) {
+        dir = (std::filesystem::path(dir) / ("seed" + std::to_string(*seeds[cell.run]))).string();
+      }
+      if (Status s = write_odometry_outputs(*run, sequence, dir); !s.ok()) {
+        cell.status = s;
+        continue;
+      }
+      cell.odometry = std::move(*run);
+    }
+  };
+  const int jobs = std::min<int>(resolve_thread_count(args.jobs), static_cast<int>(cells.size()));
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  progress.finish();
+  if (interrupt.interrupted()) {
+    return report_error("interrupted: completed strategies' folders are in " + args.out +
+                        "; no summary was written");
+  }
+  for (const Cell& c : cells) {
+    if (!c.status.ok()) {
+      return report_error("strategy '" + strategies[c.strategy] + "': " + c.status.message());
+    }
+  }
+
+  // Summaries, in the order of the strategy list.
+  std::vector<StrategySummary> summaries;
+  for (std::size_t s = 0; s < strategies.size(); ++s) {
+    std::vector<const Cell*> mine;
+    for (const Cell& c : cells) {
+      if (c.strategy == s) mine.push_back(&c);
+    }
+    summaries.push_back(summarise(strategies[s], mine, args.lengths));
+  }
+  const bool repeated = sequences.size() > 1;
+  const auto none = std::find(strategies.begin(), strategies.end(), "none");
+  const StrategySummary* baseline =
+      none == strategies.end() ? nullptr : &summaries[static_cast<std::size_t>(none - strategies.begin())];
+
+  // summary.json
+  io::Json summary = io::Json::object();
+  summary["sequence"] = args.sequence;
+  io::Json seed_list = io::Json::array();
+  for (const auto& s : seeds) {
+    if (s) seed_list.push_back(*s);
+  }
+  summary["seeds"] = seed_list;
+  summary["scans"] = reference.size();
+  summary["lengths"] = io::Json::array_of(args.lengths);
+  io::Json settings = io::Json::object();
+  settings["mode"] = args.options.mode;
+  settings["doppler_prior"] = args.options.doppler_prior;
+  settings["remove_moving"] = args.options.remove_moving;
+  settings["keyframes"] = args.options.keyframes;
+  settings["gate_m"] = args.options.gate_m;
+  settings["euclidean_epsilon_m"] = args.options.euclidean_epsilon_m;
+  settings["mahalanobis_tau"] = args.options.mahalanobis_tau;
+  settings["association_sigma_m"] = args.options.association_sigma_m;
+  summary["odometry"] = settings;
+  io::Json list = io::Json::array();
+  for (const StrategySummary& s : summaries) {
+    io::Json j = io::Json::object();
+    j["name"] = s.name;
+    if (s.has_metrics) {
+      j["rpe"] = rpe_to_json(s.mean_rpe);
+      j["ate_rmse_m"] = s.ate.mean;
+      if (repeated) {
+        io::Json stds = io::Json::object();
+        for (std::size_t l = 0; l < args.lengths.size(); ++l) {
+          stds[format_length(args.lengths[l])] = s.rpe_trans[l].std;
+        }
+        j["rpe_trans_rmse_std_m"] = stds;
+        j["ate_rmse_std_m"] = s.ate.std;
+      }
+    }
+    j["ms_per_scan"] = s.ms.mean;
+    j["inlier_ratio"] = s.inlier.mean;
+    j["failed_scans"] = s.failed_scans;
+    j["folder"] = folder_name(s.name);
+    list.push_back(std::move(j));
+  }
+  summary["strategies"] = list;
+
+  // summary.csv: one row per (strategy, seed).
+  std::ostringstream csv;
+  csv << "strategy,seed";
+  for (const double l : args.lengths) {
+    const std::string L = format_length(l);
+    csv << ",rpe" << L << "_trans_rmse_m,rpe" << L << "_trans_pct,rpe" << L << "_rot_deg_per_m";
+  }
+  csv << ",ate_rmse_m,ms_per_scan,inlier_ratio,failed_scans\n";
+  for (const Cell& c : cells) {
+    csv << csv_escape(strategies[c.strategy]) << ","
+        << (seeds[c.run] ? std::to_string(*seeds[c.run]) : "");
+    for (std::size_t l = 0; l < args.lengths.size(); ++l) {
+      if (c.rpe.empty() || c.rpe[l].segments == 0) {
+        csv << ",,,";
+      } else {
+        csv << "," << format_number(c.rpe[l].trans_rmse_m) << ","
+            << format_number(c.rpe[l].trans_pct) << "," << format_number(c.rpe[l].rot_deg_per_m);
+      }
+    }
+    csv << "," << (c.rpe.empty() ? "" : format_number(c.ate_rmse_m)) << ","
+        << format_number(c.odometry->ms_per_scan()) << ","
+        << format_number(c.odometry->mean_inlier_ratio()) << "," << c.odometry->failed_frames
+        << "\n";
+  }
+
+  // Plots from the first realisation (RPE curves use the mean over seeds).
+  std::vector<PlotSeries> series;
+  for (std::size_t s = 0; s < strategies.size(); ++s) {
+    const Cell& first = cells[s];  // run 0 comes first in `cells`
+    series.push_back({strategies[s], first.odometry->trajectory, summaries[s].mean_rpe});
+  }
+  const std::filesystem::path out(args.out);
+  std::vector<std::string> plots;
+  const io::Trajectory* gt = has_groundtruth ? &*reference.groundtruth : nullptr;
+  if (Status s = write_trajectory_plot(gt, series, (out / "trajectories.svg").string()); !s.ok()) {
+    return report_error(s);
+  }
+  plots.push_back((out / "trajectories.svg").string());
+  if (has_groundtruth) {
+    if (Status s = write_rpe_plot(series, (out / "rpe.svg").string()); !s.ok()) {
+      return report_error(s);
+    }
+    if (Status s = write_error_time_plot(*gt, series, (out / "error_time.svg").string()); !s.ok()) {
+      return report_error(s);
+    }
+    plots.push_back((out / "rpe.svg").string());
+    plots.push_back((out / "error_time.svg").string());
+  }
+  if (Status s = write_file_atomically((out / "summary.csv").string(), csv.str()); !s.ok()) {
+    return report_error(s);
+  }
+  if (Status s = write_file_atomically((out / "summary.json").string(), summary.dump(1) + "\n");
+      !s.ok()) {
+    return report_error(s);
+  }
+  summary["plots"] = io::Json::array_of(plots);
+  summary["out"] = args.out;
+  if (args.json) {
+    print_json(summary);
+    return kExitOk;
+  }
+
+  // The table: best value per column marked '*'.
+  std::vector<std::string> header{"strategy"};
+  if (has_groundtruth) {
+    for (const double l : args.lengths) header.push_back("RPE " + format_length(l) + "m");
+    header.push_back("rot deg/m@" + format_length(args.lengths.back()));
+    header.push_back("ATE m");
+  }
+  header.push_back("ms/scan");
+  header.push_back("inliers");
+  if (has_groundtruth && baseline) {
+    header.push_back("vs none @" + format_length(args.lengths.front()));
+    header.push_back("vs none @" + format_length(args.lengths.back()));
+  }
+  auto column_best = [&](auto value) {
+    double best = INFINITY;
+    for (const StrategySummary& s : summaries) {
+      const double v = value(s);
+      if (!std::isnan(v)) best = std::min(best, v);
+    }
+    return best;
+  };
+  const std::size_t nl = args.lengths.size();
+  std::vector<double> best_trans(nl);
+  for (std::size_t l = 0; l < nl; ++l) {
+    best_trans[l] = column_best([&](const StrategySummary& s) {
+      return s.has_metrics ? s.rpe_trans[l].mean : NAN;
+    });
+  }
+  const double best_rot =
+      column_best([&](const StrategySummary& s) { return s.has_metrics ? s.rpe_rot[nl - 1].mean : NAN; });
+  const double best_ate =
+      column_best([&](const StrategySummary& s) { return s.has_metrics ? s.ate.mean : NAN; });
+  const double best_ms = column_best([](const StrategySummary& s) { return s.ms.mean; });
+  auto mark = [](std::string text, double v, double best) {
+    return v == best ? text + "*" : text + " ";
+  };
+  Table table(header);
+  for (const StrategySummary& s : summaries) {
+    std::vector<std::string> row{s.name};
+    if (has_groundtruth) {
+      for (std::size_t l = 0; l < nl; ++l) {
+        row.push_back(mark(cell_text(s.rpe_trans[l], 3, repeated), s.rpe_trans[l].mean,
+                           best_trans[l]));
+      }
+      row.push_back(mark(cell_text(s.rpe_rot[nl - 1], 4, repeated), s.rpe_rot[nl - 1].mean,
+                         best_rot));
+      row.push_back(mark(cell_text(s.ate, 2, repeated), s.ate.mean, best_ate));
+    }
+    row.push_back(mark(fixed(s.ms.mean, 1), s.ms.mean, best_ms));
+    row.push_back(s.name == "pcl-gicp" ? "-" : fixed(100.0 * s.inlier.mean, 1) + "%");
+    if (has_groundtruth && baseline) {
+      row.push_back(percent_change(s.rpe_trans[0].mean, baseline->rpe_trans[0].mean));
+      row.push_back(percent_change(s.rpe_trans[nl - 1].mean, baseline->rpe_trans[nl - 1].mean));
+    }
+    table.add_row(row);
+  }
+  std::cout << args.sequence << ": " << reference.size() << " scans";
+  if (repeated) std::cout << ", mean±std over " << sequences.size() << " seeds";
+  std::cout << "; odometry " << args.options.mode
+            << (args.options.doppler_prior ? " + Doppler prior" : "")
+            << (args.options.remove_moving ? " + moving removal" : "") << "\n";
+  if (has_groundtruth) {
+    std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
+  }
+  std::cout << table.to_string();
+  std::cout << "wrote " << (out / "summary.json").string() << ", " << (out / "summary.csv").string()
+            << "\nplots:";
+  for (const std::string& p : plots) std::cout << " " << p;
+  std::cout << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "compare", "Run every strategy on a sequence and print the comparison table");
+  auto args = std::make_shared<CompareArgs>();
+  cmd->add_option("--sequence", args->sequence,
+                  "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
+      ->capture_default_str();
+  std::string defaults;
+  for (const std::string& s : kDefaultStrategies) defaults += (defaults.empty() ? "" : ",") + s;
+  cmd->add_option("--strategies", args->strategies,
+                  "Comma-separated strategies (default: " + defaults + ")")
+      ->delimiter(',');
+  cmd->add_option("--seed", args->seed, "Simulator seed (sim: sequences; default 1)");
+  cmd->add_option("--repeat", args->repeat, "Seeds seed..seed+K-1: mean ± std over K runs")
+      ->capture_default_str();
+  cmd->add_option("--jobs", args->jobs,
+                  "Strategies run in parallel (0 = all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("--lengths", args->lengths, "Segment lengths in metres")
+      ->delimiter(',')
+      ->capture_default_str();
+  add_odometry_options(*cmd, args->options);
+  cmd->add_flag("--json", args->json, "Print summary.json on stdout");
+  cmd->callback([&action, args] { action = [args] { return run_compare(*args); }; });
+}
+
+}  // namespace concord::cli

@@ -1,0 +1,116 @@
+// `concord odometry --sequence DIR|sim:open_pit[?k=v...] --strategy STR --out DIR [--seed S]
+//  [odometry options] [--json]`: radar odometry with one rejection strategy; writes
+// trajectory.tum, trajectory.kitti and stats.json, and prints the metrics when the sequence has
+// ground truth.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "cli_common.h"
+#include "concord/eval/trajectory_metrics.h"
+#include "interrupt.h"
+#include "metrics_json.h"
+#include "odometry_options.h"
+#include "odometry_runner.h"
+#include "progress.h"
+#include "table.h"
+
+namespace concord::cli {
+namespace {
+
+struct OdometryArgs {
+  std::string sequence = "sim:open_pit";
+  std::string strategy = "none";
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  OdometryOptions options;
+  bool json = false;
+};
+
+int run_odometry_command(const OdometryArgs& args) {
+  if (args.out.empty()) return report_error("--out DIR is required");
+  Result<radar_gicp::OdometryParams> params = to_odometry_params(args.options);
+  if (!params.ok()) return report_error(params.status());
+  if (Status s = validate_strategy_name(args.strategy); !s.ok()) return report_error(s);
+  const bool show = !args.json && stderr_is_terminal();
+  Progress loading("loading", 0, show);
+  Result<LoadedSequence> sequence = load_sequence_source(
+      args.sequence, args.seed, [&](std::size_t done, std::size_t) { loading.update(done); });
+  loading.finish();
+  if (!sequence.ok()) return report_error(sequence.status());
+  if (Status s = validate_strategy_name(args.strategy, &*sequence); !s.ok()) {
+    return report_error(s);
+  }
+
+  const InterruptGuard interrupt;
+  Progress progress("odometry " + args.strategy, sequence->size(), show);
+  Result<OdometryRun> run = run_odometry(*sequence, args.strategy, *params, &interrupt.flag(),
+                                         [&](std::size_t done) { progress.update(done); });
+  progress.finish();
+  if (!run.ok()) return report_error(run.status());
+  if (Status s = write_odometry_outputs(*run, *sequence, args.out); !s.ok()) return report_error(s);
+
+  io::Json out = io::Json::object();
+  out["sequence"] = args.sequence;
+  out["strategy"] = args.strategy;
+  out["out"] = args.out;
+  out["scans"] = run->frames.size();
+  out["ms_per_scan"] = run->ms_per_scan();
+  out["failed_scans"] = run->failed_frames;
+  out["degenerate_scans"] = run->degenerate_frames;
+  out["inlier_ratio"] = run->mean_inlier_ratio();
+  std::optional<std::vector<eval::SegmentErrors>> rpe;
+  std::optional<double> ate;
+  if (sequence->groundtruth) {
+    Result<std::vector<eval::SegmentErrors>> r =
+        eval::relative_pose_error(*sequence->groundtruth, run->trajectory, {1, 10, 50, 100});
+    Result<eval::AteResult> a =
+        eval::absolute_trajectory_error(*sequence->groundtruth, run->trajectory,
+                                        eval::Alignment::kSE3);
+    if (r.ok()) rpe = *r;
+    if (a.ok()) ate = a->rmse_m;
+  }
+  if (rpe) out["rpe"] = rpe_to_json(*rpe);
+  if (ate) out["ate_rmse_m"] = *ate;
+  if (args.json) {
+    print_json(out);
+    return kExitOk;
+  }
+  std::cout << run->frames.size() << " scans, " << fixed(run->ms_per_scan(), 2) << " ms/scan, "
+            << run->failed_frames << " failed, " << run->degenerate_frames << " degenerate, "
+            << "inlier ratio " << fixed(run->mean_inlier_ratio(), 3) << "\n";
+  if (rpe) {
+    Table table({"segment m", "segments", "trans RMSE m", "trans %", "rot deg/m"});
+    for (const eval::SegmentErrors& s : *rpe) {
+      table.add_row({format_length(s.length_m), std::to_string(s.segments),
+                     fixed(s.trans_rmse_m, 4), fixed(s.trans_pct, 3), fixed(s.rot_deg_per_m, 5)});
+    }
+    std::cout << table.to_string();
+    if (ate) std::cout << "ATE (SE(3) aligned) RMSE " << fixed(*ate, 4) << " m\n";
+  } else {
+    std::cout << "no ground truth in " << args.sequence << ": metrics omitted\n";
+  }
+  std::cout << "wrote " << args.out << "/trajectory.tum, trajectory.kitti, stats.json\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_odometry_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("odometry", "Radar odometry on a sequence with one strategy");
+  auto args = std::make_shared<OdometryArgs>();
+  cmd->add_option("--sequence", args->sequence,
+                  "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
+      ->capture_default_str();
+  cmd->add_option("--strategy", args->strategy,
+                  "Rejection strategy (none, mest:tukey, pcm:mahalanobis:exact, ...), pcl-gicp "
+                  "or oracle")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("--seed", args->seed, "Simulator seed (sim: sequences)");
+  add_odometry_options(*cmd, args->options);
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->callback([&action, args] { action = [args] { return run_odometry_command(*args); }; });
+}
+
+}  // namespace concord::cli

@@ -1,0 +1,24 @@
+#include "metrics_json.h"
+
+#include "cli_common.h"
+
+namespace concord::cli {
+
+io::Json rpe_to_json(const std::vector<eval::SegmentErrors>& rpe) {
+  io::Json out = io::Json::object();
+  for (const eval::SegmentErrors& s : rpe) {
+    io::Json j = io::Json::object();
+    j["trans_rmse_m"] = s.trans_rmse_m;
+    j["trans_mean_m"] = s.trans_mean_m;
+    j["trans_median_m"] = s.trans_median_m;
+    j["trans_pct"] = s.trans_pct;
+    j["rot_rmse_deg"] = s.rot_rmse_deg;
+    j["rot_mean_deg"] = s.rot_mean_deg;
+    j["rot_deg_per_m"] = s.rot_deg_per_m;
+    j["segments"] = s.segments;
+    out[format_length(s.length_m)] = j;
+  }
+  return out;
+}
+
+}  // namespace concord::cli

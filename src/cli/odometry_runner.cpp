@@ -1,0 +1,195 @@
+#include "odometry_runner.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "concord/radar_gicp/pcl_gicp.h"
+
+namespace concord::cli {
+namespace {
+
+bool is_special(const std::string& name) { return name == "pcl-gicp" || name == "oracle"; }
+
+// The static-labelled detections of one scan.
+Result<PointCloud> static_only(const PointCloud& scan, const std::vector<io::DetectionLabel>& labels,
+                               std::size_t index) {
+  if (labels.size() != scan.size()) {
+    return invalid_input("scan " + std::to_string(index) + " has " + std::to_string(scan.size()) +
+                         " detections but " + std::to_string(labels.size()) + " labels");
+  }
+  PointCloud out;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (labels[i] != io::DetectionLabel::kStatic) continue;
+    out.points.push_back(scan.points[i]);
+    if (scan.has_intensity()) out.intensity.push_back(scan.intensity[i]);
+    if (scan.has_doppler()) out.doppler.push_back(scan.doppler[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+double OdometryRun::mean_inlier_ratio() const {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const radar_gicp::OdometryFrame& f : frames) {
+    if (f.correspondences == 0 || !f.status.ok()) continue;
+    sum += static_cast<double>(f.inliers) / static_cast<double>(f.correspondences);
+    ++n;
+  }
+  return n == 0 ? 0.0 : sum / static_cast<double>(n);
+}
+
+double OdometryRun::ms_per_scan() const {
+  double sum = 0.0;
+  for (const radar_gicp::OdometryFrame& f : frames) sum += f.seconds;
+  return frames.empty() ? 0.0 : 1000.0 * sum / static_cast<double>(frames.size());
+}
+
+Status validate_strategy_name(const std::string& name, const LoadedSequence* sequence) {
+  if (name == "oracle") {
+    return sequence && sequence->labels.empty()
+               ? invalid_argument("strategy 'oracle' needs detection labels, which sequence '" +
+                                  sequence->name + "' does not have")
+               : ok_status();
+  }
+  if (name == "pcl-gicp") return ok_status();
+  Result<RejectionStrategy> parsed = RejectionStrategy::parse(name);
+  if (!parsed.ok()) {
+    return invalid_argument(parsed.status().message() + "; besides rejection strategies: pcl-gicp, oracle");
+  }
+  radar_gicp::GicpParams params;
+  params.strategy = *parsed;
+  return params.validate();
+}
+
+Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::string& strategy,
+                                 const radar_gicp::OdometryParams& base,
+                                 const std::atomic<bool>* cancel,
+                                 const std::function<void(std::size_t)>& progress) {
+  if (Status s = validate_strategy_name(strategy, &sequence); !s.ok()) return s;
+  const auto start = std::chrono::steady_clock::now();
+  radar_gicp::OdometryParams params = base;
+  params.covariance.noise = sequence.noise();
+  std::unique_ptr<radar_gicp::ScanAligner> aligner;
+  if (strategy == "pcl-gicp") {
+    radar_gicp::PclGicpParams pcl;
+    pcl.max_iterations = params.gicp.max_iterations;
+    pcl.max_correspondence_distance_m = params.gicp.max_correspondence_distance_m;
+    pcl.k_neighbors = params.covariance.k_neighbors;
+    aligner = radar_gicp::make_pcl_gicp_aligner(pcl);
+  } else if (!is_special(strategy)) {
+    params.gicp.strategy = *RejectionStrategy::parse(strategy);
+  }
+  const Eigen::Isometry3d initial =
+      sequence.groundtruth && !sequence.groundtruth->empty()
+          ? sequence.groundtruth->front().T_world_sensor
+          : Eigen::Isometry3d::Identity();
+  Result<radar_gicp::RadarOdometry> odometry =
+      radar_gicp::RadarOdometry::create(params, initial, std::move(aligner));
+  if (!odometry.ok()) return odometry.status();
+
+  OdometryRun run;
+  run.strategy = strategy;
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    if (cancel && cancel->load()) return Status(StatusCode::kCancelled, "interrupted");
+    Result<PointCloud> oracle_scan = PointCloud{};
+    if (strategy == "oracle") {
+      oracle_scan = static_only(sequence.scans[i], sequence.labels[i], i);
+      if (!oracle_scan.ok()) return oracle_scan.status();
+    }
+    const PointCloud& scan = strategy == "oracle" ? *oracle_scan : sequence.scans[i];
+    Result<radar_gicp::OdometryFrame> frame = odometry->process(scan, sequence.times[i]);
+    if (!frame.ok()) {
+      return Status(frame.status().code(),
+                    sequence.name + " scan " + std::to_string(i) + ": " + frame.status().message());
+    }
+    if (!frame->status.ok() && frame->status.code() != StatusCode::kNotConverged) {
+      ++run.failed_frames;
+    }
+    if (frame->degenerate) ++run.degenerate_frames;
+    run.trajectory.push_back({frame->time, frame->T_world_sensor});
+    run.frames.push_back(std::move(*frame));
+    if (progress) progress(i + 1);
+  }
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence) {
+  io::Json out = io::Json::object();
+  out["sequence"] = sequence.name;
+  out["strategy"] = run.strategy;
+  out["scans"] = run.frames.size();
+  out["seconds"] = run.seconds;
+  out["ms_per_scan"] = run.ms_per_scan();
+  out["failed_scans"] = run.failed_frames;
+  out["degenerate_scans"] = run.degenerate_frames;
+  out["inlier_ratio"] = run.mean_inlier_ratio();
+  io::Json frames = io::Json::array();
+  for (std::size_t i = 0; i < run.frames.size(); ++i) {
+    const radar_gicp::OdometryFrame& f = run.frames[i];
+    io::Json j = io::Json::object();
+    j["index"] = i;
+    j["time"] = f.time;
+    j["status"] = std::string(to_string(f.status.code()));
+    if (!f.status.ok()) j["message"] = f.status.message();
+    j["detections"] = f.detections;
+    j["points"] = f.points;
+    j["correspondences"] = f.correspondences;
+    j["inliers"] = f.inliers;
+    j["iterations"] = f.iterations;
+    j["degenerate"] = f.degenerate;
+    j["keyframe"] = f.keyframe;
+    if (f.ego_velocity) {
+      j["ego_velocity"] = io::Json::array_of(std::vector<double>{
+          f.ego_velocity->x(), f.ego_velocity->y(), f.ego_velocity->z()});
+    }
+    io::Json t = io::Json::object();
+    t["association"] = f.timings.association_s;
+    t["graph"] = f.timings.graph_s;
+    t["clique"] = f.timings.clique_s;
+    t["solve"] = f.timings.solve_s;
+    t["total"] = f.seconds;
+    j["seconds"] = t;
+    frames.push_back(std::move(j));
+  }
+  out["frames"] = std::move(frames);
+  return out;
+}
+
+Status write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) return io_error(temporary + ": cannot open for writing");
+    file << text;
+    file.flush();
+    if (!file) return io_error(temporary + ": write failed");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) return io_error(path + ": cannot rename into place: " + error.message());
+  return ok_status();
+}
+
+Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequence,
+                              const std::string& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) return io_error(directory + ": cannot create folder: " + error.message());
+  const std::filesystem::path dir(directory);
+  // Trajectories go through the io writers into temporaries, then into place.
+  const std::string tum = (dir / "trajectory.tum").string();
+  const std::string kitti = (dir / "trajectory.kitti").string();
+  if (Status s = io::write_tum(run.trajectory, tum + ".tmp"); !s.ok()) return s;
+  if (Status s = io::write_kitti(run.trajectory, kitti + ".tmp"); !s.ok()) return s;
+  std::filesystem::rename(tum + ".tmp", tum, error);
+  if (!error) std::filesystem::rename(kitti + ".tmp", kitti, error);
+  if (error) return io_error(directory + ": cannot rename trajectories: " + error.message());
+  return write_file_atomically((dir / "stats.json").string(),
+                               odometry_stats_json(run, sequence).dump(1) + "\n");
+}
+
+}  // namespace concord::cli

@@ -1,0 +1,53 @@
+// One odometry run of one strategy over a loaded sequence: what `concord odometry` does once and
+// `concord compare` does per strategy (and seed). Strategy names are RejectionStrategy strings
+// plus two rows that are not rejection strategies:
+//   pcl-gicp  PCL's GICP on the same filtered scans and submaps (the outside peer)
+//   oracle    plain GICP on the detections labelled static only (needs labels: simulated data);
+//             the accuracy any rejection strategy could at best reach
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "concord/io/json.h"
+#include "concord/radar_gicp/odometry.h"
+#include "sequence_source.h"
+
+namespace concord::cli {
+
+struct OdometryRun {
+  std::string strategy;
+  io::Trajectory trajectory;                       // T_world_sensor at the scan times
+  std::vector<radar_gicp::OdometryFrame> frames;
+  double seconds = 0.0;                            // wall time of the whole run
+  std::size_t failed_frames = 0;                   // registration failed, prediction kept
+  std::size_t degenerate_frames = 0;
+  double mean_inlier_ratio() const;                // inliers / correspondences, registered frames
+  double ms_per_scan() const;
+};
+
+// Checks a strategy name without running it (the message lists the valid forms); with a
+// sequence, also that it has what the strategy needs (labels for the oracle).
+Status validate_strategy_name(const std::string& name, const LoadedSequence* sequence = nullptr);
+
+// `base` supplies everything but the strategy (and the sensor noise, taken from the sequence).
+// Fails with kInvalidArgument for a bad name, kCancelled when `cancel` was set mid-run.
+Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::string& strategy,
+                                 const radar_gicp::OdometryParams& base,
+                                 const std::atomic<bool>* cancel = nullptr,
+                                 const std::function<void(std::size_t)>& progress = {});
+
+// stats.json of a run: totals, then one object per scan.
+io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence);
+
+// Writes trajectory.tum, trajectory.kitti and stats.json into `directory` (created), each
+// through a temporary file renamed into place, so an interrupted write leaves no partial file.
+Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequence,
+                              const std::string& directory);
+
+// Writes `text` to `path` via `path.tmp` and a rename.
+Status write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace concord::cli

@@ -1,0 +1,216 @@
+// Doppler ego-velocity, the Doppler motion prior, radar odometry and the PCL GICP baseline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "concord/core/random.h"
+#include "concord/radar/measurement_model.h"
+#include "concord/radar_gicp/ego_velocity.h"
+#include "concord/radar_gicp/odometry.h"
+#include "concord/radar_gicp/pcl_gicp.h"
+#include "concord/sim/simulator.h"
+
+namespace concord::radar_gicp {
+namespace {
+
+// Static detections in a 120 deg x 30 deg field of view with the exact Doppler of velocity v
+// plus noise, and a fraction of detections with random Doppler (movers, clutter).
+PointCloud doppler_scan(const Eigen::Vector3d& v, double outlier_fraction, std::uint64_t seed,
+                        std::vector<bool>* is_static = nullptr) {
+  Rng rng(seed);
+  PointCloud c;
+  for (int i = 0; i < 300; ++i) {
+    const radar::SphericalPoint s{rng.uniform(5.0, 100.0), rng.uniform(-1.05, 1.05),
+                                  rng.uniform(-0.26, 0.26)};
+    const Eigen::Vector3d p = radar::spherical_to_cartesian(s);
+    const bool outlier = rng.uniform() < outlier_fraction;
+    const double d = outlier ? rng.uniform(-12.0, 12.0)
+                             : radar::static_point_doppler(p, v) + 0.05 * rng.normal();
+    c.points.push_back(p);
+    c.doppler.push_back(static_cast<float>(d));
+    if (is_static) is_static->push_back(!outlier);
+  }
+  return c;
+}
+
+TEST(EgoVelocity, RecoversTheVelocityDespiteMovingDetections) {
+  for (const double fraction : {0.0, 0.3, 0.6}) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      const Eigen::Vector3d v(8.0, 0.4 * std::sin(seed), 0.1);
+      std::vector<bool> truth;
+      const Result<EgoVelocity> est = estimate_ego_velocity(doppler_scan(v, fraction, seed, &truth),
+                                                            EgoVelocityParams{});
+      ASSERT_TRUE(est.ok()) << est.status().message();
+      // 0.05 m/s Doppler noise over ~100-300 detections, mostly in front: a few cm/s.
+      EXPECT_LT((est->velocity - v).norm(), 0.1) << "fraction " << fraction << " seed " << seed;
+      // The reported covariance is consistent with that error (within 5 sigma per axis).
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_LT(std::abs(est->velocity(k) - v(k)), 5.0 * std::sqrt(est->covariance(k, k)) + 1e-3);
+      }
+      std::size_t wrong = 0;
+      for (std::size_t i = 0; i < truth.size(); ++i) wrong += est->is_static[i] != truth[i];
+      // Random Doppler values within the inlier band of 0.3 m/s are indistinguishable: allow 5%.
+      EXPECT_LT(wrong, truth.size() / 20) << "fraction " << fraction;
+    }
+  }
+}
+
+TEST(EgoVelocity, BadInputGivesAClearStatus) {
+  PointCloud no_doppler;
+  no_doppler.points = {{10, 0, 0}, {0, 10, 0}, {0, 0, 10}, {10, 10, 0}};
+  EXPECT_EQ(estimate_ego_velocity(no_doppler, {}).status().code(), StatusCode::kInvalidInput);
+  PointCloud two = doppler_scan({5, 0, 0}, 0.0, 1);
+  two.points.resize(2);
+  two.doppler.resize(2);
+  EXPECT_EQ(estimate_ego_velocity(two, {}).status().code(), StatusCode::kTooFewCorrespondences);
+  // Every detection in one direction: the lateral velocity is unobservable.
+  PointCloud line;
+  for (int i = 1; i <= 50; ++i) {
+    line.points.push_back({10.0 * i, 0, 0});
+    line.doppler.push_back(-5.0f);
+  }
+  EXPECT_EQ(estimate_ego_velocity(line, {}).status().code(), StatusCode::kDegenerate);
+}
+
+// A corridor: floor and two long parallel walls along x. Geometry fixes y, z, roll, pitch and
+// yaw but leaves translation along x free.
+PointCloud corridor(std::uint64_t seed) {
+  Rng rng(seed);
+  PointCloud c;
+  for (int i = 0; i < 600; ++i) {
+    const double x = rng.uniform(-40.0, 40.0);
+    switch (i % 3) {
+      case 0: c.points.push_back({x, rng.uniform(-4.0, 4.0), -2.0}); break;
+      case 1: c.points.push_back({x, -4.0, rng.uniform(-2.0, 3.0)}); break;
+      default: c.points.push_back({x, 4.0, rng.uniform(-2.0, 3.0)}); break;
+    }
+  }
+  return c;
+}
+
+TEST(MotionPrior, ResolvesTheAlongTrackDegeneracyOfACorridor) {
+  const Result<PreparedCloud> target = prepare_cloud(corridor(1), {});
+  const Result<PreparedCloud> source = prepare_cloud(corridor(2), {});
+  ASSERT_TRUE(target.ok() && source.ok());
+  // Truth: the source frame is 0.8 m further along x; the guess is 0.3 m short of it.
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
+  Eigen::Isometry3d guess = truth;
+  guess.translation().x() -= 0.3;
+  GicpParams params;
+  const GicpResult geometry_only = align(*source, *target, guess, params);
+  // Different samples of the same walls: nothing pulls x towards the truth.
+  EXPECT_GT(std::abs(geometry_only.T_target_source.translation().x() - 0.8), 0.1);
+  EXPECT_LT(geometry_only.hessian_eigenvalues(0), 1e-3 * geometry_only.hessian_eigenvalues(5));
+
+  MotionPrior prior;  // velocity 8 m/s over 0.1 s, trapezoid halves from the same velocity
+  prior.origin = Eigen::Vector3d(0.4, 0.0, 0.0);
+  prior.body_offset = Eigen::Vector3d(0.4, 0.0, 0.0);
+  prior.sqrt_information = Eigen::Matrix3d::Identity() / 0.02;
+  params.motion_prior = prior;
+  const GicpResult with_prior = align(*source, *target, guess, params);
+  ASSERT_TRUE(with_prior.status.ok()) << with_prior.status.message();
+  EXPECT_LT((with_prior.T_target_source.translation() - truth.translation()).norm(), 0.03);
+  EXPECT_FALSE(with_prior.degenerate);
+  // The prior's information enters the Hessian: the along-track variance can be no larger than
+  // the prior's own (0.02 m)^2, and the geometry adds next to nothing to it.
+  EXPECT_GT(with_prior.covariance(0, 0), 0.0);
+  EXPECT_LE(with_prior.covariance(0, 0), 0.02 * 0.02 * 1.0001);
+  EXPECT_GT(with_prior.covariance(0, 0), 0.5 * 0.02 * 0.02);
+
+  params.motion_prior->origin.x() = NAN;
+  EXPECT_EQ(align(*source, *target, guess, params).status.code(), StatusCode::kInvalidArgument);
+}
+
+sim::SimulatedSequence clean_drive(int frames) {
+  sim::SimParams p;
+  p.frames = frames;
+  p.radar.clutter_rate = 0.0;
+  p.radar.ghost_rate = 0.0;
+  p.radar.trucks = 0;
+  Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
+  EXPECT_TRUE(seq.ok());
+  return std::move(*seq);
+}
+
+OdometryParams odometry_params(const sim::SimulatedSequence& seq) {
+  OdometryParams params;
+  params.covariance.noise = radar::RadarNoise::from_degrees(
+      seq.meta.sigma_range_m, seq.meta.sigma_azimuth_deg, seq.meta.sigma_elevation_deg);
+  params.doppler_prior = true;
+  return params;
+}
+
+std::vector<Eigen::Isometry3d> run(const sim::SimulatedSequence& seq, const OdometryParams& params,
+                                   std::unique_ptr<ScanAligner> aligner = nullptr) {
+  Result<RadarOdometry> odometry =
+      RadarOdometry::create(params, seq.groundtruth.front().T_world_sensor, std::move(aligner));
+  EXPECT_TRUE(odometry.ok());
+  std::vector<Eigen::Isometry3d> poses;
+  for (std::size_t i = 0; i < seq.scans.size(); ++i) {
+    Result<OdometryFrame> frame = odometry->process(seq.scans[i], seq.times[i]);
+    EXPECT_TRUE(frame.ok()) << frame.status().message();
+    if (!frame.ok()) break;
+    poses.push_back(frame->T_world_sensor);
+  }
+  return poses;
+}
+
+TEST(RadarOdometry, TracksACleanSimulatedDriveWithTheDopplerPrior) {
+  const sim::SimulatedSequence seq = clean_drive(40);
+  const std::vector<Eigen::Isometry3d> poses = run(seq, odometry_params(seq));
+  ASSERT_EQ(poses.size(), seq.scans.size());
+  // 40 frames of a 8 m/s drive (31 m): the end point within 1% of the distance travelled.
+  const Eigen::Isometry3d error = seq.groundtruth.back().T_world_sensor.inverse() * poses.back();
+  EXPECT_LT(error.translation().norm(), 0.31);
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / M_PI, 2.0);
+}
+
+TEST(RadarOdometry, IsDeterministicAndScanToScanRuns) {
+  const sim::SimulatedSequence seq = clean_drive(15);
+  OdometryParams params = odometry_params(seq);
+  params.gicp.strategy = *RejectionStrategy::parse("pcm:mahalanobis:exact");
+  const auto a = run(seq, params), b = run(seq, params);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].matrix() == b[i].matrix());
+  params.mode = OdometryMode::kScanToScan;
+  EXPECT_EQ(run(seq, params).size(), seq.scans.size());
+}
+
+TEST(RadarOdometry, BadScansAreReportedNotFatal) {
+  const sim::SimulatedSequence seq = clean_drive(4);
+  Result<RadarOdometry> odometry =
+      RadarOdometry::create(odometry_params(seq), Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(odometry.ok());
+  ASSERT_TRUE(odometry->process(seq.scans[0], 0.0).ok());
+  // An empty scan: the prediction is kept, the frame says why.
+  Result<OdometryFrame> empty = odometry->process(PointCloud{}, 0.1);
+  ASSERT_TRUE(empty.ok());
+  EXPECT_FALSE(empty->status.ok());
+  EXPECT_TRUE(empty->T_world_sensor.matrix().allFinite());
+  // Time going backwards and NaN points are input errors.
+  EXPECT_EQ(odometry->process(seq.scans[1], 0.05).status().code(), StatusCode::kInvalidArgument);
+  PointCloud nan_scan = seq.scans[1];
+  nan_scan.points[3].x() = NAN;
+  EXPECT_EQ(odometry->process(nan_scan, 0.2).status().code(), StatusCode::kInvalidInput);
+  EXPECT_TRUE(odometry->process(seq.scans[2], 0.2).ok());
+  OdometryParams bad = odometry_params(seq);
+  bad.submap_keyframes = 0;
+  EXPECT_EQ(RadarOdometry::create(bad, Eigen::Isometry3d::Identity()).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
+TEST(RadarOdometry, PclGicpPlugsInAsTheAligner) {
+  const sim::SimulatedSequence seq = clean_drive(10);
+  const std::vector<Eigen::Isometry3d> poses =
+      run(seq, odometry_params(seq), make_pcl_gicp_aligner(PclGicpParams{}));
+  ASSERT_EQ(poses.size(), seq.scans.size());
+  for (const Eigen::Isometry3d& p : poses) EXPECT_TRUE(p.matrix().allFinite());
+  // Tiny clouds give a status, not a crash.
+  const GicpResult tiny = pcl_gicp_align({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {1, 0, 0}},
+                                         Eigen::Isometry3d::Identity(), PclGicpParams{});
+  EXPECT_EQ(tiny.status.code(), StatusCode::kTooFewCorrespondences);
+}
+
+}  // namespace
+}  // namespace concord::radar_gicp
