@@ -27,10 +27,17 @@ namespace {
 
 // The default matrix of issue #6: plain GICP, each M-estimator, PCM with both invariants and
 // both clique solvers, PCL's GICP, and the label oracle (dropped when there are no labels).
-const std::vector<std::string> kDefaultStrategies{
-    "none",        "mest:huber",          "mest:cauchy",         "mest:gm",
-    "mest:tukey",  "pcm:euclidean:exact", "pcm:euclidean:greedy", "pcm:mahalanobis:exact",
-    "pcm:mahalanobis:greedy", "pcl-gicp", "oracle"};
+const std::vector<std::string> kDefaultStrategies{"none",
+                                                  "mest:huber",
+                                                  "mest:cauchy",
+                                                  "mest:gm",
+                                                  "mest:tukey",
+                                                  "pcm:euclidean:exact",
+                                                  "pcm:euclidean:greedy",
+                                                  "pcm:mahalanobis:exact",
+                                                  "pcm:mahalanobis:greedy",
+                                                  "pcl-gicp",
+                                                  "oracle"};
 
 struct CompareArgs {
   std::string sequence = "sim:open_pit";
@@ -173,11 +180,11 @@ int run_compare(const CompareArgs& args) {
         simulated && (args.seed || args.repeat > 1)
             ? std::optional<std::uint64_t>(first_seed + static_cast<std::uint64_t>(r))
             : std::nullopt;
-    Progress loading(simulated ? "simulating seed " + std::to_string(seed.value_or(1))
-                               : "loading",
+    Progress loading(simulated ? "simulating seed " + std::to_string(seed.value_or(1)) : "loading",
                      0, show);
     Result<LoadedSequence> sequence = load_sequence_source(
-        args.sequence, seed, [&](std::size_t done, std::size_t) { loading.update(done); });
+        args.sequence, seed,
+        [&](std::size_t done, std::size_t total) { loading.update(done, total); });
     loading.finish();
     if (!sequence.ok()) return report_error(sequence.status());
     sequences.push_back(std::move(*sequence));
@@ -198,7 +205,8 @@ int run_compare(const CompareArgs& args) {
   }
   const bool has_groundtruth = reference.groundtruth.has_value();
   if (!has_groundtruth) {
-    report_warning(args.sequence + " has no ground truth: metrics are omitted, only timings and "
+    report_warning(args.sequence +
+                   " has no ground truth: metrics are omitted, only timings and "
                    "inlier ratios are reported");
   }
 
@@ -246,8 +254,8 @@ int run_compare(const CompareArgs& args) {
         cell.ate_rmse_m = ate->rmse_m;
       }
       // Per-strategy files are complete or absent: written (atomically) only after the run.
-      std::string dir = (std::filesystem::path(args.out) / folder_name(strategies[cell.strategy]))
-                            .string();
+      std::string dir =
+          (std::filesystem::path(args.out) / folder_name(strategies[cell.strategy])).string();
       if (sequences.size() > 1) {
         dir = (std::filesystem::path(dir) / ("seed" + std::to_string(*seeds[cell.run]))).string();
       }
@@ -286,7 +294,8 @@ int run_compare(const CompareArgs& args) {
   const bool repeated = sequences.size() > 1;
   const auto none = std::find(strategies.begin(), strategies.end(), "none");
   const StrategySummary* baseline =
-      none == strategies.end() ? nullptr : &summaries[static_cast<std::size_t>(none - strategies.begin())];
+      none == strategies.end() ? nullptr
+                               : &summaries[static_cast<std::size_t>(none - strategies.begin())];
 
   // summary.json
   io::Json summary = io::Json::object();
@@ -418,12 +427,11 @@ int run_compare(const CompareArgs& args) {
   const std::size_t nl = args.lengths.size();
   std::vector<double> best_trans(nl);
   for (std::size_t l = 0; l < nl; ++l) {
-    best_trans[l] = column_best([&](const StrategySummary& s) {
-      return s.has_metrics ? s.rpe_trans[l].mean : NAN;
-    });
+    best_trans[l] = column_best(
+        [&](const StrategySummary& s) { return s.has_metrics ? s.rpe_trans[l].mean : NAN; });
   }
-  const double best_rot =
-      column_best([&](const StrategySummary& s) { return s.has_metrics ? s.rpe_rot[nl - 1].mean : NAN; });
+  const double best_rot = column_best(
+      [&](const StrategySummary& s) { return s.has_metrics ? s.rpe_rot[nl - 1].mean : NAN; });
   const double best_ate =
       column_best([&](const StrategySummary& s) { return s.has_metrics ? s.ate.mean : NAN; });
   const double best_ms = column_best([](const StrategySummary& s) { return s.ms.mean; });
@@ -435,11 +443,11 @@ int run_compare(const CompareArgs& args) {
     std::vector<std::string> row{s.name};
     if (has_groundtruth) {
       for (std::size_t l = 0; l < nl; ++l) {
-        row.push_back(mark(cell_text(s.rpe_trans[l], 3, repeated), s.rpe_trans[l].mean,
-                           best_trans[l]));
+        row.push_back(
+            mark(cell_text(s.rpe_trans[l], 3, repeated), s.rpe_trans[l].mean, best_trans[l]));
       }
-      row.push_back(mark(cell_text(s.rpe_rot[nl - 1], 4, repeated), s.rpe_rot[nl - 1].mean,
-                         best_rot));
+      row.push_back(
+          mark(cell_text(s.rpe_rot[nl - 1], 4, repeated), s.rpe_rot[nl - 1].mean, best_rot));
       row.push_back(mark(cell_text(s.ate, 2, repeated), s.ate.mean, best_ate));
     }
     row.push_back(mark(fixed(s.ms.mean, 1), s.ms.mean, best_ms));
@@ -469,8 +477,8 @@ int run_compare(const CompareArgs& args) {
 }  // namespace
 
 void add_compare_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand(
-      "compare", "Run every strategy on a sequence and print the comparison table");
+  auto* cmd = app.add_subcommand("compare",
+                                 "Run every strategy on a sequence and print the comparison table");
   auto args = std::make_shared<CompareArgs>();
   cmd->add_option("--sequence", args->sequence,
                   "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")

@@ -35,7 +35,8 @@ int run_odometry_command(const OdometryArgs& args) {
   const bool show = !args.json && stderr_is_terminal();
   Progress loading("loading", 0, show);
   Result<LoadedSequence> sequence = load_sequence_source(
-      args.sequence, args.seed, [&](std::size_t done, std::size_t) { loading.update(done); });
+      args.sequence, args.seed,
+      [&](std::size_t done, std::size_t total) { loading.update(done, total); });
   loading.finish();
   if (!sequence.ok()) return report_error(sequence.status());
   if (Status s = validate_strategy_name(args.strategy, &*sequence); !s.ok()) {
@@ -64,9 +65,8 @@ int run_odometry_command(const OdometryArgs& args) {
   if (sequence->groundtruth) {
     Result<std::vector<eval::SegmentErrors>> r =
         eval::relative_pose_error(*sequence->groundtruth, run->trajectory, {1, 10, 50, 100});
-    Result<eval::AteResult> a =
-        eval::absolute_trajectory_error(*sequence->groundtruth, run->trajectory,
-                                        eval::Alignment::kSE3);
+    Result<eval::AteResult> a = eval::absolute_trajectory_error(
+        *sequence->groundtruth, run->trajectory, eval::Alignment::kSE3);
     if (r.ok()) rpe = *r;
     if (a.ok()) ate = a->rmse_m;
   }

@@ -124,9 +124,9 @@ int run_register(const RegisterArgs& args) {
     print_json(out);
     return kExitOk;
   }
-  std::cout << "T_target_source (" << method_label << ", " << r.iterations
-            << " iterations, " << r.inliers.size() << "/" << r.correspondences
-            << " matches kept, " << fixed(seconds * 1e3, 1) << " ms):\n";
+  std::cout << "T_target_source (" << method_label << ", " << r.iterations << " iterations, "
+            << r.inliers.size() << "/" << r.correspondences << " matches kept, "
+            << fixed(seconds * 1e3, 1) << " ms):\n";
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 4; ++col) std::cout << (col ? " " : "  ") << fixed(m(row, col), 6);
     std::cout << "\n";
@@ -137,16 +137,19 @@ int run_register(const RegisterArgs& args) {
 }  // namespace
 
 void add_register_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("register", "Register two point clouds (GICP, GICP + PCM, PCL's GICP)");
+  auto* cmd =
+      app.add_subcommand("register", "Register two point clouds (GICP, GICP + PCM, PCL's GICP)");
   auto args = std::make_shared<RegisterArgs>();
   cmd->add_option("--source", args->source, "Source cloud (.pcd, .csv, or KITTI .bin)")->required();
   cmd->add_option("--target", args->target, "Target cloud")->required();
   cmd->add_option("--method", args->method, "gicp | gicp-pcm | pcl-gicp")
       ->check(CLI::IsMember({"gicp", "gicp-pcm", "pcl-gicp"}))
       ->capture_default_str();
-  cmd->add_option("--strategy", args->strategy,
-                  "Rejection strategy (default: none for gicp, pcm:mahalanobis:exact for gicp-pcm)");
-  cmd->add_option("--voxel", args->voxel_m, "Voxel leaf size in m (0 = none)")->capture_default_str();
+  cmd->add_option(
+      "--strategy", args->strategy,
+      "Rejection strategy (default: none for gicp, pcm:mahalanobis:exact for gicp-pcm)");
+  cmd->add_option("--voxel", args->voxel_m, "Voxel leaf size in m (0 = none)")
+      ->capture_default_str();
   cmd->add_option("--max-correspondence-distance", args->max_distance_m, "Association gate (m)")
       ->capture_default_str();
   cmd->add_option("--neighbors", args->neighbors, "k for the k-NN point covariances")

@@ -31,7 +31,8 @@ struct Box {
 
 std::vector<Eigen::Vector2d> xy(const io::Trajectory& trajectory) {
   std::vector<Eigen::Vector2d> out;
-  for (const io::StampedPose& p : trajectory) out.push_back(p.T_world_sensor.translation().head<2>());
+  for (const io::StampedPose& p : trajectory)
+    out.push_back(p.T_world_sensor.translation().head<2>());
   return out;
 }
 

@@ -19,8 +19,8 @@ struct PlotSeries {
   std::vector<eval::SegmentErrors> rpe;  // mean over seeds when repeated
 };
 
-Status write_trajectory_plot(const io::Trajectory* groundtruth, const std::vector<PlotSeries>& series,
-                             const std::string& path);
+Status write_trajectory_plot(const io::Trajectory* groundtruth,
+                             const std::vector<PlotSeries>& series, const std::string& path);
 Status write_rpe_plot(const std::vector<PlotSeries>& series, const std::string& path);
 Status write_error_time_plot(const io::Trajectory& groundtruth,
                              const std::vector<PlotSeries>& series, const std::string& path);

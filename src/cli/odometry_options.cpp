@@ -13,20 +13,22 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
                    "Use the Doppler ego-velocity as a prior on the translation");
   command.add_option("--keyframes", o.keyframes, "Keyframes in the sliding submap")
       ->capture_default_str();
-  command.add_option("--keyframe-distance", o.keyframe_distance_m,
-                     "Travel (m) between keyframes")
+  command.add_option("--keyframe-distance", o.keyframe_distance_m, "Travel (m) between keyframes")
       ->capture_default_str();
   command.add_option("--gate", o.gate_m, "Association gate (m)")->capture_default_str();
   command.add_option("--max-iterations", o.max_iterations, "ICP iterations per scan")
       ->capture_default_str();
-  command.add_option("--epsilon", o.euclidean_epsilon_m,
-                     "Default threshold (m) of the euclidean invariant")
+  command
+      .add_option("--epsilon", o.euclidean_epsilon_m,
+                  "Default threshold (m) of the euclidean invariant")
       ->capture_default_str();
-  command.add_option("--tau", o.mahalanobis_tau,
-                     "Default chi2(1) threshold of the mahalanobis invariant")
+  command
+      .add_option("--tau", o.mahalanobis_tau,
+                  "Default chi2(1) threshold of the mahalanobis invariant")
       ->capture_default_str();
-  command.add_option("--association-sigma", o.association_sigma_m,
-                     "Association std (m) added to the mahalanobis invariant's covariances")
+  command
+      .add_option("--association-sigma", o.association_sigma_m,
+                  "Association std (m) added to the mahalanobis invariant's covariances")
       ->capture_default_str();
   command.add_option("--min-range", o.min_range_m, "Drop detections closer than this (m)")
       ->capture_default_str();

@@ -12,8 +12,8 @@ namespace {
 bool is_special(const std::string& name) { return name == "pcl-gicp" || name == "oracle"; }
 
 // The static-labelled detections of one scan.
-Result<PointCloud> static_only(const PointCloud& scan, const std::vector<io::DetectionLabel>& labels,
-                               std::size_t index) {
+Result<PointCloud> static_only(const PointCloud& scan,
+                               const std::vector<io::DetectionLabel>& labels, std::size_t index) {
   if (labels.size() != scan.size()) {
     return invalid_input("scan " + std::to_string(index) + " has " + std::to_string(scan.size()) +
                          " detections but " + std::to_string(labels.size()) + " labels");
@@ -57,7 +57,8 @@ Status validate_strategy_name(const std::string& name, const LoadedSequence* seq
   if (name == "pcl-gicp") return ok_status();
   Result<RejectionStrategy> parsed = RejectionStrategy::parse(name);
   if (!parsed.ok()) {
-    return invalid_argument(parsed.status().message() + "; besides rejection strategies: pcl-gicp, oracle");
+    return invalid_argument(parsed.status().message() +
+                            "; besides rejection strategies: pcl-gicp, oracle");
   }
   radar_gicp::GicpParams params;
   params.strategy = *parsed;
@@ -82,10 +83,9 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
   } else if (!is_special(strategy)) {
     params.gicp.strategy = *RejectionStrategy::parse(strategy);
   }
-  const Eigen::Isometry3d initial =
-      sequence.groundtruth && !sequence.groundtruth->empty()
-          ? sequence.groundtruth->front().T_world_sensor
-          : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d initial = sequence.groundtruth && !sequence.groundtruth->empty()
+                                        ? sequence.groundtruth->front().T_world_sensor
+                                        : Eigen::Isometry3d::Identity();
   Result<radar_gicp::RadarOdometry> odometry =
       radar_gicp::RadarOdometry::create(params, initial, std::move(aligner));
   if (!odometry.ok()) return odometry.status();
@@ -143,8 +143,8 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["degenerate"] = f.degenerate;
     j["keyframe"] = f.keyframe;
     if (f.ego_velocity) {
-      j["ego_velocity"] = io::Json::array_of(std::vector<double>{
-          f.ego_velocity->x(), f.ego_velocity->y(), f.ego_velocity->z()});
+      j["ego_velocity"] = io::Json::array_of(
+          std::vector<double>{f.ego_velocity->x(), f.ego_velocity->y(), f.ego_velocity->z()});
     }
     io::Json t = io::Json::object();
     t["association"] = f.timings.association_s;

@@ -19,12 +19,12 @@ namespace concord::cli {
 
 struct OdometryRun {
   std::string strategy;
-  io::Trajectory trajectory;                       // T_world_sensor at the scan times
+  io::Trajectory trajectory;  // T_world_sensor at the scan times
   std::vector<radar_gicp::OdometryFrame> frames;
-  double seconds = 0.0;                            // wall time of the whole run
-  std::size_t failed_frames = 0;                   // registration failed, prediction kept
+  double seconds = 0.0;           // wall time of the whole run
+  std::size_t failed_frames = 0;  // registration failed, prediction kept
   std::size_t degenerate_frames = 0;
-  double mean_inlier_ratio() const;                // inliers / correspondences, registered frames
+  double mean_inlier_ratio() const;  // inliers / correspondences, registered frames
   double ms_per_scan() const;
 };
 

@@ -22,7 +22,8 @@ void Progress::update(std::size_t done) {
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double eta = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
+  const double left = done < total_ ? static_cast<double>(total_ - done) : 0.0;
+  const double eta = rate > 0.0 ? left / rate : 0.0;
   std::fprintf(stderr, "\r%s %zu/%zu  %.1f/s  ETA %.1f s   ", label_.c_str(), done, total_, rate,
                eta);
   std::fflush(stderr);

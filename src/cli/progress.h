@@ -11,6 +11,11 @@ class Progress {
  public:
   Progress(std::string label, std::size_t total, bool enabled);
   void update(std::size_t done);
+  // For work whose size becomes known only once it starts (loading a sequence).
+  void update(std::size_t done, std::size_t total) {
+    total_ = total;
+    update(done);
+  }
   void finish();
 
  private:

@@ -38,8 +38,8 @@ TEST(EgoVelocity, RecoversTheVelocityDespiteMovingDetections) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       const Eigen::Vector3d v(8.0, 0.4 * std::sin(seed), 0.1);
       std::vector<bool> truth;
-      const Result<EgoVelocity> est = estimate_ego_velocity(doppler_scan(v, fraction, seed, &truth),
-                                                            EgoVelocityParams{});
+      const Result<EgoVelocity> est =
+          estimate_ego_velocity(doppler_scan(v, fraction, seed, &truth), EgoVelocityParams{});
       ASSERT_TRUE(est.ok()) << est.status().message();
       // 0.05 m/s Doppler noise over ~100-300 detections, mostly in front: a few cm/s.
       EXPECT_LT((est->velocity - v).norm(), 0.1) << "fraction " << fraction << " seed " << seed;
@@ -80,9 +80,15 @@ PointCloud corridor(std::uint64_t seed) {
   for (int i = 0; i < 600; ++i) {
     const double x = rng.uniform(-40.0, 40.0);
     switch (i % 3) {
-      case 0: c.points.push_back({x, rng.uniform(-4.0, 4.0), -2.0}); break;
-      case 1: c.points.push_back({x, -4.0, rng.uniform(-2.0, 3.0)}); break;
-      default: c.points.push_back({x, 4.0, rng.uniform(-2.0, 3.0)}); break;
+      case 0:
+        c.points.push_back({x, rng.uniform(-4.0, 4.0), -2.0});
+        break;
+      case 1:
+        c.points.push_back({x, -4.0, rng.uniform(-2.0, 3.0)});
+        break;
+      default:
+        c.points.push_back({x, 4.0, rng.uniform(-2.0, 3.0)});
+        break;
     }
   }
   return c;

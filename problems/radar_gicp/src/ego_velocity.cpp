@@ -115,9 +115,9 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
   }
   const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
   if (best_count < 4 || fraction < params.min_inlier_fraction) {
-    return Status(StatusCode::kTooFewCorrespondences,
-                  std::to_string(best_count) + " of " + std::to_string(cloud.size()) +
-                      " detections agree on one ego-velocity");
+    return Status(StatusCode::kTooFewCorrespondences, std::to_string(best_count) + " of " +
+                                                          std::to_string(cloud.size()) +
+                                                          " detections agree on one ego-velocity");
   }
   double sse = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {

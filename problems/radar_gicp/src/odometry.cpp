@@ -195,8 +195,8 @@ Status RadarOdometry::rebuild_target() {
     all_measured = all_measured && k.measurement.size() == k.points.size();
   }
   if (!all_measured) measurement.clear();
-  Result<PreparedCloud> target = prepare_points(std::move(points), std::move(measurement),
-                                                params_.covariance);
+  Result<PreparedCloud> target =
+      prepare_points(std::move(points), std::move(measurement), params_.covariance);
   if (!target.ok()) return target.status();
   target_ = std::make_unique<PreparedCloud>(std::move(*target));
   aligner_->set_target(*target_);

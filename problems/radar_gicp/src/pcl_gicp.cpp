@@ -39,9 +39,10 @@ GicpResult run(Gicp& gicp, std::size_t source_size, std::size_t target_size,
   result.T_target_source = guess;
   const std::size_t needed = static_cast<std::size_t>(params.k_neighbors);
   if (source_size < needed || target_size < needed) {
-    result.status = Status(StatusCode::kTooFewCorrespondences,
-                           "PCL GICP needs at least k_neighbors = " +
-                               std::to_string(params.k_neighbors) + " points per cloud");
+    result.status =
+        Status(StatusCode::kTooFewCorrespondences,
+               "PCL GICP needs at least k_neighbors = " + std::to_string(params.k_neighbors) +
+                   " points per cloud");
     return result;
   }
   Cloud aligned;
@@ -67,7 +68,9 @@ GicpResult run(Gicp& gicp, std::size_t source_size, std::size_t target_size,
 
 class PclGicpAligner final : public ScanAligner {
  public:
-  explicit PclGicpAligner(const PclGicpParams& params) : params_(params) { configure(gicp_, params); }
+  explicit PclGicpAligner(const PclGicpParams& params) : params_(params) {
+    configure(gicp_, params);
+  }
   void set_target(const PreparedCloud& target) override {
     target_size_ = target.size();
     gicp_.setInputTarget(to_pcl(target.points));

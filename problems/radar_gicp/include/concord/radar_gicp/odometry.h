@@ -29,11 +29,11 @@ Result<OdometryMode> parse_odometry_mode(const std::string& name);  // submap | 
 std::string to_string(OdometryMode mode);
 
 struct ScanFilterParams {
-  double min_range_m = 1.0;   // closer returns are the vehicle itself and near-field clutter
-  double max_range_m = 0.0;   // 0: no far limit
-  double voxel_m = 0.0;       // 0: keep every detection (radar scans are already sparse)
-  bool remove_moving = false; // drop detections whose Doppler disagrees with the ego-velocity
-                              // (off in the paper configuration)
+  double min_range_m = 1.0;    // closer returns are the vehicle itself and near-field clutter
+  double max_range_m = 0.0;    // 0: no far limit
+  double voxel_m = 0.0;        // 0: keep every detection (radar scans are already sparse)
+  bool remove_moving = false;  // drop detections whose Doppler disagrees with the ego-velocity
+                               // (off in the paper configuration)
   EgoVelocityParams ego_velocity;
   Status validate() const;
 };
@@ -49,25 +49,25 @@ struct OdometryParams {
   bool doppler_prior = false;
   double doppler_model_sigma_m = 0.02;  // per-frame error of the trapezoid integration and of
                                         // velocity biases (2.5% of a 0.8 m step at 8 m/s, 10 Hz)
-  int submap_keyframes = 10;          // sliding window of keyframes merged into the target
-  double keyframe_distance_m = 2.0;   // a new keyframe after this much travel ...
-  double keyframe_angle_deg = 5.0;    // ... or this much rotation
+  int submap_keyframes = 10;            // sliding window of keyframes merged into the target
+  double keyframe_distance_m = 2.0;     // a new keyframe after this much travel ...
+  double keyframe_angle_deg = 5.0;      // ... or this much rotation
   Status validate() const;
 };
 
 struct OdometryFrame {
   double time = 0.0;
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
-  Status status;                 // of the registration; not ok: the prediction was kept
-  std::size_t detections = 0;    // in the raw scan
-  std::size_t points = 0;        // after filtering
+  Status status;               // of the registration; not ok: the prediction was kept
+  std::size_t detections = 0;  // in the raw scan
+  std::size_t points = 0;      // after filtering
   std::size_t correspondences = 0, inliers = 0;
   int iterations = 0;
   bool degenerate = false;
   bool keyframe = false;
   std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
   GicpTimings timings;
-  double seconds = 0.0;          // everything for this scan, filtering included
+  double seconds = 0.0;  // everything for this scan, filtering included
 };
 
 // The preprocessing alone (also used by baselines that bring their own registration).
@@ -110,13 +110,13 @@ class RadarOdometry {
 
  private:
   struct Keyframe {
-    std::vector<Eigen::Vector3d> points;        // world frame
-    std::vector<Eigen::Matrix3d> measurement;   // world frame (empty without the radar model)
+    std::vector<Eigen::Vector3d> points;       // world frame
+    std::vector<Eigen::Matrix3d> measurement;  // world frame (empty without the radar model)
   };
   explicit RadarOdometry(const OdometryParams& params) : params_(params) {}
   Eigen::Isometry3d predict(double time) const;
-  std::optional<MotionPrior> motion_prior(const EgoVelocity& velocity, const Eigen::Isometry3d& predicted,
-                                          double time) const;
+  std::optional<MotionPrior> motion_prior(const EgoVelocity& velocity,
+                                          const Eigen::Isometry3d& predicted, double time) const;
   void add_keyframe(const PreparedCloud& scan, const Eigen::Isometry3d& T_world_sensor);
   Status rebuild_target();
 
@@ -130,7 +130,7 @@ class RadarOdometry {
   std::optional<EgoVelocity> last_velocity_;  // of the last scan, sensor frame
   std::deque<Keyframe> keyframes_;
   std::unique_ptr<PreparedCloud> target_;  // world frame; on the heap so ScanAligner pointers
-                                          // survive moving the odometry
+                                           // survive moving the odometry
 };
 
 }  // namespace concord::radar_gicp
