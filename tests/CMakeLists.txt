@@ -13,6 +13,7 @@ endfunction()
 
 concord_test_executable(core_tests
   core/test_result.cpp
+  core/test_point_cloud.cpp
   core/test_correspondence.cpp
   core/test_invariants.cpp
   core/test_consistency_graph.cpp

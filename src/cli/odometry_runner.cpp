@@ -18,14 +18,9 @@ Result<PointCloud> static_only(const PointCloud& scan,
     return invalid_input("scan " + std::to_string(index) + " has " + std::to_string(scan.size()) +
                          " detections but " + std::to_string(labels.size()) + " labels");
   }
-  PointCloud out;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (labels[i] != io::DetectionLabel::kStatic) continue;
-    out.points.push_back(scan.points[i]);
-    if (scan.has_intensity()) out.intensity.push_back(scan.intensity[i]);
-    if (scan.has_doppler()) out.doppler.push_back(scan.doppler[i]);
-  }
-  return out;
+  std::vector<bool> keep(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) keep[i] = labels[i] == io::DetectionLabel::kStatic;
+  return scan.selected(keep);
 }
 
 }  // namespace

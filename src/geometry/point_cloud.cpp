@@ -27,4 +27,15 @@ Status PointCloud::validate(const std::string& name) const {
   return ok_status();
 }
 
+PointCloud PointCloud::selected(const std::vector<bool>& keep) const {
+  PointCloud out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!keep[i]) continue;
+    out.points.push_back(points[i]);
+    if (has_intensity()) out.intensity.push_back(intensity[i]);
+    if (has_doppler()) out.doppler.push_back(doppler[i]);
+  }
+  return out;
+}
+
 }  // namespace concord

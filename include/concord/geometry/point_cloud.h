@@ -24,6 +24,8 @@ struct PointCloud {
   // Attribute sizes match and every value is finite; `name` (a file) starts the message, which
   // names the first offending point.
   Status validate(const std::string& name) const;
+  // The points with keep[i] set (keep.size() == size()), with their intensity and Doppler.
+  PointCloud selected(const std::vector<bool>& keep) const;
 };
 
 }  // namespace concord

@@ -112,16 +112,13 @@ Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams&
       out.ego_velocity = std::move(*ego);
     }
   }
-  PointCloud kept;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.points[i].norm();
-    if (!keep[i] || r < params.min_range_m) continue;
-    if (params.max_range_m > 0.0 && r > params.max_range_m) continue;
-    kept.points.push_back(scan.points[i]);
-    if (scan.has_intensity()) kept.intensity.push_back(scan.intensity[i]);
-    if (scan.has_doppler()) kept.doppler.push_back(scan.doppler[i]);
+    if (r < params.min_range_m || (params.max_range_m > 0.0 && r > params.max_range_m)) {
+      keep[i] = false;
+    }
   }
-  out.cloud = geometry::voxel_downsample(kept, params.voxel_m);
+  out.cloud = geometry::voxel_downsample(scan.selected(keep), params.voxel_m);
   return out;
 }
 
