@@ -15,6 +15,7 @@
 #include "cli_common.h"
 #include "compare_plots.h"
 #include "concord/core/params.h"
+#include "concord/sim/sim_source.h"
 #include "interrupt.h"
 #include "metrics_json.h"
 #include "odometry_options.h"
@@ -163,7 +164,7 @@ int run_compare(const CompareArgs& args) {
   Result<radar_gicp::OdometryParams> params = to_odometry_params(args.options);
   if (!params.ok()) return report_error(params.status());
   const bool show = !args.json && stderr_is_terminal();
-  const bool simulated = args.sequence.rfind("sim:", 0) == 0;
+  const bool simulated = sim::is_sim_source(args.sequence);
   if (args.repeat > 1 && !simulated) {
     return report_error("--repeat needs a sim: sequence (a recording has one realisation)");
   }
@@ -242,16 +243,14 @@ int run_compare(const CompareArgs& args) {
         continue;
       }
       if (sequence.groundtruth) {
-        Result<std::vector<eval::SegmentErrors>> rpe =
-            eval::relative_pose_error(*sequence.groundtruth, run->trajectory, args.lengths);
-        Result<eval::AteResult> ate = eval::absolute_trajectory_error(
-            *sequence.groundtruth, run->trajectory, eval::Alignment::kSE3);
-        if (!rpe.ok() || !ate.ok()) {
-          cell.status = rpe.ok() ? ate.status() : rpe.status();
+        Result<TrajectoryMetrics> metrics =
+            evaluate_trajectory(*sequence.groundtruth, run->trajectory, args.lengths);
+        if (!metrics.ok()) {
+          cell.status = metrics.status();
           continue;
         }
-        cell.rpe = std::move(*rpe);
-        cell.ate_rmse_m = ate->rmse_m;
+        cell.rpe = std::move(metrics->rpe);
+        cell.ate_rmse_m = metrics->ate_rmse_m;
       }
       // Per-strategy files are complete or absent: written (atomically) only after the run.
       std::string dir =
@@ -308,14 +307,14 @@ int run_compare(const CompareArgs& args) {
   summary["scans"] = reference.size();
   summary["lengths"] = io::Json::array_of(args.lengths);
   io::Json settings = io::Json::object();
-  settings["mode"] = args.options.mode;
-  settings["doppler_prior"] = args.options.doppler_prior;
-  settings["remove_moving"] = args.options.remove_moving;
-  settings["keyframes"] = args.options.keyframes;
-  settings["gate_m"] = args.options.gate_m;
-  settings["euclidean_epsilon_m"] = args.options.euclidean_epsilon_m;
-  settings["mahalanobis_tau"] = args.options.mahalanobis_tau;
-  settings["association_sigma_m"] = args.options.association_sigma_m;
+  settings["mode"] = radar_gicp::to_string(params->mode);
+  settings["doppler_prior"] = params->doppler_prior;
+  settings["remove_moving"] = params->filter.remove_moving;
+  settings["keyframes"] = params->submap_keyframes;
+  settings["gate_m"] = params->gicp.max_correspondence_distance_m;
+  settings["euclidean_epsilon_m"] = params->gicp.euclidean_epsilon_m;
+  settings["mahalanobis_tau"] = params->gicp.mahalanobis_tau;
+  settings["association_sigma_m"] = params->gicp.association_sigma_m;
   summary["odometry"] = settings;
   io::Json list = io::Json::array();
   for (const StrategySummary& s : summaries) {
@@ -460,9 +459,9 @@ int run_compare(const CompareArgs& args) {
   }
   std::cout << args.sequence << ": " << reference.size() << " scans";
   if (repeated) std::cout << ", mean±std over " << sequences.size() << " seeds";
-  std::cout << "; odometry " << args.options.mode
-            << (args.options.doppler_prior ? " + Doppler prior" : "")
-            << (args.options.remove_moving ? " + moving removal" : "") << "\n";
+  std::cout << "; odometry " << radar_gicp::to_string(params->mode)
+            << (params->doppler_prior ? " + Doppler prior" : "")
+            << (params->filter.remove_moving ? " + moving removal" : "") << "\n";
   if (has_groundtruth) {
     std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
   }

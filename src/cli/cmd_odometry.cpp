@@ -60,18 +60,17 @@ int run_odometry_command(const OdometryArgs& args) {
   out["failed_scans"] = run->failed_frames;
   out["degenerate_scans"] = run->degenerate_frames;
   out["inlier_ratio"] = run->mean_inlier_ratio();
-  std::optional<std::vector<eval::SegmentErrors>> rpe;
-  std::optional<double> ate;
+  std::optional<TrajectoryMetrics> metrics;
   if (sequence->groundtruth) {
-    Result<std::vector<eval::SegmentErrors>> r =
-        eval::relative_pose_error(*sequence->groundtruth, run->trajectory, {1, 10, 50, 100});
-    Result<eval::AteResult> a = eval::absolute_trajectory_error(
-        *sequence->groundtruth, run->trajectory, eval::Alignment::kSE3);
-    if (r.ok()) rpe = *r;
-    if (a.ok()) ate = a->rmse_m;
+    // A failed evaluation (e.g. a drive shorter than every segment) omits the metrics.
+    Result<TrajectoryMetrics> m =
+        evaluate_trajectory(*sequence->groundtruth, run->trajectory, {1, 10, 50, 100});
+    if (m.ok()) metrics = std::move(*m);
   }
-  if (rpe) out["rpe"] = rpe_to_json(*rpe);
-  if (ate) out["ate_rmse_m"] = *ate;
+  if (metrics) {
+    out["rpe"] = rpe_to_json(metrics->rpe);
+    out["ate_rmse_m"] = metrics->ate_rmse_m;
+  }
   if (args.json) {
     print_json(out);
     return kExitOk;
@@ -79,14 +78,14 @@ int run_odometry_command(const OdometryArgs& args) {
   std::cout << run->frames.size() << " scans, " << fixed(run->ms_per_scan(), 2) << " ms/scan, "
             << run->failed_frames << " failed, " << run->degenerate_frames << " degenerate, "
             << "inlier ratio " << fixed(run->mean_inlier_ratio(), 3) << "\n";
-  if (rpe) {
+  if (metrics) {
     Table table({"segment m", "segments", "trans RMSE m", "trans %", "rot deg/m"});
-    for (const eval::SegmentErrors& s : *rpe) {
+    for (const eval::SegmentErrors& s : metrics->rpe) {
       table.add_row({format_length(s.length_m), std::to_string(s.segments),
                      fixed(s.trans_rmse_m, 4), fixed(s.trans_pct, 3), fixed(s.rot_deg_per_m, 5)});
     }
     std::cout << table.to_string();
-    if (ate) std::cout << "ATE (SE(3) aligned) RMSE " << fixed(*ate, 4) << " m\n";
+    std::cout << "ATE (SE(3) aligned) RMSE " << fixed(metrics->ate_rmse_m, 4) << " m\n";
   } else {
     std::cout << "no ground truth in " << args.sequence << ": metrics omitted\n";
   }

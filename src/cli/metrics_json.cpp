@@ -21,4 +21,13 @@ io::Json rpe_to_json(const std::vector<eval::SegmentErrors>& rpe) {
   return out;
 }
 
+Result<TrajectoryMetrics> evaluate_trajectory(const io::Trajectory& gt, const io::Trajectory& est,
+                                              const std::vector<double>& lengths) {
+  Result<std::vector<eval::SegmentErrors>> rpe = eval::relative_pose_error(gt, est, lengths);
+  if (!rpe.ok()) return rpe.status();
+  Result<eval::AteResult> ate = eval::absolute_trajectory_error(gt, est, eval::Alignment::kSE3);
+  if (!ate.ok()) return ate.status();
+  return TrajectoryMetrics{std::move(*rpe), ate->rmse_m};
+}
+
 }  // namespace concord::cli

@@ -13,19 +13,11 @@ class App;
 
 namespace concord::cli {
 
+// The command-line options write straight into `params`, so its defaults are the only ones and
+// `--help` shows them; only the mode passes through text.
 struct OdometryOptions {
-  std::string mode = "submap";
-  bool remove_moving = false;
-  bool doppler_prior = false;
-  int keyframes = 10;
-  double keyframe_distance_m = 2.0;
-  double gate_m = 1.0;
-  int max_iterations = 30;
-  double euclidean_epsilon_m = 0.5;
-  double mahalanobis_tau = 6.63;
-  double association_sigma_m = 0.25;
-  double min_range_m = 1.0;
-  double voxel_m = 0.0;
+  std::string mode = radar_gicp::to_string(radar_gicp::OdometryParams{}.mode);
+  radar_gicp::OdometryParams params;
 };
 
 void add_odometry_options(CLI::App& command, OdometryOptions& options);

@@ -154,19 +154,24 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
   return out;
 }
 
-Status write_file_atomically(const std::string& path, const std::string& text) {
+Status write_atomically(const std::string& path,
+                        const std::function<Status(const std::string&)>& write) {
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) return io_error(temporary + ": cannot open for writing");
-    file << text;
-    file.flush();
-    if (!file) return io_error(temporary + ": write failed");
-  }
+  if (Status s = write(temporary); !s.ok()) return s;
   std::error_code error;
   std::filesystem::rename(temporary, path, error);
   if (error) return io_error(path + ": cannot rename into place: " + error.message());
   return ok_status();
+}
+
+Status write_file_atomically(const std::string& path, const std::string& text) {
+  return write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) return io_error(temporary + ": cannot open for writing");
+    file << text;
+    file.flush();
+    return file ? ok_status() : io_error(temporary + ": write failed");
+  });
 }
 
 Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequence,
@@ -175,14 +180,20 @@ Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequ
   std::filesystem::create_directories(directory, error);
   if (error) return io_error(directory + ": cannot create folder: " + error.message());
   const std::filesystem::path dir(directory);
-  // Trajectories go through the io writers into temporaries, then into place.
-  const std::string tum = (dir / "trajectory.tum").string();
-  const std::string kitti = (dir / "trajectory.kitti").string();
-  if (Status s = io::write_tum(run.trajectory, tum + ".tmp"); !s.ok()) return s;
-  if (Status s = io::write_kitti(run.trajectory, kitti + ".tmp"); !s.ok()) return s;
-  std::filesystem::rename(tum + ".tmp", tum, error);
-  if (!error) std::filesystem::rename(kitti + ".tmp", kitti, error);
-  if (error) return io_error(directory + ": cannot rename trajectories: " + error.message());
+  if (Status s = write_atomically((dir / "trajectory.tum").string(),
+                                  [&](const std::string& temporary) {
+                                    return io::write_tum(run.trajectory, temporary);
+                                  });
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = write_atomically((dir / "trajectory.kitti").string(),
+                                  [&](const std::string& temporary) {
+                                    return io::write_kitti(run.trajectory, temporary);
+                                  });
+      !s.ok()) {
+    return s;
+  }
   return write_file_atomically((dir / "stats.json").string(),
                                odometry_stats_json(run, sequence).dump(1) + "\n");
 }

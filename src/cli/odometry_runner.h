@@ -47,7 +47,9 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
 Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequence,
                               const std::string& directory);
 
-// Writes `text` to `path` via `path.tmp` and a rename.
+// Runs `write` on `path.tmp`, then renames it to `path`: readers see the whole file or none.
+Status write_atomically(const std::string& path,
+                        const std::function<Status(const std::string&)>& write);
 Status write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace concord::cli
