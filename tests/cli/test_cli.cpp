@@ -248,22 +248,28 @@ TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
   std::filesystem::remove_all(dir);
 }
 
+// Translation (m) and rotation (rad) error of a `register --json` answer against the Velodyne
+// pair's relative.txt; NaN when the answer has no 4x4 matrix (the test then fails).
+std::pair<double, double> error_vs_velodyne_truth(const io::Json& answer) {
+  const io::Json::Array& m = field(answer, "T_target_source").as_array();
+  EXPECT_EQ(m.size(), 16u);
+  if (m.size() != 16u) return {NAN, NAN};
+  Eigen::Matrix4d estimate, truth;
+  for (int k = 0; k < 16; ++k) estimate(k / 4, k % 4) = m[k].as_number();
+  std::ifstream f(test::shared_data("velodyne_pair/relative.txt"));
+  for (int k = 0; k < 16; ++k) f >> truth(k / 4, k % 4);
+  const Eigen::Matrix4d error = truth.inverse() * estimate;
+  return {error.topRightCorner(3, 1).norm(),
+          std::acos(std::min(1.0, 0.5 * (error.topLeftCorner(3, 3).trace() - 1.0)))};
+}
+
 TEST(Cli, RegisterTheVelodynePair) {
   const std::string pair = test::shared_data("velodyne_pair/");
   CliRun r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
                      "251370668.pcd --voxel 0.25 --neighbors 20 --method gicp-pcm --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
-  const io::Json::Array& m = field(j, "T_target_source").as_array();
-  ASSERT_EQ(m.size(), 16u);
-  Eigen::Matrix4d estimate, truth;
-  for (int k = 0; k < 16; ++k) estimate(k / 4, k % 4) = m[k].as_number();
-  std::ifstream f(pair + "relative.txt");
-  for (int k = 0; k < 16; ++k) f >> truth(k / 4, k % 4);
-  const Eigen::Matrix4d error = truth.inverse() * estimate;
-  const double translation_error = error.topRightCorner(3, 1).norm();
-  const double rotation_error =
-      std::acos(std::min(1.0, 0.5 * (error.topLeftCorner(3, 3).trace() - 1.0)));
+  const auto [translation_error, rotation_error] = error_vs_velodyne_truth(j);
   EXPECT_LT(translation_error, 0.05);
   EXPECT_LT(rotation_error, 0.6 * M_PI / 180.0);
   EXPECT_EQ(field(j, "strategy").as_string(), "pcm:mahalanobis:exact");
@@ -286,16 +292,9 @@ TEST(Cli, PclGicpBaselineOnTheVelodynePair) {
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
   EXPECT_EQ(field(j, "strategy").as_string(), "pcl-gicp");
-  const io::Json::Array& m = field(j, "T_target_source").as_array();
-  ASSERT_EQ(m.size(), 16u);
-  Eigen::Matrix4d estimate, truth;
-  for (int k = 0; k < 16; ++k) estimate(k / 4, k % 4) = m[k].as_number();
-  std::ifstream f(pair + "relative.txt");
-  for (int k = 0; k < 16; ++k) f >> truth(k / 4, k % 4);
-  const Eigen::Matrix4d error = truth.inverse() * estimate;
-  EXPECT_LT(error.topRightCorner(3, 1).norm(), 0.05);
-  EXPECT_LT(std::acos(std::min(1.0, 0.5 * (error.topLeftCorner(3, 3).trace() - 1.0))),
-            0.6 * M_PI / 180.0);
+  const auto [translation_error, rotation_error] = error_vs_velodyne_truth(j);
+  EXPECT_LT(translation_error, 0.05);
+  EXPECT_LT(rotation_error, 0.6 * M_PI / 180.0);
 }
 
 std::string read_text(const std::filesystem::path& path) {
