@@ -9,5 +9,7 @@ concord_add_library(solvers ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/bron_kerbosch_solver.cpp
   src/clique_solvers.cpp
   src/ceres_loss.cpp
+  src/gnc.cpp
+  src/pcm.cpp
 )
 target_link_libraries(concord_solvers PUBLIC concord_core Boost::boost Ceres::ceres)

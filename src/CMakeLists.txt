@@ -15,6 +15,7 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   geometry/point_cloud.cpp
   geometry/kdtree.cpp
   geometry/voxel_grid.cpp
+  geometry/umeyama.cpp
   radar/measurement_model.cpp
 )
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)
@@ -28,6 +29,7 @@ concord_add_library(io ${PROJECT_SOURCE_DIR}/include
   io/trajectory.cpp
   io/scan_io.cpp
   io/pcd.cpp
+  io/ply.cpp
   io/sequence.cpp
   io/flat_yaml.cpp
   io/svg.cpp

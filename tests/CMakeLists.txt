@@ -21,6 +21,7 @@ concord_test_executable(core_tests
   core/test_rejection.cpp
   radar/test_measurement_model.cpp
   core/test_kdtree.cpp
+  core/test_umeyama.cpp
 )
 target_link_libraries(core_tests PRIVATE concord_core)
 
@@ -31,6 +32,7 @@ concord_test_executable(io_tests
   io/test_trajectory.cpp
   io/test_scan_io.cpp
   io/test_sequence.cpp
+  io/test_ply.cpp
 )
 target_link_libraries(io_tests PRIVATE concord_io)
 
@@ -39,6 +41,7 @@ concord_test_executable(solvers_tests
   solvers/test_clique_solvers.cpp
   solvers/test_ceres_loss.cpp
   solvers/test_dimacs_instances.cpp
+  solvers/test_gnc.cpp
 )
 target_link_libraries(solvers_tests PRIVATE concord_solvers concord_io)
 
@@ -56,6 +59,10 @@ target_link_libraries(eval_tests PRIVATE concord_eval)
 concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp
                         radar_gicp/test_odometry.cpp)
 target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io)
+
+concord_test_executable(registration_tests registration/test_registration.cpp
+                        registration/test_registration_parts.cpp)
+target_link_libraries(registration_tests PRIVATE concord_registration)
 
 concord_test_executable(cli_tests cli/test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE concord_io)

@@ -84,6 +84,25 @@ Result<PcmStage> parse_pcm_stage(std::string_view stage, const std::vector<std::
   return out;
 }
 
+Result<RansacStage> parse_ransac_stage(std::string_view stage,
+                                       const std::vector<std::string_view>& f) {
+  if (f.size() > 2) {
+    return invalid_argument("strategy stage '" + std::string(stage) +
+                            "': expected ransac[:<max_iterations>]");
+  }
+  RansacStage out;
+  if (f.size() == 2) {
+    long long iterations = 0;
+    const auto [end, ec] = std::from_chars(f[1].data(), f[1].data() + f[1].size(), iterations);
+    if (ec != std::errc() || end != f[1].data() + f[1].size() || iterations < 1) {
+      return invalid_argument("strategy stage '" + std::string(stage) + "': max_iterations '" +
+                              std::string(f[1]) + "' is not a positive integer");
+    }
+    out.max_iterations = iterations;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string format_number(double value) {
@@ -105,6 +124,10 @@ std::string RejectionStrategy::to_string() const {
     text = "pcm:" + pcm->invariant + ":" + pcm->solver;
     if (pcm->threshold) text.append(":").append(format_number(*pcm->threshold));
   }
+  if (ransac) {
+    text = "ransac";
+    if (ransac->max_iterations) text.append(":").append(std::to_string(*ransac->max_iterations));
+  }
   if (loss) {
     if (!text.empty()) text += "+";
     text += loss->kind == LossStageKind::kGnc ? "gnc:" : "mest:";
@@ -117,18 +140,24 @@ std::string RejectionStrategy::to_string() const {
 Result<RejectionStrategy> RejectionStrategy::parse(std::string_view text) {
   RejectionStrategy out;
   if (text == "none") return out;
-  if (text.empty()) return invalid_argument("empty strategy (valid: none, mest:..., gnc:..., pcm:...)");
+  if (text.empty()) return invalid_argument("empty strategy (valid: none, mest:..., gnc:..., pcm:..., ransac[:...])");
   for (const std::string_view stage : split(text, '+')) {
     const std::vector<std::string_view> fields = split(stage, ':');
     const std::string_view head = fields[0];
-    if (head == "pcm") {
-      if (out.pcm || out.loss) {
+    if (head == "pcm" || head == "ransac") {
+      if (out.pcm || out.ransac || out.loss) {
         return invalid_argument("strategy '" + std::string(text) +
-                                "': a pcm stage must come first and only once");
+                                "': one consensus stage (pcm or ransac), and it comes first");
       }
-      Result<PcmStage> pcm = parse_pcm_stage(stage, fields);
-      if (!pcm.ok()) return pcm.status();
-      out.pcm = *pcm;
+      if (head == "pcm") {
+        Result<PcmStage> pcm = parse_pcm_stage(stage, fields);
+        if (!pcm.ok()) return pcm.status();
+        out.pcm = *pcm;
+      } else {
+        Result<RansacStage> ransac = parse_ransac_stage(stage, fields);
+        if (!ransac.ok()) return ransac.status();
+        out.ransac = *ransac;
+      }
     } else if (head == "mest" || head == "gnc") {
       if (out.loss) {
         return invalid_argument("strategy '" + std::string(text) +
@@ -141,7 +170,7 @@ Result<RejectionStrategy> RejectionStrategy::parse(std::string_view text) {
       return invalid_argument("strategy '" + std::string(text) + "': unknown stage '" +
                               std::string(stage) +
                               "' (valid: none, mest:<kernel>[:<scale>], gnc:<gm|tls>[:<scale>], "
-                              "pcm:<invariant>:<solver>[:<threshold>], joined by '+')");
+                              "pcm:<invariant>:<solver>[:<threshold>], ransac[:<max_iterations>], joined by '+')");
     }
   }
   return out;

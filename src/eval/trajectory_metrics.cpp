@@ -1,6 +1,5 @@
 #include "concord/eval/trajectory_metrics.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -101,38 +100,6 @@ Result<Alignment> parse_alignment(const std::string& name) {
   return invalid_argument("unknown alignment '" + name + "' (valid: none, se3, sim3)");
 }
 
-Result<Similarity> umeyama(const std::vector<Eigen::Vector3d>& src,
-                           const std::vector<Eigen::Vector3d>& dst, bool with_scale) {
-  if (src.size() != dst.size() || src.size() < 3) {
-    return invalid_input("alignment needs >= 3 matched positions");
-  }
-  const double n = static_cast<double>(src.size());
-  Eigen::Vector3d mu_s = Eigen::Vector3d::Zero(), mu_d = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < src.size(); ++i) {
-    mu_s += src[i];
-    mu_d += dst[i];
-  }
-  mu_s /= n;
-  mu_d /= n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  double var_s = 0.0;
-  for (std::size_t i = 0; i < src.size(); ++i) {
-    cov += (dst[i] - mu_d) * (src[i] - mu_s).transpose();
-    var_s += (src[i] - mu_s).squaredNorm();
-  }
-  cov /= n;
-  var_s /= n;
-  if (!(var_s > 0.0)) return Status(StatusCode::kDegenerate, "alignment: all positions are equal");
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) s(2, 2) = -1.0;
-  Similarity out;
-  out.rotation = svd.matrixU() * s * svd.matrixV().transpose();
-  out.scale = with_scale ? (svd.singularValues().asDiagonal() * s).trace() / var_s : 1.0;
-  out.translation = mu_d - out.scale * out.rotation * mu_s;
-  return out;
-}
-
 Result<AteResult> absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est,
                                             Alignment alignment) {
   if (Status s = check_pair(gt, est); !s.ok()) return s;
@@ -143,7 +110,7 @@ Result<AteResult> absolute_trajectory_error(const io::Trajectory& gt, const io::
   }
   AteResult out;
   if (alignment != Alignment::kNone) {
-    Result<Similarity> sim = umeyama(p_est, p_gt, alignment == Alignment::kSim3);
+    Result<geometry::Similarity> sim = geometry::umeyama(p_est, p_gt, alignment == Alignment::kSim3);
     if (!sim.ok()) return sim.status();
     out.scale = sim->scale;
     out.alignment.linear() = sim->rotation;

@@ -10,7 +10,7 @@ TEST(RejectionStrategy, CanonicalStringsRoundTrip) {
        {"none", "mest:huber", "mest:huber:1.0", "mest:cauchy:2.5", "gnc:tls", "gnc:gm:2.0",
         "pcm:euclidean:greedy", "pcm:mahalanobis:exact", "pcm:euclidean:exact:0.25",
         "pcm:mahalanobis:kcore:6.63+mest:huber:1.345", "pcm:euclidean:greedy+gnc:tls:3.0",
-        "mest:welsch:1e-05", "mest:tukey"}) {
+        "mest:welsch:1e-05", "mest:tukey", "ransac", "ransac:5000", "ransac:100+mest:tls:3.0"}) {
     const Result<RejectionStrategy> parsed = RejectionStrategy::parse(text);
     ASSERT_TRUE(parsed.ok()) << text << ": " << parsed.status().message();
     EXPECT_EQ(parsed->to_string(), text);
@@ -30,6 +30,13 @@ TEST(RejectionStrategy, FieldsAreParsed) {
   EXPECT_FALSE(s.loss->scale.has_value());
   EXPECT_DOUBLE_EQ(s.loss->loss().scale, default_robust_scale(RobustKernel::kGemanMcClure));
   EXPECT_TRUE(RejectionStrategy::parse("none")->is_none());
+  const RejectionStrategy r = *RejectionStrategy::parse("ransac:250+gnc:tls");
+  ASSERT_TRUE(r.ransac.has_value());
+  EXPECT_FALSE(r.pcm.has_value());
+  EXPECT_EQ(*r.ransac->max_iterations, 250);
+  EXPECT_EQ(r.loss->kind, LossStageKind::kGnc);
+  EXPECT_FALSE(r.is_none());
+  EXPECT_FALSE(RejectionStrategy::parse("ransac")->ransac->max_iterations.has_value());
 }
 
 TEST(RejectionStrategy, AliasesNormalise) {
@@ -46,9 +53,11 @@ TEST(RejectionStrategy, ErrorsNameTheProblem) {
                         Case{"gnc:huber", "gm and tls"}, Case{"pcm:euclidean", "pcm:<invariant>"},
                         Case{"pcm:euclidean:exact:-1", "not a positive number"},
                         Case{"mest:huber:abc", "not a positive number"},
-                        Case{"ransac", "unknown stage"},
+                        Case{"lmeds", "unknown stage"}, Case{"ransac:0", "positive integer"},
+                        Case{"ransac:1.5", "positive integer"}, Case{"ransac:1:2", "ransac["},
+                        Case{"pcm:euclidean:exact+ransac", "one consensus stage"},
                         Case{"mest:huber+mest:cauchy", "at most one"},
-                        Case{"mest:huber+pcm:euclidean:exact", "must come first"},
+                        Case{"mest:huber+pcm:euclidean:exact", "comes first"},
                         Case{"pcm:Euclid:exact", "lower-case"}}) {
     const Result<RejectionStrategy> r = RejectionStrategy::parse(c.text);
     ASSERT_FALSE(r.ok()) << c.text;

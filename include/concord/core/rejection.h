@@ -1,12 +1,15 @@
 // RejectionStrategy: what a problem does with its correspondences before and during refinement,
 // parsed from (and printed back to) one string so experiments can sweep strategies by name.
 //
-// Grammar (stages joined by '+', at most one PCM stage first, at most one loss stage):
+// Grammar (stages joined by '+', at most one consensus stage (pcm or ransac) first, at most one
+// loss stage):
 //   none
 //   mest:<kernel>[:<scale>]                  M-estimator in the refinement (robust_loss.h)
 //   gnc:<kernel>[:<scale>]                   graduated non-convexity, kernel gm or tls
 //   pcm:<invariant>:<solver>[:<threshold>]   max-clique rejection before refinement
 //   pcm:<invariant>:<solver>[:<threshold>]+mest:<kernel>[:<scale>]   (or +gnc:...)
+//   ransac[:<max_iterations>]                hypothesise-and-verify consensus (problems with a
+//                                            minimal solver; may also be followed by +mest/+gnc)
 // Kernels: huber cauchy gm tukey welsch tls. Invariant and solver are names checked later
 // against the registries (e.g. euclidean / mahalanobis, exact / greedy / kcore). The threshold
 // overrides the invariant's default (epsilon in metres for euclidean, tau for mahalanobis).
@@ -31,6 +34,11 @@ struct PcmStage {
   bool operator==(const PcmStage&) const = default;
 };
 
+struct RansacStage {
+  std::optional<long long> max_iterations;  // unset: the problem's default
+  bool operator==(const RansacStage&) const = default;
+};
+
 enum class LossStageKind { kMEstimator, kGnc };
 
 struct LossStage {
@@ -43,9 +51,10 @@ struct LossStage {
 
 struct RejectionStrategy {
   std::optional<PcmStage> pcm;
+  std::optional<RansacStage> ransac;  // never together with pcm
   std::optional<LossStage> loss;
 
-  bool is_none() const { return !pcm && !loss; }
+  bool is_none() const { return !pcm && !ransac && !loss; }
   std::string to_string() const;
   // Fails with kInvalidArgument naming the bad token and the valid alternatives.
   static Result<RejectionStrategy> parse(std::string_view text);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "concord/core/result.h"
+#include "concord/geometry/umeyama.h"
 #include "concord/io/trajectory.h"
 
 namespace concord::eval {
@@ -42,15 +43,6 @@ struct AteResult {
 
 Result<AteResult> absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est,
                                             Alignment alignment);
-
-// Umeyama (1991): s, R, t minimising sum |dst_i - (s R src_i + t)|^2 (s = 1 unless with_scale).
-struct Similarity {
-  double scale = 1.0;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-};
-Result<Similarity> umeyama(const std::vector<Eigen::Vector3d>& src,
-                           const std::vector<Eigen::Vector3d>& dst, bool with_scale);
 
 // Pairs every estimate pose with the ground-truth pose nearest in time within max_dt (seconds),
 // as evo does for TUM files with different timestamps; unmatched estimates are dropped. Fails

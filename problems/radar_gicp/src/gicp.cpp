@@ -6,12 +6,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "concord/core/euclidean_invariant.h"
-#include "concord/core/mahalanobis_invariant.h"
 #include "concord/geometry/se3.h"
 #include "concord/radar_gicp/gicp_factor.h"
 #include "concord/solvers/ceres_loss.h"
 #include "concord/solvers/clique_solvers.h"
+#include "concord/solvers/pcm.h"
 
 namespace concord::radar_gicp {
 namespace {
@@ -70,32 +69,16 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
     set.add(source.points[m.source], target.points[m.target],
             invariant_covariance(source, m.source), invariant_covariance(target, m.target));
   }
-  const auto graph_start = Clock::now();
-  Result<ConsistencyGraph> graph = invalid_argument("unknown invariant '" + pcm.invariant +
-                                                    "' (valid: euclidean, mahalanobis)");
-  if (pcm.invariant == "euclidean") {
-    Result<EuclideanInvariant> inv =
-        EuclideanInvariant::create(set, {pcm.threshold.value_or(params.euclidean_epsilon_m)});
-    if (!inv.ok()) return inv.status();
-    graph = build_consistency_graph(*inv, {1});
-  } else if (pcm.invariant == "mahalanobis") {
-    Result<MahalanobisInvariant> inv =
-        MahalanobisInvariant::create(set, {pcm.threshold.value_or(params.mahalanobis_tau)});
-    if (!inv.ok()) return inv.status();
-    graph = build_consistency_graph(*inv, {1});
-  }
-  if (!graph.ok()) return graph.status();
-  timings.graph_s += since(graph_start);
-  const auto clique_start = Clock::now();
-  CliqueOptions options;
-  options.time_limit_s = params.clique_time_limit_s;
-  const CliqueResult clique = solvers::solve_max_clique(*graph, pcm.solver, options);
-  timings.clique_s += since(clique_start);
-  if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) {
-    return clique.status;
-  }
+  solvers::PcmOptions options;
+  options.euclidean_epsilon_m = params.euclidean_epsilon_m;
+  options.mahalanobis_tau = params.mahalanobis_tau;
+  options.clique_time_limit_s = params.clique_time_limit_s;
+  Result<solvers::PcmSelection> selection = solvers::pcm_select(set, pcm, options);
+  if (!selection.ok()) return selection.status();
+  timings.graph_s += selection->graph_seconds;
+  timings.clique_s += selection->clique_seconds;
   std::vector<Match> kept;
-  for (const std::size_t v : clique.vertices) kept.push_back(tested[v]);
+  for (const std::size_t v : selection->kept) kept.push_back(tested[v]);
   return kept;
 }
 
@@ -155,6 +138,11 @@ Status GicpParams::validate() const {
   if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc) {
     return invalid_argument("strategy '" + strategy.to_string() +
                             "': GNC is not available in radar GICP yet");
+  }
+  if (strategy.ransac) {
+    return invalid_argument("strategy '" + strategy.to_string() +
+                            "': RANSAC needs fixed correspondences; radar GICP re-associates "
+                            "every iteration (use pcm:...)");
   }
   if (strategy.pcm) {
     if (strategy.pcm->invariant != "euclidean" && strategy.pcm->invariant != "mahalanobis") {

@@ -21,6 +21,8 @@ Status SyntheticCorrespondenceParams::validate() const {
   if (!(std::isfinite(max_translation_m) && max_translation_m >= 0.0)) {
     return invalid_argument("max_translation_m must be finite and >= 0");
   }
+  if (!(std::isfinite(scale) && scale > 0.0))
+    return invalid_argument("scale must be finite and > 0");
   return ok_status();
 }
 
@@ -52,7 +54,8 @@ Result<SyntheticCorrespondences> make_synthetic_correspondences(
 
   const double half = 0.5 * params.cloud_extent_m;
   // The target cloud's bounding cube: the rotated source cube spans at most sqrt(3) * half.
-  const double target_half = std::sqrt(3.0) * half;
+  const double target_half = std::sqrt(3.0) * half * params.scale;
+  out.scale = params.scale;
   const Eigen::Matrix3d target_cov =
       Eigen::Matrix3d::Identity() * params.noise_sigma_m * params.noise_sigma_m;
   // A tiny source covariance keeps Mahalanobis variances positive for noise-free sets.
@@ -62,7 +65,7 @@ Result<SyntheticCorrespondences> make_synthetic_correspondences(
                             rng.uniform(-half, half));
     Eigen::Vector3d t;
     if (out.is_inlier[i]) {
-      t = out.T_target_source * p +
+      t = out.T_target_source * Eigen::Vector3d(params.scale * p) +
           params.noise_sigma_m * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
     } else {
       t = out.T_target_source.translation() +

@@ -1,0 +1,52 @@
+// Pairwise consistency maximisation over a CorrespondenceSet: the PCM stage every point-based
+// problem shares (radar GICP inside its ICP loop, correspondence registration once).
+//
+//   invariant by name -> consistency graph -> max clique (solver by name) -> kept indices
+//
+// Invariants by name: "euclidean" (threshold = epsilon in metres, |d_p - d_q| <= epsilon) and
+// "mahalanobis" (threshold = tau on z^2, needs covariances in the set). The stage's threshold
+// overrides the problem's default for that invariant.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "concord/core/clique.h"
+#include "concord/core/correspondence.h"
+#include "concord/core/invariant.h"
+#include "concord/core/rejection.h"
+#include "concord/core/result.h"
+
+namespace concord::solvers {
+
+struct PcmOptions {
+  double euclidean_epsilon_m = 0.1;  // default epsilon when the stage gives no threshold
+  double mahalanobis_tau = 6.63;     // default tau (chi^2(1) 0.99 quantile)
+  double clique_time_limit_s = 0.0;  // 0 = none: exact solvers prove optimality
+  int threads = 1;                   // graph build and clique threads (results never depend on it)
+};
+
+struct PcmSelection {
+  std::vector<std::size_t> kept;  // indices into the set, ascending: the clique found
+  std::size_t graph_edges = 0;
+  double graph_density = 0.0;
+  bool proven_optimal = false;  // the clique is maximum
+  bool time_limit_hit = false;  // the clique solver stopped at its time limit (best so far)
+  double graph_seconds = 0.0, clique_seconds = 0.0;
+};
+
+// The invariant names known to make_invariant(), sorted.
+std::vector<std::string> invariant_names();
+
+// Fails with kInvalidArgument naming the valid invariants, or with the invariant's own error
+// (e.g. no covariances for mahalanobis).
+Result<std::unique_ptr<PairwiseInvariant>> make_invariant(const CorrespondenceSet& set,
+                                                          const std::string& name,
+                                                          double threshold);
+
+// The PCM stage on a set. Unknown invariant or solver names fail before any work.
+Result<PcmSelection> pcm_select(const CorrespondenceSet& set, const PcmStage& stage,
+                                const PcmOptions& options);
+
+}  // namespace concord::solvers
