@@ -2,6 +2,7 @@
 concord_add_library(registration ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/synthetic.cpp
   src/scale_estimation.cpp
+  src/scale_search.cpp
   src/ransac.cpp
   src/refine.cpp
   src/registration.cpp

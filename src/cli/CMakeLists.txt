@@ -9,6 +9,8 @@ add_executable(concord
   cmd_simulate.cpp
   cmd_eval.cpp
   cmd_register.cpp
+  cmd_match.cpp
+  cmd_bench_match.cpp
   cmd_planned.cpp
   cmd_odometry.cpp
   cmd_compare.cpp

@@ -39,6 +39,8 @@ void add_eval_command(CLI::App& app, Action& action);
 void add_register_command(CLI::App& app, Action& action);
 void add_odometry_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
+void add_match_command(CLI::App& app, Action& action);
+void add_bench_match_command(CLI::App& app, Action& action);
 
 // Segment lengths as JSON keys: "1", "10", "0.5".
 std::string format_length(double length);

@@ -32,14 +32,6 @@ void add_planned_commands(CLI::App& app, Action& action) {
   auto args = std::make_shared<PlannedArgs>();
   auto& s = args->strings;
 
-  auto* match = planned(app, action, args, "match", "Registration from putative 3D correspondences",
-                        "issue #7");
-  match->add_option("--correspondences", s[0], "File of rows xs ys zs xt yt zt");
-  match->add_option("--invariant", s[1], "euclidean | mahalanobis");
-  match->add_option("--epsilon", s[2], "Invariant threshold");
-  match->add_option("--solver", s[3], "Clique solver");
-  match->add_flag("--json", args->json, "Print one JSON object");
-
   auto* posegraph = planned(app, action, args, "posegraph",
                             "Pose-graph optimisation with loop-closure rejection", "issue #7");
   posegraph->add_option("--g2o", s[0], "g2o or TORO pose graph");

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   add_register_command(app, action);
   add_odometry_command(app, action);
   add_compare_command(app, action);
+  add_match_command(app, action);
+  add_bench_match_command(app, action);
   add_planned_commands(app, action);
   try {
     app.parse(argc, argv);

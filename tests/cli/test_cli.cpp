@@ -74,14 +74,14 @@ TEST(Cli, HelpListsEverySubcommand) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
   for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "info"}) {
+                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
   for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "info"}) {
+                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
     const CliRun r = run_cli(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -412,9 +412,114 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
 }
 
 TEST(Cli, PlannedCommandsFailClearly) {
-  const CliRun r = run_cli("match --correspondences /tmp/x");
+  const CliRun r = run_cli("posegraph --g2o /tmp/x");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "not implemented yet");
+}
+
+// TEASER++'s benchmark_4 (bunny, scale ~1.9, 50% outliers): scale, rotation and the 25 exact
+// inliers, checked against the folder's reference files read here independently.
+TEST(Cli, MatchTeaserBenchmarkWithScale) {
+  const std::string dir = "../shared/data/bunny_registration/test/benchmark/data/benchmark_4";
+  const CliRun r = run_cli("match --teaser-benchmark " + dir + " --estimate-scale --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  double s_ref = 0.0;
+  std::ifstream(dir + "/s_ref.csv") >> s_ref;
+  EXPECT_NEAR(field(j, "scale").as_number(), s_ref, 1e-6);
+  EXPECT_LT(field(j, "rotation_error_deg").as_number(), 1e-3);
+  EXPECT_EQ(field(j, "inliers").as_array().size(), 25u);
+  EXPECT_EQ(field(j, "inlier_precision").as_number(), 1.0);
+  // The top-left block is the pure rotation (DESIGN.md §6), the scale is separate.
+  const io::Json::Array& m = field(j, "T_target_source").as_array();
+  ASSERT_EQ(m.size(), 16u);
+  Eigen::Matrix3d rot;
+  for (int k = 0; k < 9; ++k) rot(k / 3, k % 3) = m[static_cast<std::size_t>(4 * (k / 3) + k % 3)].as_number();
+  EXPECT_NEAR((rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
+  EXPECT_EQ(field(j, "covariance").as_array().size(), 49u);
+}
+
+// A hand-built problem: the 8 corners of a 2 m cube rotated 90 degrees about z and shifted by
+// (1, 2, 3), plus 3 gross outliers; exact answer known analytically.
+TEST(Cli, MatchCorrespondenceFileWithGroundTruth) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("concord_match_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "pairs.txt");
+    f << "# xs ys zs xt yt zt\n";
+    for (int k = 0; k < 8; ++k) {
+      const double x = (k & 1) ? 1 : -1, y = (k & 2) ? 1 : -1, z = (k & 4) ? 1 : -1;
+      f << x << " " << y << " " << z << " " << (-y + 1) << " " << (x + 2) << " " << (z + 3) << "\n";
+    }
+    f << "0 0 0 9 9 9\n0.5 0.5 0 -7 3 1\n-0.5 0.2 0.1 4 -4 4\n";
+    std::ofstream(dir / "gt.txt") << "0 -1 0 1\n1 0 0 2\n0 0 1 3\n0 0 0 1\n";
+  }
+  const CliRun r = run_cli("match --correspondences " + (dir / "pairs.txt").string() +
+                           " --gt " + (dir / "gt.txt").string() + " --noise-bound 0.01 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const io::Json::Array& inliers = field(j, "inliers").as_array();
+  ASSERT_EQ(inliers.size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(inliers[k].as_number(), static_cast<double>(k));
+  const io::Json::Array& m = field(j, "T_target_source").as_array();
+  const double expected[16] = {0, -1, 0, 1, 1, 0, 0, 2, 0, 0, 1, 3, 0, 0, 0, 1};
+  for (int k = 0; k < 16; ++k) EXPECT_NEAR(m[static_cast<std::size_t>(k)].as_number(), expected[k], 1e-9) << k;
+  EXPECT_LT(field(j, "rotation_error_deg").as_number(), 1e-6);
+  EXPECT_FALSE(j.contains("scale"));
+  // Every strategy form runs on it; RANSAC is seeded.
+  for (const char* strategy : {"ransac", "gnc:tls", "pcm:euclidean:greedy", "pcm:euclidean:kcore+mest:tukey"}) {
+    const CliRun s = run_cli("match --correspondences " + (dir / "pairs.txt").string() +
+                             " --noise-bound 0.01 --strategy " + strategy + " --json");
+    ASSERT_EQ(s.code, 0) << strategy << ": " << s.err;
+    EXPECT_EQ(field(parse_json_line(s.out), "inliers").as_array().size(), 8u) << strategy;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, MatchErrorsNameTheProblem) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("concord_match_err_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  CliRun r = run_cli("match --json");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "exactly one input");
+  std::ofstream(dir / "bad.txt") << "0 0 0 1 1 1\n0 0 0 1 1\n";
+  r = run_cli("match --correspondences " + (dir / "bad.txt").string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "bad.txt: line 2: 5 numbers");
+  std::ofstream(dir / "few.txt") << "0 0 0 1 1 1\n1 0 0 2 1 1\n";
+  r = run_cli("match --correspondences " + (dir / "few.txt").string() + " --noise-bound 0.1");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "needs >= 3 correspondences");
+  r = run_cli("match --correspondences " + (dir / "few.txt").string() + " --strategy pcm:x");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "ransac[:<max_iterations>]");
+  // No noise bound: a guessed one with a warning on stderr, and still a result.
+  std::ofstream(dir / "ok.txt") << "0 0 0 0 0 0\n1 0 0 1 0 0\n0 1 0 0 1 0\n0 0 1 0 0 1\n";
+  r = run_cli("match --correspondences " + (dir / "ok.txt").string() + " --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: no --noise-bound"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BenchMatchReportsSuccessRates) {
+  const CliRun r = run_cli(
+      "bench-match --n 200 --trials 2 --outlier-ratios 0.5,0.9 --noise 0.002 "
+      "--strategies pcm:euclidean:exact+gnc:tls,none,oracle --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const io::Json::Array& rows = field(j, "rows").as_array();
+  ASSERT_EQ(rows.size(), 6u);
+  for (const io::Json& row : rows) {
+    const std::string strategy = field(row, "strategy").as_string();
+    const double rate = field(row, "success_rate").as_number();
+    if (strategy == "none") {
+      EXPECT_LT(rate, 1.0) << "least squares on 50-90% outliers";
+    } else {
+      EXPECT_EQ(rate, 1.0) << strategy << " at " << field(row, "outlier_ratio").as_number();
+    }
+  }
 }
 
 }  // namespace

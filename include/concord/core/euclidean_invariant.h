@@ -3,7 +3,11 @@
 // For correspondences i, j between source points p and target points q:
 //   d_p = |p_i - p_j|, d_q = |q_i - q_j|, score = |d_p - d_q|, consistent iff score <= epsilon.
 // epsilon is in metres and should cover twice the per-point error bound (noise plus association
-// error), since both endpoints of each distance carry error.
+// error), since both endpoints of each distance carry error. An optional relative tolerance
+// kappa widens the test for long distances: consistent iff |d_p - d_q| <= epsilon + kappa d_p
+// (score = max(0, |d_p - d_q| - kappa d_p)); it covers errors proportional to distance, such
+// as an uncertain scale (registration tries scale hypotheses on a grid and needs each to cover
+// its cell) or range-proportional sensor noise.
 //
 // The pair test runs in single precision on coordinates relative to each cloud's centroid, so
 // it vectorises 4-wide on any x86-64; the rounding error (~1e-7 of the cloud's extent, i.e.
@@ -20,7 +24,8 @@
 namespace concord {
 
 struct EuclideanInvariantParams {
-  double epsilon_m = 0.1;  // distance tolerance in metres
+  double epsilon_m = 0.1;           // distance tolerance in metres
+  double relative_tolerance = 0.0;  // kappa, dimensionless (0 = the plain invariant)
   Status validate() const;
 };
 
@@ -43,6 +48,7 @@ class EuclideanInvariant final : public PairwiseInvariant {
   // Structure of arrays so test_row vectorises.
   std::vector<float> px_, py_, pz_, qx_, qy_, qz_;
   float epsilon_f_ = 0.0f;
+  float kappa_f_ = 0.0f;
 };
 
 }  // namespace concord

@@ -4,12 +4,11 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <string>
 
 #include "concord/registration/ransac.h"
 #include "concord/registration/refine.h"
-#include "concord/registration/scale_estimation.h"
+#include "concord/registration/scale_search.h"
 #include "concord/solvers/gnc.h"
 #include "concord/solvers/pcm.h"
 
@@ -78,7 +77,9 @@ Status RegistrationParams::validate() const {
     return invalid_argument("ransac_confidence must be in (0, 1)");
   }
   if (threads < 0) return invalid_argument("threads must be >= 0");
-  if (scale_hypotheses < 1) return invalid_argument("scale_hypotheses must be >= 1");
+  if (!(scale_grid_step > 0.0 && scale_grid_step <= 0.5)) {
+    return invalid_argument("scale_grid_step must be in (0, 0.5]");
+  }
   if (strategy.pcm) {
     bool known = false;
     for (const std::string& name : solvers::invariant_names())
@@ -132,46 +133,33 @@ RegistrationResult register_correspondences(const CorrespondenceSet& set,
     options.mahalanobis_tau = params.mahalanobis_tau;
     options.clique_time_limit_s = params.clique_time_limit_s;
     options.threads = params.threads;
-    // Rigid: one PCM run. Similarity: one per scale hypothesis, on the source scaled by it; the
-    // largest clique wins (ties: the better-voted hypothesis, which comes first).
-    std::vector<double> hypotheses = {1.0};
-    std::vector<std::size_t> votes = {0};
+    // Similarity: the scale search picks the scale whose consistency graph has the largest
+    // clique; PCM then runs on the source scaled by it, like the rigid case.
+    CorrespondenceSet tested = set;
     if (with_scale) {
-      const auto scale_start = Clock::now();
-      Result<std::vector<ScaleEstimate>> candidates =
-          scale_candidates(set, params.noise_bound, params.scale_hypotheses);
-      out.timings.scale_s = since(scale_start);
-      if (!candidates.ok()) return fail(candidates.status());
-      hypotheses.clear();
-      votes.clear();
-      for (const ScaleEstimate& c : *candidates) {
-        hypotheses.push_back(c.scale);
-        votes.push_back(c.support);
-      }
+      ScaleSearchParams search;
+      search.noise_bound = params.noise_bound;
+      search.log_step = params.scale_grid_step;
+      search.solver = strategy.pcm->solver;
+      search.clique_time_limit_s = params.clique_time_limit_s;
+      search.threads = params.threads;
+      Result<ScaleSearchResult> found = search_scale(set, search);
+      if (!found.ok()) return fail(found.status());
+      out.timings.scale_s = found->seconds;
+      out.scale_prior = found->scale;
+      out.scale_hypotheses = found->hypotheses;
+      for (Eigen::Vector3d& p : tested.source) p *= found->scale;
+      for (Eigen::Matrix3d& c : tested.source_covariance) c *= found->scale * found->scale;
     }
-    std::optional<solvers::PcmSelection> best;
-    for (std::size_t h = 0; h < hypotheses.size(); ++h) {
-      // A clique of k vertices needs k (k - 1) / 2 supporting pairs: a hypothesis with fewer
-      // votes than the best clique's pair count cannot beat it.
-      const std::size_t k = best ? best->kept.size() : 0;
-      if (with_scale && votes[h] < k * (k + 1) / 2) continue;
-      CorrespondenceSet tested = set;
-      for (Eigen::Vector3d& p : tested.source) p *= hypotheses[h];
-      for (Eigen::Matrix3d& c : tested.source_covariance) c *= hypotheses[h] * hypotheses[h];
-      Result<solvers::PcmSelection> pcm = solvers::pcm_select(tested, *strategy.pcm, options);
-      if (!pcm.ok()) return fail(pcm.status());
-      out.timings.graph_s += pcm->graph_seconds;
-      out.timings.clique_s += pcm->clique_seconds;
-      if (!best || pcm->kept.size() > best->kept.size()) {
-        best = std::move(*pcm);
-        out.scale_prior = hypotheses[h];
-      }
-    }
-    out.graph_edges = best->graph_edges;
-    out.graph_density = best->graph_density;
-    out.clique_proven_optimal = best->proven_optimal;
-    out.clique_time_limit_hit = best->time_limit_hit;
-    selected = best->kept;
+    Result<solvers::PcmSelection> pcm = solvers::pcm_select(tested, *strategy.pcm, options);
+    if (!pcm.ok()) return fail(pcm.status());
+    out.timings.graph_s = pcm->graph_seconds;
+    out.timings.clique_s = pcm->clique_seconds;
+    out.graph_edges = pcm->graph_edges;
+    out.graph_density = pcm->graph_density;
+    out.clique_proven_optimal = pcm->proven_optimal;
+    out.clique_time_limit_hit = pcm->time_limit_hit;
+    selected = pcm->kept;
   } else if (strategy.ransac) {
     RansacParams ransac;
     ransac.noise_bound = params.noise_bound;

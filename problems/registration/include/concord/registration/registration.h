@@ -16,11 +16,11 @@
 // and, for sets without covariances, the whitening sigma = b / 3, so the default TLS / Tukey
 // scales (3 and 4.69 whitened sigmas) cut at about the noise bound.
 //
-// Similarity mode (estimate_scale): scale hypotheses come first from pairwise distance ratios
-// (scale_estimation.h, the best-voted separate regions); PCM runs on the source scaled by each,
-// and the hypothesis with the largest clique wins (a vote count alone can favour a wrong scale
-// when outliers are many); the final closed form and the refinement estimate s jointly with R
-// and t. Other strategies estimate s in their closed form.
+// Similarity mode (estimate_scale): with a pcm stage the scale comes first from the scale search
+// (scale_search.h: the grid hypothesis whose consistency graph has the largest clique; ratio
+// votes alone lose the scale at high outlier rates); PCM then runs on the source scaled by it,
+// and the final closed form and the refinement estimate s jointly with R and t. Other
+// strategies estimate s in their closed form.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,7 +39,7 @@ struct RegistrationParams {
   RejectionStrategy strategy;  // set by the caller; default-constructed = none
   double noise_bound = 0.01;   // b, target units (see above)
   bool estimate_scale = false;
-  std::size_t scale_hypotheses = 4;  // similarity + pcm: scale regions tried (best-voted first)
+  double scale_grid_step = 0.02;     // similarity + pcm: log-scale step of the scale search
   double mahalanobis_tau = 6.63;     // default tau of pcm:mahalanobis (chi^2(1) 0.99 quantile)
   double clique_time_limit_s = 0.0;  // 0 = none (exact clique proven)
   long long ransac_max_iterations = 10000;  // when the ransac stage gives none
@@ -60,7 +60,8 @@ struct RegistrationResult {
   std::vector<std::size_t> inliers;  // correspondences the estimate rests on, ascending
   Eigen::MatrixXd covariance;        // refine.h order; empty when not computed or degenerate
   // Diagnostics.
-  double scale_prior = 1.0;  // the winning scale hypothesis (similarity mode with pcm)
+  double scale_prior = 1.0;          // the scale search's answer (similarity mode with pcm)
+  std::size_t scale_hypotheses = 0;  // grid points the scale search scored
   std::size_t graph_edges = 0;
   double graph_density = 0.0;
   bool clique_proven_optimal = false;
