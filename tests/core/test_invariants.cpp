@@ -73,6 +73,33 @@ TEST(EuclideanInvariant, TestRowAgreesWithConsistent) {
   }
 }
 
+TEST(EuclideanInvariant, RelativeToleranceWidensLongPairs) {
+  // consistent iff |d_p - d_q| <= epsilon + kappa d_p, against double-precision distances
+  // (pairs within float rounding of the boundary are skipped).
+  const CorrespondenceSet set = random_set(200, 4, false);
+  const double epsilon = 0.3, kappa = 0.15;
+  Result<EuclideanInvariant> inv = EuclideanInvariant::create(set, {epsilon, kappa});
+  ASSERT_TRUE(inv.ok());
+  std::vector<std::uint8_t> row(200);
+  std::size_t widened = 0;
+  for (std::size_t i = 0; i < 200; ++i) {
+    inv->test_row(i, 0, 200, row.data());
+    for (std::size_t j = 0; j < 200; ++j) {
+      const double dp = (set.source[i] - set.source[j]).norm();
+      const double dq = (set.target[i] - set.target[j]).norm();
+      const double margin = std::abs(dp - dq) - epsilon - kappa * dp;
+      ASSERT_EQ(row[j] == 1, inv->consistent(i, j));
+      EXPECT_EQ(inv->score(i, j), inv->score(j, i));
+      if (std::abs(margin) < 1e-4) continue;
+      EXPECT_EQ(inv->consistent(i, j), margin < 0) << i << "," << j;
+      widened += margin < 0 && std::abs(dp - dq) > epsilon;
+    }
+  }
+  EXPECT_GT(widened, 0u);  // the tolerance mattered for some pairs
+  EXPECT_EQ(EuclideanInvariant::create(set, {0.1, -0.5}).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
 TEST(EuclideanInvariant, RejectsBadInput) {
   CorrespondenceSet set = random_set(5, 3, false);
   EXPECT_EQ(EuclideanInvariant::create(set, {-1.0}).status().code(), StatusCode::kInvalidArgument);

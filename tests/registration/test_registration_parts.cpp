@@ -15,6 +15,7 @@
 #include "concord/registration/refine.h"
 #include "concord/registration/registration.h"
 #include "concord/registration/scale_estimation.h"
+#include "concord/registration/scale_search.h"
 #include "concord/registration/synthetic.h"
 
 namespace concord::registration {
@@ -113,6 +114,33 @@ TEST(ScaleEstimation, BadInput) {
   for (int i = 0; i < 4; ++i) same.add({1, 2, 3}, {i * 1.0, 0, 0});
   EXPECT_EQ(estimate_scale(same, 0.1).status().code(), StatusCode::kDegenerate);
   EXPECT_EQ(estimate_scale(same, 0.0).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ScaleSearch, FindsTheScaleWhereVotingFails) {
+  // 1000 correspondences, 95% outliers, scale 1.9: the 1225 inlier pairs are outvoted, but the
+  // clique-scored grid finds the scale and the inlier clique.
+  SyntheticCorrespondenceParams gen;
+  gen.num_correspondences = 1000;
+  gen.outlier_ratio = 0.95;
+  gen.scale = 1.9;
+  gen.noise_sigma_m = 0.002;
+  gen.seed = 5;
+  gen.attach_covariances = false;
+  const SyntheticCorrespondences data = *make_synthetic_correspondences(gen);
+  ScaleSearchParams p;
+  p.noise_bound = 0.011;
+  const Result<ScaleSearchResult> r = search_scale(data.set, p);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_NEAR(r->scale, 1.9, 0.005);
+  EXPECT_GT(r->hypotheses, 10u);
+  std::size_t true_kept = 0;
+  for (const std::size_t i : r->clique) true_kept += data.is_inlier[i];
+  EXPECT_EQ(true_kept, data.num_inliers());
+  p.log_step = 0.0;
+  EXPECT_EQ(search_scale(data.set, p).status().code(), StatusCode::kInvalidArgument);
+  p.log_step = 0.02;
+  p.solver = "nope";
+  EXPECT_EQ(search_scale(data.set, p).status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(Ransac, RecoversMotionAndIsSeeded) {
