@@ -30,6 +30,7 @@ concord_add_library(io ${PROJECT_SOURCE_DIR}/include
   io/scan_io.cpp
   io/pcd.cpp
   io/ply.cpp
+  io/g2o.cpp
   io/sequence.cpp
   io/flat_yaml.cpp
   io/svg.cpp

@@ -64,6 +64,9 @@ concord_test_executable(registration_tests registration/test_registration.cpp
                         registration/test_registration_parts.cpp)
 target_link_libraries(registration_tests PRIVATE concord_registration)
 
+concord_test_executable(pose_graph_tests pose_graph/test_pose_graph.cpp)
+target_link_libraries(pose_graph_tests PRIVATE concord_pose_graph)
+
 concord_test_executable(cli_tests cli/test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE concord_io)
 target_compile_definitions(cli_tests PRIVATE CONCORD_CLI="$<TARGET_FILE:concord>")

@@ -11,7 +11,7 @@ add_executable(concord
   cmd_register.cpp
   cmd_match.cpp
   cmd_bench_match.cpp
-  cmd_planned.cpp
+  cmd_posegraph.cpp
   cmd_odometry.cpp
   cmd_compare.cpp
   compare_plots.cpp
@@ -22,7 +22,7 @@ add_executable(concord
   interrupt.cpp
   progress.cpp
 )
-target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration
+target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers concord_registration concord_pose_graph
                       concord_sim concord_eval concord_radar_gicp concord_pcl_gicp
                       CLI11::CLI11)
 concord_target_defaults(concord)

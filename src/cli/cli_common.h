@@ -41,9 +41,9 @@ void add_odometry_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
 void add_match_command(CLI::App& app, Action& action);
 void add_bench_match_command(CLI::App& app, Action& action);
+void add_posegraph_command(CLI::App& app, Action& action);
 
 // Segment lengths as JSON keys: "1", "10", "0.5".
 std::string format_length(double length);
-void add_planned_commands(CLI::App& app, Action& action);
 
 }  // namespace concord::cli

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   add_compare_command(app, action);
   add_match_command(app, action);
   add_bench_match_command(app, action);
-  add_planned_commands(app, action);
+  add_posegraph_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,7 @@
 #include "concord/geometry/se3.h"
 
+#include <Eigen/LU>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -28,6 +30,49 @@ Eigen::Isometry3d se3_from_vector(const Vector6d& xi) {
   t.linear() = so3_exp(xi.tail<3>());
   t.translation() = xi.head<3>();
   return t;
+}
+
+namespace {
+
+// V(omega) = I + (1 - cos t)/t^2 W + (t - sin t)/t^3 W^2, W = [omega]x, t = |omega|; its
+// coefficients by Taylor series near t = 0.
+Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& omega) {
+  const double t = omega.norm();
+  const Eigen::Matrix3d w = skew(omega);
+  double a, b;
+  if (t < 1e-5) {
+    a = 0.5 - t * t / 24.0;
+    b = 1.0 / 6.0 - t * t / 120.0;
+  } else {
+    a = (1.0 - std::cos(t)) / (t * t);
+    b = (t - std::sin(t)) / (t * t * t);
+  }
+  return Eigen::Matrix3d::Identity() + a * w + b * w * w;
+}
+
+}  // namespace
+
+Eigen::Isometry3d se3_exp(const Vector6d& xi) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = so3_exp(xi.tail<3>());
+  t.translation() = left_jacobian(xi.tail<3>()) * xi.head<3>();
+  return t;
+}
+
+Vector6d se3_log(const Eigen::Isometry3d& transform) {
+  Vector6d xi;
+  xi.tail<3>() = so3_log(transform.linear());
+  xi.head<3>() = left_jacobian(xi.tail<3>()).inverse() * transform.translation();
+  return xi;
+}
+
+Matrix6d se3_adjoint(const Eigen::Isometry3d& transform) {
+  Matrix6d ad = Matrix6d::Zero();
+  const Eigen::Matrix3d r = transform.linear();
+  ad.topLeftCorner<3, 3>() = r;
+  ad.topRightCorner<3, 3>() = skew(transform.translation()) * r;
+  ad.bottomRightCorner<3, 3>() = r;
+  return ad;
 }
 
 double rotation_angle(const Eigen::Matrix3d& rotation) {

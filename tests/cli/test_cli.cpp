@@ -411,12 +411,6 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Cli, PlannedCommandsFailClearly) {
-  const CliRun r = run_cli("posegraph --g2o /tmp/x");
-  EXPECT_EQ(r.code, 1);
-  expect_one_line_error(r, "not implemented yet");
-}
-
 // TEASER++'s benchmark_4 (bunny, scale ~1.9, 50% outliers): scale, rotation and the 25 exact
 // inliers, checked against the folder's reference files read here independently.
 TEST(Cli, MatchTeaserBenchmarkWithScale) {

@@ -17,6 +17,15 @@ Eigen::Vector3d so3_log(const Eigen::Matrix3d& rotation);
 Eigen::Isometry3d se3_from_vector(const Vector6d& xi);
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 
+// The SE(3) Lie group maps with tangent [rho; omega] (translation part first):
+// se3_exp(xi) = [so3_exp(omega), V(omega) rho], se3_log its inverse, and the adjoint
+// Ad_T = [[R, [t]x R], [0, R]] with T exp(xi) T^-1 = exp(Ad_T xi). Used for covariance
+// propagation along pose chains (pose-graph loop invariant).
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+Eigen::Isometry3d se3_exp(const Vector6d& xi);
+Vector6d se3_log(const Eigen::Isometry3d& transform);
+Matrix6d se3_adjoint(const Eigen::Isometry3d& transform);
+
 // Angle of a rotation matrix in radians, robust near 0 and pi.
 double rotation_angle(const Eigen::Matrix3d& rotation);
 // Geodesic angle between two rotations, radians.

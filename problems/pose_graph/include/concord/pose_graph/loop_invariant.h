@@ -1,0 +1,57 @@
+// The PCM loop-closure invariant (Mangelson, Dominic, Eustice, Vasudevan, ICRA 2018).
+//
+// Two loop closures a = (i_a -> j_a, Z_a) and b = (i_b -> j_b, Z_b) are consistent when the loop
+//   L = Z_a D(j_a, j_b) Z_b^-1 D(i_b, i_a)
+// is the identity up to noise, where D(u, v) = X_u^-1 X_v is the odometry chain from u to v
+// (X: dead reckoning along the odometry edges). The score is the squared Mahalanobis norm of
+// e = se3_log(L) with its first-order covariance, propagated with SE(3) adjoints (right
+// perturbations): a chain's covariance is Ad_{X_v}^-1 (S_v - S_u) Ad_{X_v}^-T with prefix sums
+// S_n = sum_{k<n} Ad_{X_{k+1}} Sigma_k Ad_{X_{k+1}}^T, so each pair costs O(1). Correlation
+// between the two chains where they overlap is ignored (as in the reference implementations).
+// 2D graphs use the x, y, yaw components. Threshold: the chi^2(d) 0.999 quantile by default
+// (16.27 for d = 3, 22.46 for d = 6), not 0.99: L closures give L^2/2 pair tests, a per-pair
+// false rejection rate alpha breaks about alpha L^2 / 2 edges between true closures, and the
+// clique must then drop a vertex cover of them. On sphere2500 (2450 closures) 0.99 drops 7% of
+// the true closures, 0.999 2% (docs/results.md).
+#pragma once
+
+#include <vector>
+
+#include "concord/core/invariant.h"
+#include "concord/core/result.h"
+#include "concord/geometry/se3.h"
+#include "concord/pose_graph/pose_graph.h"
+
+namespace concord::pose_graph {
+
+// chi^2 quantile at probability 0.999 for d = 3 or 6 degrees of freedom.
+double chi2_999(int dof);
+
+class LoopClosureInvariant final : public PairwiseInvariant {
+ public:
+  // Vertices are graph.loop_closures in order. Fails when consecutive poses are not all joined
+  // by an odometry edge (the invariant composes along that chain).
+  static Result<LoopClosureInvariant> create(const PoseGraph& graph, double threshold);
+
+  std::size_t size() const override { return closures_.size(); }
+  std::string name() const override { return "loop"; }
+  double score(std::size_t a, std::size_t b) const override;
+  double threshold() const override { return threshold_; }
+
+ private:
+  struct Closure {
+    std::size_t from, to;
+    Eigen::Isometry3d z;
+    geometry::Matrix6d cov;
+  };
+  // Chain D(u, v) and its covariance.
+  void chain(std::size_t u, std::size_t v, Eigen::Isometry3d* d, geometry::Matrix6d* cov) const;
+
+  std::vector<Closure> closures_;
+  std::vector<Eigen::Isometry3d> dead_reckoning_;
+  std::vector<geometry::Matrix6d> prefix_;  // S_n
+  std::vector<int> active_;
+  double threshold_ = 0.0;
+};
+
+}  // namespace concord::pose_graph

@@ -1,0 +1,41 @@
+// A pose graph ready to optimise: poses indexed 0..N-1 (file ids mapped in ascending order),
+// edges split into odometry (consecutive ids) and loop closures (everything else), and an
+// initial guess for files without vertex lines (composition along a spanning tree).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <vector>
+
+#include "concord/core/result.h"
+#include "concord/io/g2o.h"
+
+namespace concord::pose_graph {
+
+struct PoseGraph {
+  int dimension = 3;
+  std::vector<long long> ids;              // file id of pose k, ascending
+  std::vector<Eigen::Isometry3d> initial;  // pose k's initial estimate
+  struct Edge {
+    std::size_t from = 0, to = 0;                                   // pose indices
+    Eigen::Isometry3d measurement = Eigen::Isometry3d::Identity();  // T_from^-1 T_to
+    io::Matrix6d information = io::Matrix6d::Identity();
+    bool odometry = false;  // |id_to - id_from| == 1
+    std::size_t line = 0;
+  };
+  std::vector<Edge> edges;                 // in file order
+  std::vector<std::size_t> loop_closures;  // indices into edges, ascending
+
+  std::size_t num_poses() const { return ids.size(); }
+};
+
+// Maps ids, classifies edges and fills the initial guess: the file's vertices when it has them,
+// otherwise the composition of edge measurements along a breadth-first spanning tree from the
+// smallest id (odometry first, so edge-only files like sphere2500 start from dead reckoning).
+// Fails with kInvalidInput (naming the parts) when the graph is disconnected.
+Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data);
+
+// Back to the file layout with the given poses (same ids, same edges), for writing.
+io::PoseGraphData to_data(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& poses);
+
+}  // namespace concord::pose_graph

@@ -1,0 +1,43 @@
+// Loop-closure rejection + optimisation: one rejection strategy on a pose graph.
+//
+//   none                      every loop closure, least squares
+//   mest:<kernel>[:<scale>]   every loop closure under the kernel (odometry stays least squares)
+//   gnc:<tls|gm>[:<scale>]    GNC over the loop closures (solvers/gnc.h), each weighted solve a
+//                             warm-started Ceres optimisation
+//   pcm:loop:<solver>[:<chi2>]  max clique of the loop invariant's consistency graph, then least
+//                             squares on odometry + the clique (+mest/+gnc on the clique)
+// Kernel scales are in whitened units of the edge residual (robust_loss.h); unset, they default
+// to sqrt(chi^2_0.999(d)) (4.03 in 2D, 4.74 in 3D): the residual norm a correct closure stays
+// below 99.9% of the time.
+#pragma once
+
+#include <vector>
+
+#include "concord/core/rejection.h"
+#include "concord/core/result.h"
+#include "concord/pose_graph/optimizer.h"
+#include "concord/pose_graph/pose_graph.h"
+
+namespace concord::pose_graph {
+
+struct SolveParams {
+  RejectionStrategy strategy;
+  double clique_time_limit_s = 0.0;
+  int threads = 1;
+  OptimizeParams optimize;
+  Status validate() const;
+};
+
+struct Solution {
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::size_t> kept;  // loop closures kept, as indices into graph.edges, ascending
+  OptimizeResult optimizer;       // of the final optimisation
+  std::size_t graph_edges = 0;    // PCM
+  bool clique_proven_optimal = false;
+  int gnc_iterations = 0;
+  double rejection_seconds = 0.0, seconds = 0.0;
+};
+
+Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& params);
+
+}  // namespace concord::pose_graph

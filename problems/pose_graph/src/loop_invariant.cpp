@@ -1,0 +1,134 @@
+#include "concord/pose_graph/loop_invariant.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace concord::pose_graph {
+namespace {
+
+// Covariance (6x6, zero outside the active dimensions) from an information matrix.
+geometry::Matrix6d covariance_of(const io::Matrix6d& info, const std::vector<int>& active) {
+  const int d = static_cast<int>(active.size());
+  Eigen::MatrixXd block(d, d);
+  for (int r = 0; r < d; ++r) {
+    for (int c = 0; c < d; ++c)
+      block(r, c) = info(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]);
+  }
+  const Eigen::MatrixXd inv = block.inverse();
+  geometry::Matrix6d out = geometry::Matrix6d::Zero();
+  for (int r = 0; r < d; ++r) {
+    for (int c = 0; c < d; ++c)
+      out(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]) = inv(r, c);
+  }
+  return out;
+}
+
+}  // namespace
+
+double chi2_999(int dof) { return dof == 3 ? 16.266236196238129 : 22.457744484825323; }
+
+Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph,
+                                                          double threshold) {
+  if (!(std::isfinite(threshold) && threshold > 0.0)) {
+    return invalid_argument("loop invariant threshold must be > 0");
+  }
+  LoopClosureInvariant inv;
+  inv.threshold_ = threshold;
+  inv.active_ = io::active_dimensions(graph.dimension);
+  const std::size_t n = graph.num_poses();
+  // The odometry edge of each step k -> k + 1 (the first in file order).
+  std::vector<const PoseGraph::Edge*> step(n > 0 ? n - 1 : 0, nullptr);
+  for (const PoseGraph::Edge& e : graph.edges) {
+    if (!e.odometry) continue;
+    const std::size_t k = std::min(e.from, e.to);
+    if (k + 1 < n && !step[k]) step[k] = &e;
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (!step[k]) {
+      return invalid_input("loop invariant: no odometry edge between ids " +
+                           std::to_string(graph.ids[k]) + " and " +
+                           std::to_string(graph.ids[k + 1]) +
+                           " (PCM composes the odometry chain of consecutive ids)");
+    }
+  }
+  inv.dead_reckoning_.assign(n, Eigen::Isometry3d::Identity());
+  inv.prefix_.assign(n, geometry::Matrix6d::Zero());
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const PoseGraph::Edge& e = *step[k];
+    const bool forward = e.from == k;
+    const Eigen::Isometry3d o = forward ? e.measurement : e.measurement.inverse();
+    geometry::Matrix6d sigma = covariance_of(e.information, inv.active_);
+    if (!forward) {  // (Z exp(xi))^-1 = Z^-1 exp(-Ad_Z xi)
+      const geometry::Matrix6d ad = geometry::se3_adjoint(e.measurement);
+      sigma = ad * sigma * ad.transpose();
+    }
+    inv.dead_reckoning_[k + 1] = inv.dead_reckoning_[k] * o;
+    const geometry::Matrix6d ad = geometry::se3_adjoint(inv.dead_reckoning_[k + 1]);
+    inv.prefix_[k + 1] = inv.prefix_[k] + ad * sigma * ad.transpose();
+  }
+  for (const std::size_t c : graph.loop_closures) {
+    const PoseGraph::Edge& e = graph.edges[c];
+    inv.closures_.push_back(
+        {e.from, e.to, e.measurement, covariance_of(e.information, inv.active_)});
+  }
+  return inv;
+}
+
+void LoopClosureInvariant::chain(std::size_t u, std::size_t v, Eigen::Isometry3d* d,
+                                 geometry::Matrix6d* cov) const {
+  if (u == v) {
+    d->setIdentity();
+    cov->setZero();
+    return;
+  }
+  const std::size_t lo = std::min(u, v), hi = std::max(u, v);
+  const Eigen::Isometry3d forward = dead_reckoning_[lo].inverse() * dead_reckoning_[hi];
+  const geometry::Matrix6d ad_inv = geometry::se3_adjoint(dead_reckoning_[hi].inverse());
+  const geometry::Matrix6d c = ad_inv * (prefix_[hi] - prefix_[lo]) * ad_inv.transpose();
+  if (u < v) {
+    *d = forward;
+    *cov = c;
+  } else {
+    *d = forward.inverse();
+    const geometry::Matrix6d ad = geometry::se3_adjoint(forward);
+    *cov = ad * c * ad.transpose();
+  }
+}
+
+double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
+  const Closure& ca = closures_[a];
+  const Closure& cb = closures_[b];
+  Eigen::Isometry3d d1, d2;
+  geometry::Matrix6d c1, c2;
+  chain(ca.to, cb.to, &d1, &c1);
+  chain(cb.from, ca.from, &d2, &c2);
+  const Eigen::Isometry3d zb_inv = cb.z.inverse();
+  // L = A B C D with A = Z_a, B = D1, C = Z_b^-1, D = D2.
+  const Eigen::Isometry3d cd = zb_inv * d2;
+  const Eigen::Isometry3d bcd = d1 * cd;
+  const Eigen::Isometry3d loop = ca.z * bcd;
+  const geometry::Matrix6d ja = geometry::se3_adjoint(bcd.inverse());
+  const geometry::Matrix6d j1 = geometry::se3_adjoint(cd.inverse());
+  const geometry::Matrix6d jb = -geometry::se3_adjoint(d2.inverse()) * geometry::se3_adjoint(cb.z);
+  const geometry::Matrix6d cov =
+      ja * ca.cov * ja.transpose() + j1 * c1 * j1.transpose() + jb * cb.cov * jb.transpose() + c2;
+  const geometry::Vector6d e = geometry::se3_log(loop);
+  const int d = static_cast<int>(active_.size());
+  Eigen::MatrixXd s(d, d);
+  Eigen::VectorXd v(d);
+  for (int r = 0; r < d; ++r) {
+    v[r] = e[active_[static_cast<std::size_t>(r)]];
+    for (int c = 0; c < d; ++c)
+      s(r, c) = cov(active_[static_cast<std::size_t>(r)], active_[static_cast<std::size_t>(c)]);
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return v.dot(ldlt.solve(v));
+}
+
+}  // namespace concord::pose_graph

@@ -1,0 +1,125 @@
+#include "concord/pose_graph/solve.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "concord/pose_graph/loop_invariant.h"
+#include "concord/solvers/clique_solvers.h"
+#include "concord/solvers/gnc.h"
+
+namespace concord::pose_graph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+Status SolveParams::validate() const {
+  if (strategy.ransac) {
+    return invalid_argument("strategy '" + strategy.to_string() +
+                            "': RANSAC is not offered for pose graphs (use pcm:loop:<solver>)");
+  }
+  if (strategy.pcm) {
+    if (strategy.pcm->invariant != "loop") {
+      return invalid_argument("unknown invariant '" + strategy.pcm->invariant +
+                              "' for pose graphs (valid: loop)");
+    }
+    if (!solvers::clique_solvers().contains(strategy.pcm->solver)) {
+      return solvers::clique_solvers().create(strategy.pcm->solver).status();
+    }
+  }
+  if (!(clique_time_limit_s >= 0.0)) return invalid_argument("clique_time_limit_s must be >= 0");
+  return optimize.validate();
+}
+
+Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& params) {
+  const auto start = Clock::now();
+  if (Status s = params.validate(); !s.ok()) return s;
+  const RejectionStrategy& strategy = params.strategy;
+  const int dof = graph.dimension == 2 ? 3 : 6;
+  Solution out;
+  std::vector<double> weights(graph.edges.size(), 1.0);
+  std::vector<std::size_t> candidates = graph.loop_closures;
+
+  if (strategy.pcm) {
+    const auto pcm_start = Clock::now();
+    Result<LoopClosureInvariant> invariant =
+        LoopClosureInvariant::create(graph, strategy.pcm->threshold.value_or(chi2_999(dof)));
+    if (!invariant.ok()) return invariant.status();
+    Result<ConsistencyGraph> cg = build_consistency_graph(*invariant, {params.threads});
+    if (!cg.ok()) return cg.status();
+    out.graph_edges = cg->num_edges();
+    CliqueOptions options;
+    options.time_limit_s = params.clique_time_limit_s;
+    options.threads = params.threads;
+    const CliqueResult clique = solvers::solve_max_clique(*cg, strategy.pcm->solver, options);
+    if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) return clique.status;
+    out.clique_proven_optimal = clique.proven_optimal;
+    std::vector<bool> in_clique(graph.edges.size(), false);
+    candidates.clear();
+    for (const std::size_t v : clique.vertices) {
+      candidates.push_back(graph.loop_closures[v]);
+      in_clique[graph.loop_closures[v]] = true;
+    }
+    for (const std::size_t c : graph.loop_closures) weights[c] = in_clique[c] ? 1.0 : 0.0;
+    out.rejection_seconds = since(pcm_start);
+  }
+
+  OptimizeParams optimize = params.optimize;
+  const double default_scale = std::sqrt(chi2_999(dof));
+  std::vector<Eigen::Isometry3d> poses = graph.initial;
+  if (strategy.loss && strategy.loss->kind == LossStageKind::kMEstimator) {
+    optimize.loop_closure_loss =
+        RobustLoss{strategy.loss->kernel, strategy.loss->scale.value_or(default_scale)};
+  }
+  if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc && !candidates.empty()) {
+    const auto gnc_start = Clock::now();
+    auto solve = [&](const std::vector<double>& w) -> Result<std::vector<double>> {
+      for (std::size_t k = 0; k < candidates.size(); ++k) weights[candidates[k]] = w[k];
+      Result<OptimizeResult> r = pose_graph::optimize(graph, poses, weights, optimize);
+      if (!r.ok()) return r.status();
+      poses = r->poses;
+      const std::vector<double> errors = edge_errors(graph, poses);
+      std::vector<double> r2(candidates.size());
+      for (std::size_t k = 0; k < candidates.size(); ++k) r2[k] = errors[candidates[k]];
+      return r2;
+    };
+    solvers::GncParams gnc;
+    gnc.kernel = strategy.loss->kernel;
+    gnc.scale = strategy.loss->scale.value_or(default_scale);
+    const solvers::GncResult result = solvers::run_gnc(candidates.size(), solve, gnc);
+    if (!result.status.ok() && result.status.code() != StatusCode::kNotConverged)
+      return result.status;
+    out.gnc_iterations = result.iterations;
+    std::vector<std::size_t> kept;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const bool keep = result.weights[k] > 0.5;
+      weights[candidates[k]] = keep ? 1.0 : 0.0;
+      if (keep) kept.push_back(candidates[k]);
+    }
+    candidates = std::move(kept);
+    out.rejection_seconds += since(gnc_start);
+  }
+
+  Result<OptimizeResult> final_result = pose_graph::optimize(graph, poses, weights, optimize);
+  if (!final_result.ok()) return final_result.status();
+  out.optimizer = *final_result;
+  out.poses = final_result->poses;
+  if (optimize.loop_closure_loss) {
+    // An M-estimator keeps every closure with some weight: report those it trusts at least half.
+    const std::vector<double> errors = edge_errors(graph, out.poses);
+    std::vector<std::size_t> trusted;
+    for (const std::size_t c : candidates) {
+      if (optimize.loop_closure_loss->weight(errors[c]) >= 0.5) trusted.push_back(c);
+    }
+    candidates = std::move(trusted);
+  }
+  out.kept = std::move(candidates);
+  out.seconds = since(start);
+  return out;
+}
+
+}  // namespace concord::pose_graph

@@ -1,0 +1,173 @@
+// `concord posegraph --g2o FILE --strategy STR [--inject-outliers K --outlier-mode M --seed S]
+//  [--out FILE.g2o] [--json]` — pose-graph optimisation with loop-closure rejection
+// (DESIGN.md §6). FILE is g2o or TORO syntax, 2D or 3D.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "cli_common.h"
+#include "concord/io/g2o.h"
+#include "concord/pose_graph/outliers.h"
+#include "concord/pose_graph/solve.h"
+#include "table.h"
+
+namespace concord::cli {
+namespace {
+
+struct PoseGraphArgs {
+  std::string g2o, strategy = "pcm:loop:exact+gnc:tls", out, outlier_mode = "random";
+  std::size_t inject = 0, group_size = 5;
+  std::uint64_t seed = 0;
+  double time_limit_s = 0.0;
+  int threads = 1, max_iterations = 100;
+  bool information_is_sqrt = false;
+  bool json = false;
+};
+
+int run_posegraph(const PoseGraphArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<RejectionStrategy> strategy = RejectionStrategy::parse(args.strategy);
+  if (!strategy.ok()) return report_error(strategy.status());
+  pose_graph::SolveParams params;
+  params.strategy = *strategy;
+  params.clique_time_limit_s = args.time_limit_s;
+  params.threads = args.threads;
+  params.optimize.max_iterations = args.max_iterations;
+  params.optimize.threads = args.threads;
+  if (Status s = params.validate(); !s.ok()) return report_error(s);
+  Result<pose_graph::OutlierMode> mode = pose_graph::parse_outlier_mode(args.outlier_mode);
+  if (!mode.ok()) return report_error(mode.status());
+
+  Result<io::PoseGraphData> data = io::read_pose_graph(args.g2o, {args.information_is_sqrt});
+  if (!data.ok()) return report_error(data.status());
+  for (const std::string& w : data->warnings) report_warning(args.g2o + ": " + w);
+  Result<pose_graph::PoseGraph> graph = pose_graph::make_pose_graph(*data);
+  if (!graph.ok()) return report_error(args.g2o + ": " + graph.status().message());
+  const pose_graph::PoseGraph clean = *graph;
+  std::vector<bool> injected(graph->edges.size(), false);
+  // The outlier-free least-squares optimum: what injected closures must disagree with, and the
+  // trajectory the result is compared against.
+  std::vector<Eigen::Isometry3d> reference;
+  if (args.inject > 0) {
+    pose_graph::SolveParams reference_params;
+    reference_params.optimize = params.optimize;
+    Result<pose_graph::Solution> r = pose_graph::solve_pose_graph(clean, reference_params);
+    if (!r.ok()) return report_error("outlier-free reference: " + r.status().message());
+    reference = r->poses;
+    pose_graph::OutlierParams outliers;
+    outliers.count = args.inject;
+    outliers.mode = *mode;
+    outliers.group_size = args.group_size;
+    outliers.seed = args.seed;
+    Result<std::vector<bool>> flags = pose_graph::inject_outliers(*graph, outliers, &reference);
+    if (!flags.ok()) return report_error(flags.status());
+    injected = *flags;
+  }
+  Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
+  if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
+
+  // Against the injected truth: precision/recall of the kept closures, and the trajectory error
+  // to the outlier-free least-squares optimum (both anchored at the first pose).
+  double precision = 0.0, recall = 0.0, ate = 0.0;
+  if (args.inject > 0) {
+    std::size_t true_kept = 0, true_total = 0;
+    for (const std::size_t c : graph->loop_closures) true_total += !injected[c];
+    for (const std::size_t c : solution->kept) true_kept += !injected[c];
+    precision = solution->kept.empty() ? 1.0 : double(true_kept) / double(solution->kept.size());
+    recall = true_total == 0 ? 1.0 : double(true_kept) / double(true_total);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < clean.num_poses(); ++k) {
+      sum += (solution->poses[k].translation() - reference[k].translation()).squaredNorm();
+    }
+    ate = std::sqrt(sum / static_cast<double>(clean.num_poses()));
+  }
+  if (!args.out.empty()) {
+    pose_graph::PoseGraph used = *graph;
+    used.edges.clear();
+    std::vector<bool> keep(graph->edges.size(), false);
+    for (const std::size_t c : solution->kept) keep[c] = true;
+    for (std::size_t e = 0; e < graph->edges.size(); ++e) {
+      if (graph->edges[e].odometry || keep[e]) used.edges.push_back(graph->edges[e]);
+    }
+    if (Status s = io::write_g2o(pose_graph::to_data(used, solution->poses), args.out); !s.ok()) {
+      return report_error(s);
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const pose_graph::OptimizeResult& opt = solution->optimizer;
+  if (args.json) {
+    io::Json out = io::Json::object();
+    out["dimension"] = graph->dimension;
+    out["poses"] = graph->num_poses();
+    out["edges"] = graph->edges.size();
+    out["loop_closures"] = graph->loop_closures.size();
+    out["kept"] = io::Json::array_of(solution->kept);
+    if (args.inject > 0) {
+      out["injected"] = args.inject;
+      out["precision"] = precision;
+      out["recall"] = recall;
+      out["ate_to_outlier_free_m"] = ate;
+    }
+    out["strategy"] = params.strategy.to_string();
+    out["linear_solver"] = opt.linear_solver;
+    out["sparse_library"] = opt.sparse_library;
+    out["iterations"] = opt.iterations;
+    out["converged"] = opt.converged;
+    out["initial_cost"] = opt.initial_cost;
+    out["final_cost"] = opt.final_cost;
+    if (params.strategy.pcm) {
+      out["consistency_edges"] = solution->graph_edges;
+      out["clique_proven_optimal"] = solution->clique_proven_optimal;
+    }
+    out["rejection_seconds"] = solution->rejection_seconds;
+    out["seconds"] = seconds;
+    print_json(out);
+    return kExitOk;
+  }
+  std::cout << args.g2o << ": " << graph->dimension << "D, " << graph->num_poses() << " poses, "
+            << graph->edges.size() << " edges, " << graph->loop_closures.size() << " loop closures"
+            << (args.inject ? " (" + std::to_string(args.inject) + " injected)" : "") << "\n"
+            << params.strategy.to_string() << ": kept " << solution->kept.size()
+            << " loop closures; " << opt.linear_solver << " (" << opt.sparse_library << "), "
+            << opt.iterations << " iterations, cost " << opt.initial_cost << " -> "
+            << opt.final_cost << ", " << fixed(seconds, 3) << " s\n";
+  if (args.inject > 0) {
+    std::cout << "precision " << fixed(precision, 3) << ", recall " << fixed(recall, 3)
+              << ", trajectory RMSE to the outlier-free optimum " << fixed(ate, 4) << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_posegraph_command(CLI::App& app, Action& action) {
+  auto* cmd =
+      app.add_subcommand("posegraph", "Pose-graph optimisation with loop-closure rejection");
+  auto args = std::make_shared<PoseGraphArgs>();
+  cmd->add_option("--g2o", args->g2o, "Pose graph (g2o or TORO syntax, 2D or 3D)")->required();
+  cmd->add_option("--strategy", args->strategy,
+                  "none | mest:<kernel>[:<scale>] | gnc:<tls|gm>[:<scale>] | "
+                  "pcm:loop:<solver>[:<chi2>][+mest:...|+gnc:...]")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Write the optimised graph (odometry + kept closures), g2o");
+  cmd->add_option("--inject-outliers", args->inject, "Add K wrong loop closures (seeded)")
+      ->capture_default_str();
+  cmd->add_option("--outlier-mode", args->outlier_mode, "random | grouped")->capture_default_str();
+  cmd->add_option("--group-size", args->group_size, "Closures per group (grouped mode)")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Outlier seed")->capture_default_str();
+  cmd->add_option("--time-limit", args->time_limit_s, "Clique time limit in s (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Threads (graph, clique, Ceres)")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations")
+      ->capture_default_str();
+  cmd->add_flag("--information-is-sqrt", args->information_is_sqrt,
+                "The file stores square-root information (1/sigma), as sphere2500 does");
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->callback([&action, args] { action = [args] { return run_posegraph(*args); }; });
+}
+
+}  // namespace concord::cli

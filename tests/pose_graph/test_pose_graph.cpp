@@ -1,0 +1,363 @@
+// Pose graphs: file formats, SE(3) maps, the optimiser against known optima, the PCM loop
+// invariant's calibration, outlier injection and loop-closure rejection.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "concord/core/random.h"
+#include "concord/geometry/se3.h"
+#include "concord/io/g2o.h"
+#include "concord/pose_graph/loop_invariant.h"
+#include "concord/pose_graph/optimizer.h"
+#include "concord/pose_graph/outliers.h"
+#include "concord/pose_graph/pose_graph.h"
+#include "concord/pose_graph/solve.h"
+
+namespace concord::pose_graph {
+namespace {
+
+const std::string kData = "../shared/data/pose_graphs/";
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/concord_pg_" + name;
+}
+
+// A seeded 3D (or planar) trajectory with odometry and loop closures whose noise matches the
+// stated information exactly (right perturbations), and the true poses.
+struct Synthetic {
+  io::PoseGraphData data;
+  std::vector<Eigen::Isometry3d> truth;
+};
+Synthetic make_synthetic(int n, int closures, bool planar, std::uint64_t seed,
+                         double sigma_t = 0.05, double sigma_r = 0.01) {
+  Rng rng(seed);
+  Synthetic s;
+  s.data.dimension = planar ? 2 : 3;
+  s.truth.assign(static_cast<std::size_t>(n), Eigen::Isometry3d::Identity());
+  auto step = [&]() {
+    geometry::Vector6d xi;
+    xi << 1.0, 0.2 * rng.normal(), planar ? 0.0 : 0.1 * rng.normal(),
+        planar ? 0.0 : 0.05 * rng.normal(), planar ? 0.0 : 0.05 * rng.normal(), 0.3 * rng.normal();
+    return geometry::se3_exp(xi);
+  };
+  for (int k = 1; k < n; ++k)
+    s.truth[static_cast<std::size_t>(k)] = s.truth[static_cast<std::size_t>(k - 1)] * step();
+  io::Matrix6d info = io::Matrix6d::Zero();
+  info.diagonal() << 1 / (sigma_t * sigma_t), 1 / (sigma_t * sigma_t), 1 / (sigma_t * sigma_t),
+      1 / (sigma_r * sigma_r), 1 / (sigma_r * sigma_r), 1 / (sigma_r * sigma_r);
+  if (planar) {
+    for (const int k : {2, 3, 4}) info(k, k) = 0.0;
+  }
+  auto noisy = [&](const Eigen::Isometry3d& t) {
+    geometry::Vector6d xi = geometry::Vector6d::Zero();
+    for (int a = 0; a < 3; ++a) xi[a] = sigma_t * rng.normal();
+    for (int a = 3; a < 6; ++a) xi[a] = sigma_r * rng.normal();
+    if (planar) xi[2] = xi[3] = xi[4] = 0.0;
+    return t * geometry::se3_exp(xi);
+  };
+  auto add = [&](int i, int j) {
+    io::PoseGraphEdge e;
+    e.from = i;
+    e.to = j;
+    e.measurement = noisy(s.truth[static_cast<std::size_t>(i)].inverse() *
+                          s.truth[static_cast<std::size_t>(j)]);
+    e.information = info;
+    s.data.edges.push_back(e);
+  };
+  for (int k = 0; k + 1 < n; ++k) add(k, k + 1);
+  for (int c = 0; c < closures;) {
+    const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    if (std::abs(i - j) <= 1) continue;
+    add(i, j);
+    ++c;
+  }
+  return s;
+}
+
+double rmse(const std::vector<Eigen::Isometry3d>& a, const std::vector<Eigen::Isometry3d>& b) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    sum += (a[k].translation() - b[k].translation()).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(a.size()));
+}
+
+TEST(Se3, ExpLogAndAdjoint) {
+  Rng rng(1);
+  for (int k = 0; k < 100; ++k) {
+    geometry::Vector6d xi, eta;
+    for (int a = 0; a < 6; ++a) {
+      xi[a] = rng.uniform(-2, 2);
+      eta[a] = rng.uniform(-0.5, 0.5);
+    }
+    const Eigen::Isometry3d t = geometry::se3_exp(xi);
+    EXPECT_LT((geometry::se3_log(t) - xi).norm(), 1e-9) << k;
+    // T exp(eta) T^-1 = exp(Ad_T eta).
+    const Eigen::Isometry3d lhs = t * geometry::se3_exp(eta) * t.inverse();
+    const Eigen::Isometry3d rhs = geometry::se3_exp(geometry::se3_adjoint(t) * eta);
+    EXPECT_LT((lhs.matrix() - rhs.matrix()).norm(), 1e-9) << k;
+  }
+  EXPECT_LT(geometry::se3_log(Eigen::Isometry3d::Identity()).norm(), 1e-15);
+}
+
+TEST(G2o, ReadsEverySharedPoseGraph) {
+  struct Case {
+    const char* file;
+    int dimension;
+    std::size_t vertices, edges;
+  };
+  for (const Case& c :
+       {Case{"w100.graph", 2, 100, 300}, Case{"w20000.txt", 2, 0, 26831},
+        Case{"sphere2500.txt", 3, 0, 4949}, Case{"sphere_smallnoise.graph", 3, 2200, 8647},
+        Case{"pose3example.txt", 3, 5, 6}, Case{"noisyToyGraph.txt", 2, 4, 5},
+        Case{"pose2example.txt", 2, 11, 12}, Case{"toyExample.g2o", 3, 5, 6},
+        Case{"Klaus3.g2o", 3, 3, 3}, Case{"pose3example-offdiagonal.txt", 3, 2, 1}}) {
+    const Result<io::PoseGraphData> g = io::read_pose_graph(kData + c.file);
+    ASSERT_TRUE(g.ok()) << c.file << ": " << g.status().to_string();
+    EXPECT_EQ(g->dimension, c.dimension) << c.file;
+    EXPECT_EQ(g->vertices.size(), c.vertices) << c.file;
+    EXPECT_EQ(g->edges.size(), c.edges) << c.file;
+  }
+  // Quirks are handled and reported.
+  const io::PoseGraphData w100 = *io::read_pose_graph(kData + "w100.graph");
+  EXPECT_EQ(w100.skipped_lines, 40u);  // EQUIV
+  const io::PoseGraphData w20000 = *io::read_pose_graph(kData + "w20000.txt");
+  ASSERT_FALSE(w20000.warnings.empty());
+  EXPECT_NE(w20000.warnings[0].find("g2o order"), std::string::npos);
+  EXPECT_DOUBLE_EQ(w20000.edges[0].information(5, 5), 5.0);
+  const io::PoseGraphData small = *io::read_pose_graph(kData + "sphere_smallnoise.graph");
+  EXPECT_EQ(small.edges[0].information, io::Matrix6d::Identity());
+  // sphere2500 stores square-root information: squared on request.
+  const io::PoseGraphData sqrt = *io::read_pose_graph(kData + "sphere2500.txt", {true});
+  EXPECT_DOUBLE_EQ(sqrt.edges[0].information(0, 0), 100.0);
+  EXPECT_DOUBLE_EQ(sqrt.edges[0].information(5, 5), 625.0);
+}
+
+TEST(G2o, QuaternionInformationIsConverted) {
+  // g2o's SE3 information is over the quaternion vector part (half the rotation vector).
+  const std::string path = temp_path("quat.g2o");
+  std::ofstream(path)
+      << "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+         "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 4 0 0 0 0 0 4 0 0 0 0 4 0 0 0 400 0 0 400 0 400\n";
+  const io::PoseGraphData g = *io::read_pose_graph(path);
+  EXPECT_DOUBLE_EQ(g.edges[0].information(0, 0), 4.0);
+  EXPECT_DOUBLE_EQ(g.edges[0].information(3, 3), 100.0);
+  // Written back in g2o's convention and read again: the same graph.
+  const std::string out = temp_path("quat_out.g2o");
+  ASSERT_TRUE(io::write_g2o(g, out).ok());
+  const io::PoseGraphData again = *io::read_pose_graph(out);
+  EXPECT_TRUE(again.edges[0].information.isApprox(g.edges[0].information, 1e-12));
+  EXPECT_TRUE(again.vertices.at(1).isApprox(g.vertices.at(1), 1e-12));
+}
+
+TEST(G2o, ErrorsNameTheLine) {
+  struct Case {
+    const char* text;
+    const char* expected;
+  };
+  for (const Case& c :
+       {Case{"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0\n", "line 2: VERTEX_SE2 needs 4 numbers, got 3"},
+        Case{"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 x\n", "line 2: 'x' is not a number"},
+        Case{"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 -1 0 1\n",
+             "line 3: information matrix is not positive definite"},
+        Case{"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n",
+             "vertex 7, which has no VERTEX line"},
+        Case{"VERTEX_SE2 0 0 0 0\nVERTEX3 1 0 0 0 0 0 0\n", "mixes 2D and 3D"},
+        Case{"EDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "from a vertex to itself"},
+        Case{"VERTEX_SE2 0 nan 0 0\n", "not finite"}, Case{"# nothing\n", "no pose vertices"}}) {
+    const std::string path = temp_path("bad.g2o");
+    std::ofstream(path) << c.text;
+    const Result<io::PoseGraphData> g = io::read_pose_graph(path);
+    ASSERT_FALSE(g.ok()) << c.text;
+    EXPECT_NE(g.status().message().find(c.expected), std::string::npos) << g.status().message();
+  }
+  EXPECT_EQ(io::read_pose_graph("/nonexistent.g2o").status().code(), StatusCode::kIoError);
+}
+
+TEST(PoseGraph, EdgeOnlyFilesStartFromComposedOdometry) {
+  const io::PoseGraphData data = *io::read_pose_graph(kData + "sphere2500.txt");
+  const Result<PoseGraph> g = make_pose_graph(data);
+  ASSERT_TRUE(g.ok()) << g.status().to_string();
+  EXPECT_EQ(g->num_poses(), 2500u);
+  EXPECT_EQ(g->loop_closures.size(), 2450u);
+  // Pose 1 = pose 0 composed with the first edge's measurement.
+  EXPECT_TRUE(g->initial[1].isApprox(data.edges[0].measurement, 1e-12));
+}
+
+TEST(PoseGraph, DisconnectedGraphsAreRejected) {
+  const std::string path = temp_path("split.g2o");
+  std::ofstream(path) << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 5 6 1 0 0 1 0 0 1 0 1\n";
+  const Result<PoseGraph> g = make_pose_graph(*io::read_pose_graph(path));
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("disconnected"), std::string::npos) << g.status().message();
+}
+
+TEST(Optimizer, RecoversNoiseFreeGraphsFromAPerturbedStart) {
+  for (const bool planar : {true, false}) {
+    Synthetic s = make_synthetic(60, 20, planar, 3, 1e-12, 1e-12);
+    // Noise-free measurements (tiny sigma keeps the information finite), then a perturbed start.
+    for (io::PoseGraphEdge& e : s.data.edges) {
+      e.measurement = s.truth[static_cast<std::size_t>(e.from)].inverse() *
+                      s.truth[static_cast<std::size_t>(e.to)];
+      e.information = planar
+                          ? io::Matrix6d(Eigen::Matrix<double, 6, 1>(1, 1, 0, 0, 0, 1).asDiagonal())
+                          : io::Matrix6d::Identity();
+    }
+    PoseGraph g = *make_pose_graph(s.data);
+    Rng rng(2);
+    for (std::size_t k = 1; k < g.initial.size(); ++k) {
+      geometry::Vector6d xi = geometry::Vector6d::Zero();
+      xi[0] = 0.3 * rng.normal();
+      xi[1] = 0.3 * rng.normal();
+      xi[5] = 0.05 * rng.normal();
+      g.initial[k] = g.initial[k] * geometry::se3_exp(xi);
+    }
+    const Result<OptimizeResult> r = optimize(g, g.initial, {}, {});
+    ASSERT_TRUE(r.ok()) << r.status().to_string();
+    EXPECT_LT(rmse(r->poses, s.truth), 1e-6) << (planar ? "2D" : "3D");
+    EXPECT_EQ(r->linear_solver, "SPARSE_NORMAL_CHOLESKY");
+    EXPECT_EQ(r->sparse_library, "SUITE_SPARSE");
+    EXPECT_LT(r->final_cost, 1e-12);
+  }
+}
+
+TEST(Optimizer, MatchesGtsamsOptimumOfTheNoisyToyGraph) {
+  // GTSAM's optimizedNoisyToyGraph.txt is the optimum of noisyToyGraph.txt under GTSAM's Pose2
+  // error (SE(2) log); concord uses g2o's error (translation of Z^-1 T_i^-1 T_j), so the optima
+  // agree to first order only (residuals here are ~0.1 rad): within 5 mm and 2 mrad, and
+  // concord's is the lower cost under its own error.
+  const PoseGraph g = *make_pose_graph(*io::read_pose_graph(kData + "noisyToyGraph.txt"));
+  const io::PoseGraphData reference = *io::read_pose_graph(kData + "optimizedNoisyToyGraph.txt");
+  const Result<OptimizeResult> r = optimize(g, g.initial, {}, {});
+  ASSERT_TRUE(r.ok());
+  for (std::size_t k = 0; k < g.num_poses(); ++k) {
+    const Eigen::Isometry3d& ref = reference.vertices.at(g.ids[k]);
+    EXPECT_LT((r->poses[k].translation() - ref.translation()).norm(), 5e-3) << k;
+    EXPECT_LT(geometry::rotation_distance(r->poses[k].linear(), ref.linear()), 2e-3) << k;
+  }
+  std::vector<Eigen::Isometry3d> gtsam(g.num_poses());
+  for (std::size_t k = 0; k < g.num_poses(); ++k) gtsam[k] = reference.vertices.at(g.ids[k]);
+  double ours = 0.0, theirs = 0.0;
+  for (const double e : edge_errors(g, r->poses)) ours += e;
+  for (const double e : edge_errors(g, gtsam)) theirs += e;
+  EXPECT_LT(ours, theirs);
+  EXPECT_NEAR(0.5 * ours, r->final_cost, 1e-9);
+}
+
+TEST(LoopInvariant, ScoresOfCorrectClosuresFollowChiSquare) {
+  // Correct closures whose two odometry chains do not overlap: the loop error's propagated
+  // covariance is then exact to first order, so scores follow chi^2(d): mean d. Pairs whose
+  // chains overlap share noise the invariant ignores (conservative: smaller scores). 99.9% of
+  // all pairs pass the default threshold.
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(200, 80, planar, 5);
+    const PoseGraph g = *make_pose_graph(s.data);
+    const int dof = planar ? 3 : 6;
+    const LoopClosureInvariant inv = *LoopClosureInvariant::create(g, chi2_999(dof));
+    double disjoint_sum = 0.0;
+    std::size_t disjoint = 0, pairs = 0, passed = 0;
+    for (std::size_t a = 0; a < inv.size(); ++a) {
+      for (std::size_t b = a + 1; b < inv.size(); ++b) {
+        const PoseGraph::Edge& ea = g.edges[g.loop_closures[a]];
+        const PoseGraph::Edge& eb = g.edges[g.loop_closures[b]];
+        const double score = inv.score(a, b);
+        ++pairs;
+        passed += inv.consistent(a, b);
+        // Chains [j_a, j_b] and [i_b, i_a] (as index intervals) disjoint?
+        const std::size_t lo1 = std::min(ea.to, eb.to), hi1 = std::max(ea.to, eb.to);
+        const std::size_t lo2 = std::min(eb.from, ea.from), hi2 = std::max(eb.from, ea.from);
+        if (hi1 < lo2 || hi2 < lo1) {
+          disjoint_sum += score;
+          ++disjoint;
+        }
+      }
+    }
+    ASSERT_GT(disjoint, 200u);
+    const double mean = disjoint_sum / static_cast<double>(disjoint);
+    EXPECT_NEAR(mean, dof, 0.25 * dof) << dof << "-dof, " << disjoint << " disjoint pairs";
+    EXPECT_GT(static_cast<double>(passed) / static_cast<double>(pairs), 0.995) << dof;
+  }
+}
+
+TEST(LoopInvariant, NeedsTheOdometryChain) {
+  const std::string path = temp_path("gap.g2o");
+  std::ofstream(path) << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 3 1 0 0 1 0 0 1 0 1\n"
+                         "EDGE_SE2 3 4 1 0 0 1 0 0 1 0 1\n";
+  const PoseGraph g = *make_pose_graph(*io::read_pose_graph(path));
+  const Result<LoopClosureInvariant> inv = LoopClosureInvariant::create(g, 16.0);
+  ASSERT_FALSE(inv.ok());
+  EXPECT_NE(inv.status().message().find("no odometry edge between ids 1 and 3"), std::string::npos)
+      << inv.status().message();
+}
+
+TEST(Outliers, InjectionIsSeededAndWrong) {
+  const Synthetic s = make_synthetic(100, 20, false, 7);
+  for (const OutlierMode mode : {OutlierMode::kRandom, OutlierMode::kGrouped}) {
+    PoseGraph a = *make_pose_graph(s.data), b = a;
+    OutlierParams p;
+    p.count = 10;
+    p.mode = mode;
+    p.seed = 4;
+    const std::vector<bool> fa = *inject_outliers(a, p, &s.truth);
+    const std::vector<bool> fb = *inject_outliers(b, p, &s.truth);
+    EXPECT_EQ(fa, fb);
+    EXPECT_EQ(std::count(fa.begin(), fa.end(), true), 10);
+    EXPECT_EQ(a.loop_closures.size(), 30u);
+    for (std::size_t e = 0; e < a.edges.size(); ++e) {
+      if (!fa[e]) continue;
+      EXPECT_FALSE(a.edges[e].odometry);
+      EXPECT_EQ(a.edges[e].measurement.matrix(), b.edges[e].measurement.matrix());
+      const Eigen::Isometry3d truth = s.truth[a.edges[e].from].inverse() * s.truth[a.edges[e].to];
+      const Eigen::Isometry3d error = truth.inverse() * a.edges[e].measurement;
+      EXPECT_TRUE(error.translation().norm() > 1.0 ||
+                  geometry::rotation_angle(error.linear()) > 0.3);
+    }
+  }
+}
+
+TEST(Solve, PcmRejectsRandomWrongClosures) {
+  // 2D and 3D, 10% to 50% wrong closures: PCM + GNC-TLS keeps recall >= 0.95 at precision 1.
+  for (const bool planar : {true, false}) {
+    for (const double fraction : {0.1, 0.3, 0.5}) {
+      const Synthetic s = make_synthetic(150, 60, planar, 11);
+      PoseGraph g = *make_pose_graph(s.data);
+      OutlierParams p;
+      p.count = static_cast<std::size_t>(std::lround(fraction / (1.0 - fraction) * 60.0));
+      p.seed = 9;
+      const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+      SolveParams params;
+      params.strategy = *RejectionStrategy::parse("pcm:loop:exact+gnc:tls");
+      const Result<Solution> r = solve_pose_graph(g, params);
+      ASSERT_TRUE(r.ok()) << r.status().to_string();
+      std::size_t true_kept = 0;
+      for (const std::size_t c : r->kept) true_kept += !injected[c];
+      EXPECT_EQ(true_kept, r->kept.size()) << "precision, " << fraction << (planar ? " 2D" : " 3D");
+      EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall, " << fraction;
+      // And the control: least squares on everything is dragged away.
+      SolveParams none;
+      const Result<Solution> ls = solve_pose_graph(g, none);
+      ASSERT_TRUE(ls.ok());
+      EXPECT_GT(rmse(ls->poses, s.truth), 5.0 * rmse(r->poses, s.truth)) << fraction;
+    }
+  }
+}
+
+TEST(Solve, StrategiesAreValidated) {
+  const PoseGraph g = *make_pose_graph(make_synthetic(20, 5, true, 1).data);
+  SolveParams p;
+  p.strategy = *RejectionStrategy::parse("pcm:euclidean:exact");
+  EXPECT_EQ(solve_pose_graph(g, p).status().code(), StatusCode::kInvalidArgument);
+  p.strategy = *RejectionStrategy::parse("ransac");
+  EXPECT_EQ(solve_pose_graph(g, p).status().code(), StatusCode::kInvalidArgument);
+  p.strategy = *RejectionStrategy::parse("pcm:loop:nope");
+  EXPECT_EQ(solve_pose_graph(g, p).status().code(), StatusCode::kInvalidArgument);
+  for (const char* ok : {"none", "mest:cauchy", "gnc:gm", "pcm:loop:greedy+mest:huber"}) {
+    p.strategy = *RejectionStrategy::parse(ok);
+    EXPECT_TRUE(solve_pose_graph(g, p).ok()) << ok;
+  }
+}
+
+}  // namespace
+}  // namespace concord::pose_graph
