@@ -1,14 +1,13 @@
 // End-to-end tests of the `concord` executable: exit codes, one-line errors, JSON output.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -36,8 +35,8 @@ CliRun run_cli(const std::string& args) {
   const std::string tag = std::to_string(getpid()) + "_" + std::to_string(counter++);
   const std::filesystem::path out = dir / ("concord_cli_out_" + tag);
   const std::filesystem::path err = dir / ("concord_cli_err_" + tag);
-  const std::string command = std::string(CONCORD_CLI) + " " + args + " >" + out.string() +
-                              " 2>" + err.string() + " </dev/null";
+  const std::string command = std::string(CONCORD_CLI) + " " + args + " >" + out.string() + " 2>" +
+                              err.string() + " </dev/null";
   const int status = std::system(command.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -73,15 +72,15 @@ void expect_one_line_error(const CliRun& r, const std::string& fragment) {
 TEST(Cli, HelpListsEverySubcommand) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
+  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match", "clique",
+                          "posegraph", "bench-clique", "bench-match", "info"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
+  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match", "clique",
+                          "posegraph", "bench-clique", "bench-match", "info"}) {
     const CliRun r = run_cli(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -115,7 +114,7 @@ TEST(Cli, CliqueJson) {
 
 TEST(Cli, CliqueTimeLimitIsReported) {
   const CliRun r = run_cli("clique --dimacs " + test::shared_data("dimacs/brock800_1.clq") +
-                        " --time-limit 0.2 --json");
+                           " --time-limit 0.2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
   EXPECT_FALSE(field(j, "proven_optimal").as_bool());
@@ -138,7 +137,8 @@ TEST(Cli, CliqueErrorsNameTheProblem) {
 
   r = run_cli("clique --dimacs " + test::shared_data("dimacs/MANN_a9.clq") + " --solver pmc");
   EXPECT_EQ(r.code, 1);
-  expect_one_line_error(r, "unknown clique solver 'pmc' (valid: bron-kerbosch, exact, greedy, kcore)");
+  expect_one_line_error(r,
+                        "unknown clique solver 'pmc' (valid: bron-kerbosch, exact, greedy, kcore)");
   std::filesystem::remove(bad);
 }
 
@@ -177,7 +177,8 @@ TEST(Cli, SimulateWritesASequenceAndAPlot) {
   const io::Json j = parse_json_line(r.out);
   EXPECT_EQ(field(j, "seed").as_number(), 3);
   EXPECT_EQ(field(field(j, "stats"), "frames").as_number(), 8);
-  EXPECT_EQ(field(field(field(j, "stats"), "configured_rates"), "clutter_per_true").as_number(), 0.2);
+  EXPECT_EQ(field(field(field(j, "stats"), "configured_rates"), "clutter_per_true").as_number(),
+            0.2);
   for (const char* f : {"meta.yaml", "times.txt", "groundtruth.txt", "stats.json", "scene.svg",
                         "scans/000007.bin", "labels/000007.txt"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
@@ -238,7 +239,8 @@ TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
               " --align none --json");
   EXPECT_NEAR(field(parse_json_line(r.out), "ate_rmse_m").as_number(), std::sqrt(26.0), 1e-9);
 
-  r = run_cli("eval --gt " + (dir / "missing.tum").string() + " --est " + (dir / "est.tum").string());
+  r = run_cli("eval --gt " + (dir / "missing.tum").string() + " --est " +
+              (dir / "est.tum").string());
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "missing.tum: cannot open file");
   r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
@@ -311,9 +313,10 @@ std::size_t count(const std::string& text, const std::string& what) {
 TEST(Cli, OdometryOnAShortSimulatedDrive) {
   const auto dir = std::filesystem::temp_directory_path() / "concord_cli_odometry";
   std::filesystem::remove_all(dir);
-  const CliRun r = run_cli("odometry --sequence 'sim:open_pit?frames=30&radar.trucks=0' "
-                           "--strategy pcm:mahalanobis:greedy --doppler-prior --out " +
-                           dir.string() + " --json");
+  const CliRun r = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=30&radar.trucks=0' "
+      "--strategy pcm:mahalanobis:greedy --doppler-prior --out " +
+      dir.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
   EXPECT_EQ(field(j, "scans").as_number(), 30);
@@ -331,8 +334,8 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
   EXPECT_EQ(field(*stats, "frames").as_array().size(), 30u);
   EXPECT_EQ(field(*stats, "strategy").as_string(), "pcm:mahalanobis:greedy");
 
-  CliRun bad = run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " +
-                       dir.string());
+  CliRun bad =
+      run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " + dir.string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "unknown invariant 'bogus'");
   bad = run_cli("odometry --sequence sim:open_pit --strategy mest:nope --out " + dir.string());
@@ -346,8 +349,9 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
 TEST(Cli, CompareWritesTablesAndPlotsIndependentOfJobs) {
   const auto dir = std::filesystem::temp_directory_path() / "concord_cli_compare";
   std::filesystem::remove_all(dir);
-  const std::string common = "compare --sequence 'sim:open_pit?frames=25' --lengths 1,10 "
-                             "--strategies none,mest:tukey,pcm:euclidean:greedy,oracle --out ";
+  const std::string common =
+      "compare --sequence 'sim:open_pit?frames=25' --lengths 1,10 "
+      "--strategies none,mest:tukey,pcm:euclidean:greedy,oracle --out ";
   CliRun one = run_cli(common + (dir / "one").string() + " --jobs 1");
   ASSERT_EQ(one.code, 0) << one.err;
   CliRun two = run_cli(common + (dir / "two").string() + " --jobs 3 --json");
@@ -382,8 +386,10 @@ TEST(Cli, CompareWritesTablesAndPlotsIndependentOfJobs) {
       EXPECT_EQ(count(svg, std::string("id=\"series-") + name + "\""), 1u) << plot << " " << name;
     }
   }
-  const CliRun bad = run_cli("compare --sequence 'sim:open_pit?frames=5' --strategies none,magic "
-                             "--out " + (dir / "bad").string());
+  const CliRun bad = run_cli(
+      "compare --sequence 'sim:open_pit?frames=5' --strategies none,magic "
+      "--out " +
+      (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "pcl-gicp, oracle");
   std::filesystem::remove_all(dir);
@@ -394,9 +400,9 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
   std::filesystem::remove_all(dir);
   ASSERT_EQ(run_cli("simulate --frames 12 --out " + (dir / "seq").string()).code, 0);
   std::filesystem::remove(dir / "seq" / "groundtruth.txt");
-  const CliRun r = run_cli("compare --sequence " + (dir / "seq").string() +
-                           " --strategies none,pcm:mahalanobis:greedy --out " +
-                           (dir / "out").string());
+  const CliRun r =
+      run_cli("compare --sequence " + (dir / "seq").string() +
+              " --strategies none,pcm:mahalanobis:greedy --out " + (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("no ground truth"), std::string::npos);
   EXPECT_EQ(r.out.find("RPE"), std::string::npos);
@@ -409,6 +415,64 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
   EXPECT_EQ(oracle.code, 1);
   expect_one_line_error(oracle, "needs detection labels");
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, PosegraphOptimisesAndWritesG2o) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("concord_pg_" + std::to_string(getpid()) + ".g2o");
+  const CliRun r = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt "
+      "--strategy none --out " +
+      out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "dimension").as_number(), 3);
+  EXPECT_EQ(field(j, "poses").as_number(), 27);
+  EXPECT_EQ(field(j, "sparse_library").as_string(), "SUITE_SPARSE");
+  EXPECT_EQ(field(j, "linear_solver").as_string(), "SPARSE_NORMAL_CHOLESKY");
+  EXPECT_LE(field(j, "final_cost").as_number(), field(j, "initial_cost").as_number());
+  const std::string written = read_file(out);
+  EXPECT_EQ(std::count(written.begin(), written.end(), '\n'), 27 + 44);
+  EXPECT_EQ(written.rfind("VERTEX_SE3:QUAT 0 ", 0), 0u);
+  // The written graph reads back and is already optimal.
+  const CliRun again = run_cli("posegraph --g2o " + out.string() + " --strategy none --json");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NEAR(field(parse_json_line(again.out), "initial_cost").as_number(),
+              field(j, "final_cost").as_number(), 1e-6 * (1 + field(j, "final_cost").as_number()));
+  std::filesystem::remove(out);
+}
+
+TEST(Cli, PosegraphRejectsInjectedClosures) {
+  const CliRun r = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt "
+      "--inject-outliers 6 --seed 3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "strategy").as_string(), "pcm:loop:exact+gnc:tls");
+  EXPECT_EQ(field(j, "loop_closures").as_number(), 18 + 6);
+  EXPECT_EQ(field(j, "precision").as_number(), 1.0);
+  EXPECT_GE(field(j, "recall").as_number(), 0.95);
+  EXPECT_LT(field(j, "ate_to_outlier_free_m").as_number(), 1e-3);
+  const CliRun none = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt "
+      "--inject-outliers 6 --seed 3 --strategy none --json");
+  ASSERT_EQ(none.code, 0) << none.err;
+  EXPECT_LT(field(parse_json_line(none.out), "precision").as_number(), 1.0);
+}
+
+TEST(Cli, PosegraphErrorsNameTheProblem) {
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() /
+                                    ("concord_pg_bad_" + std::to_string(getpid()) + ".g2o");
+  std::ofstream(bad) << "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0\n";
+  CliRun r = run_cli("posegraph --g2o " + bad.string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "line 3: EDGE_SE2 needs 11 numbers, got 7");
+  r = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/noisyToyGraph.txt --strategy "
+      "pcm:euclidean:exact");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "valid: loop");
+  std::filesystem::remove(bad);
 }
 
 // TEASER++'s benchmark_4 (bunny, scale ~1.9, 50% outliers): scale, rotation and the 25 exact
@@ -428,7 +492,8 @@ TEST(Cli, MatchTeaserBenchmarkWithScale) {
   const io::Json::Array& m = field(j, "T_target_source").as_array();
   ASSERT_EQ(m.size(), 16u);
   Eigen::Matrix3d rot;
-  for (int k = 0; k < 9; ++k) rot(k / 3, k % 3) = m[static_cast<std::size_t>(4 * (k / 3) + k % 3)].as_number();
+  for (int k = 0; k < 9; ++k)
+    rot(k / 3, k % 3) = m[static_cast<std::size_t>(4 * (k / 3) + k % 3)].as_number();
   EXPECT_NEAR((rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
   EXPECT_EQ(field(j, "covariance").as_array().size(), 49u);
 }
@@ -436,8 +501,8 @@ TEST(Cli, MatchTeaserBenchmarkWithScale) {
 // A hand-built problem: the 8 corners of a 2 m cube rotated 90 degrees about z and shifted by
 // (1, 2, 3), plus 3 gross outliers; exact answer known analytically.
 TEST(Cli, MatchCorrespondenceFileWithGroundTruth) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("concord_match_" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("concord_match_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream f(dir / "pairs.txt");
@@ -449,8 +514,8 @@ TEST(Cli, MatchCorrespondenceFileWithGroundTruth) {
     f << "0 0 0 9 9 9\n0.5 0.5 0 -7 3 1\n-0.5 0.2 0.1 4 -4 4\n";
     std::ofstream(dir / "gt.txt") << "0 -1 0 1\n1 0 0 2\n0 0 1 3\n0 0 0 1\n";
   }
-  const CliRun r = run_cli("match --correspondences " + (dir / "pairs.txt").string() +
-                           " --gt " + (dir / "gt.txt").string() + " --noise-bound 0.01 --json");
+  const CliRun r = run_cli("match --correspondences " + (dir / "pairs.txt").string() + " --gt " +
+                           (dir / "gt.txt").string() + " --noise-bound 0.01 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
   const io::Json::Array& inliers = field(j, "inliers").as_array();
@@ -458,11 +523,13 @@ TEST(Cli, MatchCorrespondenceFileWithGroundTruth) {
   for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(inliers[k].as_number(), static_cast<double>(k));
   const io::Json::Array& m = field(j, "T_target_source").as_array();
   const double expected[16] = {0, -1, 0, 1, 1, 0, 0, 2, 0, 0, 1, 3, 0, 0, 0, 1};
-  for (int k = 0; k < 16; ++k) EXPECT_NEAR(m[static_cast<std::size_t>(k)].as_number(), expected[k], 1e-9) << k;
+  for (int k = 0; k < 16; ++k)
+    EXPECT_NEAR(m[static_cast<std::size_t>(k)].as_number(), expected[k], 1e-9) << k;
   EXPECT_LT(field(j, "rotation_error_deg").as_number(), 1e-6);
   EXPECT_FALSE(j.contains("scale"));
   // Every strategy form runs on it; RANSAC is seeded.
-  for (const char* strategy : {"ransac", "gnc:tls", "pcm:euclidean:greedy", "pcm:euclidean:kcore+mest:tukey"}) {
+  for (const char* strategy :
+       {"ransac", "gnc:tls", "pcm:euclidean:greedy", "pcm:euclidean:kcore+mest:tukey"}) {
     const CliRun s = run_cli("match --correspondences " + (dir / "pairs.txt").string() +
                              " --noise-bound 0.01 --strategy " + strategy + " --json");
     ASSERT_EQ(s.code, 0) << strategy << ": " << s.err;
@@ -472,8 +539,8 @@ TEST(Cli, MatchCorrespondenceFileWithGroundTruth) {
 }
 
 TEST(Cli, MatchErrorsNameTheProblem) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("concord_match_err_" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("concord_match_err_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   CliRun r = run_cli("match --json");
   EXPECT_EQ(r.code, 1);
