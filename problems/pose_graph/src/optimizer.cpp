@@ -202,7 +202,7 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.linear_solver = ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
   out.sparse_library =
-      ceres::SparseLinearAlgebraLibraryTypeToString(options.sparse_linear_algebra_library_type);
+      ceres::SparseLinearAlgebraLibraryTypeToString(summary.sparse_linear_algebra_library_type);
   out.poses.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -6,7 +6,7 @@
 //   2D: poses (x, y, theta); t_err = trans(E), rot_err = wrap(theta_j - theta_i - theta_Z)
 // with automatic differentiation; 3D rotations on ceres::EigenQuaternionManifold. The first pose
 // is held fixed (the gauge). The linear solver is SPARSE_NORMAL_CHOLESKY with SuiteSparse
-// (CHOLMOD); the result reports what Ceres actually used.
+// (CHOLMOD); the result reports what Ceres' Summary says it used.
 #pragma once
 
 #include <Eigen/Geometry>
