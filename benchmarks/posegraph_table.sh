@@ -8,7 +8,7 @@ graph=$1
 fractions=$2
 shift 2
 concord=${CONCORD:-build/bin/concord}
-strategies=${STRATEGIES:-"none mest:huber mest:cauchy gnc:tls pcm:loop:exact pcm:loop:exact+gnc:tls"}
+strategies=${STRATEGIES:-"none mest:huber mest:cauchy gnc:tls pcm:loop:exact pcm:loop:exact+gnc:tls pcm:loop:exact+mest:cauchy"}
 closures=$("$concord" posegraph --g2o "$graph" --strategy none "$@" --json 2>/dev/null |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["loop_closures"])')
 echo "| wrong closures | strategy | kept | precision | recall | RMSE to outlier-free optimum | seconds |"

@@ -16,7 +16,7 @@ namespace concord::cli {
 namespace {
 
 struct PoseGraphArgs {
-  std::string g2o, strategy = "pcm:loop:exact+gnc:tls", out, outlier_mode = "random";
+  std::string g2o, strategy = "pcm:loop:exact+mest:cauchy", out, outlier_mode = "random";
   std::size_t inject = 0, group_size = 5;
   std::uint64_t seed = 0;
   double time_limit_s = 0.0;

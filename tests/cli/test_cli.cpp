@@ -448,7 +448,7 @@ TEST(Cli, PosegraphRejectsInjectedClosures) {
       "--inject-outliers 6 --seed 3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
-  EXPECT_EQ(field(j, "strategy").as_string(), "pcm:loop:exact+gnc:tls");
+  EXPECT_EQ(field(j, "strategy").as_string(), "pcm:loop:exact+mest:cauchy");
   EXPECT_EQ(field(j, "loop_closures").as_number(), 18 + 6);
   EXPECT_EQ(field(j, "precision").as_number(), 1.0);
   EXPECT_GE(field(j, "recall").as_number(), 0.95);

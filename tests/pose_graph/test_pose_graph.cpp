@@ -318,7 +318,8 @@ TEST(Outliers, InjectionIsSeededAndWrong) {
 }
 
 TEST(Solve, PcmRejectsRandomWrongClosures) {
-  // 2D and 3D, 10% to 50% wrong closures: PCM + GNC-TLS keeps recall >= 0.95 at precision 1.
+  // 2D and 3D, 10% to 50% wrong closures: PCM followed by GNC-TLS or by Cauchy (the CLI
+  // default) keeps recall >= 0.95 at precision 1.
   for (const bool planar : {true, false}) {
     for (const double fraction : {0.1, 0.3, 0.5}) {
       const Synthetic s = make_synthetic(150, 60, planar, 11);
@@ -327,14 +328,19 @@ TEST(Solve, PcmRejectsRandomWrongClosures) {
       p.count = static_cast<std::size_t>(std::lround(fraction / (1.0 - fraction) * 60.0));
       p.seed = 9;
       const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
-      SolveParams params;
-      params.strategy = *RejectionStrategy::parse("pcm:loop:exact+gnc:tls");
-      const Result<Solution> r = solve_pose_graph(g, params);
-      ASSERT_TRUE(r.ok()) << r.status().to_string();
-      std::size_t true_kept = 0;
-      for (const std::size_t c : r->kept) true_kept += !injected[c];
-      EXPECT_EQ(true_kept, r->kept.size()) << "precision, " << fraction << (planar ? " 2D" : " 3D");
-      EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall, " << fraction;
+      Result<Solution> r = Status(StatusCode::kInternal, "not run");
+      for (const char* strategy : {"pcm:loop:exact+gnc:tls", "pcm:loop:exact+mest:cauchy"}) {
+        SolveParams params;
+        params.strategy = *RejectionStrategy::parse(strategy);
+        r = solve_pose_graph(g, params);
+        ASSERT_TRUE(r.ok()) << r.status().to_string();
+        std::size_t true_kept = 0;
+        for (const std::size_t c : r->kept) true_kept += !injected[c];
+        EXPECT_EQ(true_kept, r->kept.size())
+            << strategy << " precision, " << fraction << (planar ? " 2D" : " 3D");
+        EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0)
+            << strategy << " recall, " << fraction;
+      }
       // And the control: least squares on everything is dragged away.
       SolveParams none;
       const Result<Solution> ls = solve_pose_graph(g, none);
