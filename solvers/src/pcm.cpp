@@ -1,5 +1,6 @@
 #include "concord/solvers/pcm.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "concord/core/euclidean_invariant.h"
@@ -35,10 +36,19 @@ Result<std::unique_ptr<PairwiseInvariant>> make_invariant(const CorrespondenceSe
   return invalid_argument("unknown invariant '" + name + "' (valid: euclidean, mahalanobis)");
 }
 
+Status validate_pcm_stage(const PcmStage& stage) {
+  const std::vector<std::string> names = invariant_names();
+  if (std::find(names.begin(), names.end(), stage.invariant) == names.end()) {
+    return invalid_argument("unknown invariant '" + stage.invariant +
+                            "' (valid: euclidean, mahalanobis)");
+  }
+  if (!clique_solvers().contains(stage.solver)) return clique_solvers().create(stage.solver).status();
+  return ok_status();
+}
+
 Result<PcmSelection> pcm_select(const CorrespondenceSet& set, const PcmStage& stage,
                                 const PcmOptions& options) {
-  if (!clique_solvers().contains(stage.solver))
-    return clique_solvers().create(stage.solver).status();
+  if (Status s = validate_pcm_stage(stage); !s.ok()) return s;
   const double default_threshold =
       stage.invariant == "mahalanobis" ? options.mahalanobis_tau : options.euclidean_epsilon_m;
   Result<std::unique_ptr<PairwiseInvariant>> invariant =

@@ -9,7 +9,6 @@
 #include "concord/geometry/se3.h"
 #include "concord/radar_gicp/gicp_factor.h"
 #include "concord/solvers/ceres_loss.h"
-#include "concord/solvers/clique_solvers.h"
 #include "concord/solvers/pcm.h"
 
 namespace concord::radar_gicp {
@@ -144,15 +143,7 @@ Status GicpParams::validate() const {
                             "': RANSAC needs fixed correspondences; radar GICP re-associates "
                             "every iteration (use pcm:...)");
   }
-  if (strategy.pcm) {
-    if (strategy.pcm->invariant != "euclidean" && strategy.pcm->invariant != "mahalanobis") {
-      return invalid_argument("unknown invariant '" + strategy.pcm->invariant +
-                              "' (valid: euclidean, mahalanobis)");
-    }
-    if (!solvers::clique_solvers().contains(strategy.pcm->solver)) {
-      return solvers::clique_solvers().create(strategy.pcm->solver).status();
-    }
-  }
+  if (strategy.pcm) return solvers::validate_pcm_stage(*strategy.pcm);
   return ok_status();
 }
 

@@ -80,15 +80,7 @@ Status RegistrationParams::validate() const {
   if (!(scale_grid_step > 0.0 && scale_grid_step <= 0.5)) {
     return invalid_argument("scale_grid_step must be in (0, 0.5]");
   }
-  if (strategy.pcm) {
-    bool known = false;
-    for (const std::string& name : solvers::invariant_names())
-      known |= name == strategy.pcm->invariant;
-    if (!known) {
-      return invalid_argument("unknown invariant '" + strategy.pcm->invariant +
-                              "' (valid: euclidean, mahalanobis)");
-    }
-  }
+  if (strategy.pcm) return solvers::validate_pcm_stage(*strategy.pcm);
   return ok_status();
 }
 

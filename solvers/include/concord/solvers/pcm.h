@@ -39,6 +39,10 @@ struct PcmSelection {
 // The invariant names known to make_invariant(), sorted.
 std::vector<std::string> invariant_names();
 
+// The stage names a known invariant and a registered clique solver; kInvalidArgument naming the
+// valid ones otherwise. Problems call it from their params' validate() to fail before any work.
+Status validate_pcm_stage(const PcmStage& stage);
+
 // Fails with kInvalidArgument naming the valid invariants, or with the invariant's own error
 // (e.g. no covariances for mahalanobis).
 Result<std::unique_ptr<PairwiseInvariant>> make_invariant(const CorrespondenceSet& set,
