@@ -14,3 +14,7 @@ concord_target_defaults(bench_clique)
 add_executable(radar_pairs radar_pairs.cpp)
 target_link_libraries(radar_pairs PRIVATE concord_radar_gicp concord_sim)
 concord_target_defaults(radar_pairs)
+
+add_executable(bench_loop_invariant bench_loop_invariant.cpp)
+target_link_libraries(bench_loop_invariant PRIVATE concord_pose_graph benchmark::benchmark)
+concord_target_defaults(bench_loop_invariant)

@@ -4,6 +4,7 @@ concord_add_library(solvers ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/boost_graph_view.cpp
   src/greedy_clique.cpp
   src/greedy_solver.cpp
+  src/complement_search.cpp
   src/exact_clique.cpp
   src/kcore_solver.cpp
   src/bron_kerbosch_solver.cpp

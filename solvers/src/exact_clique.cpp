@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "concord/solvers/clique_solvers.h"
+#include "complement_search.h"
 #include "concord/solvers/degeneracy.h"
 #include "greedy_clique.h"
 #include "timed_solver.h"
@@ -213,6 +214,11 @@ class BranchAndBound {
   std::uint64_t nodes_ = 0;
 };
 
+Status time_limit_status(double limit_s) {
+  return Status(StatusCode::kTimeLimit, "time limit of " + std::to_string(limit_s) +
+                                            " s reached; clique is the best found so far");
+}
+
 class ExactCliqueSolver final : public TimedCliqueSolver {
  public:
   std::string name() const override { return "exact"; }
@@ -224,7 +230,16 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     result.vertices = greedy_max_clique(graph, degeneracy, kGreedyRestarts);
     const std::size_t core_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.upper_bound = core_bound;
-    if (result.vertices.size() < core_bound) {
+    const double remaining_time =
+        options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
+    if (result.vertices.size() < core_bound && prefers_complement_search(graph)) {
+      const ComplementSearchResult search =
+          max_clique_by_complement(graph, result.vertices.size(), options.time_limit_s, clock);
+      if (!search.clique.empty()) result.vertices = search.clique;
+      result.nodes_explored = search.nodes;
+      result.upper_bound = std::min(core_bound, search.upper_bound);
+      if (search.timed_out) result.status = time_limit_status(options.time_limit_s);
+    } else if (result.vertices.size() < core_bound) {
       // Densest first: reverse removal order, keeping only vertices that could beat the bound.
       std::vector<std::size_t> candidates;
       const std::size_t lower = result.vertices.size();
@@ -232,8 +247,6 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
            ++it) {
         if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
       }
-      const double remaining_time =
-          options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
       BranchAndBound search(graph, candidates, lower, core_bound, remaining_time);
       search.run();
       if (!search.best_local().empty()) {
@@ -245,9 +258,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
       if (search.timed_out()) {
         result.upper_bound =
             std::max(result.vertices.size(), std::min(core_bound, search.root_bound()));
-        result.status = Status(StatusCode::kTimeLimit,
-                               "time limit of " + std::to_string(options.time_limit_s) +
-                                   " s reached; clique is the best found so far");
+        result.status = time_limit_status(options.time_limit_s);
       } else {
         result.upper_bound = result.vertices.size();
       }

@@ -110,6 +110,47 @@ TEST(CliqueSolvers, MatchBruteForceOnRandomGraphs) {
   EXPECT_EQ(graphs, 3000);
 }
 
+// Second oracle for near-complete graphs (too many cliques to enumerate): omega(G) is the
+// independence number of the complement H, found by include/exclude branching on the lowest
+// candidate (a candidate without a neighbour in H is always included).
+std::size_t brute_force_independence(const std::vector<std::uint64_t>& h, std::uint64_t candidates,
+                                     std::size_t taken, std::size_t best) {
+  if (candidates == 0) return std::max(best, taken);
+  if (taken + static_cast<std::size_t>(std::popcount(candidates)) <= best) return best;
+  const int v = std::countr_zero(candidates);
+  const std::uint64_t bit = std::uint64_t{1} << v;
+  const std::uint64_t rest = candidates & ~bit;
+  best = brute_force_independence(h, rest & ~h[v], taken + 1, best);
+  if ((rest & h[v]) != 0) best = brute_force_independence(h, rest, taken, best);
+  return best;
+}
+
+TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
+  int complement_path = 0;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
+    Rng rng(seed);
+    const std::size_t n = 25 + rng.below(40);
+    const double density = 0.85 + 0.149 * rng.uniform();
+    const ConsistencyGraph g = test::random_graph(n, density, seed + 500000);
+    std::vector<std::uint64_t> h(n, 0);
+    for (std::size_t u = 0; u < n; ++u) {
+      for (std::size_t v = 0; v < n; ++v) {
+        if (u != v && !g.has_edge(u, v)) h[u] |= std::uint64_t{1} << v;
+      }
+    }
+    const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+    const std::size_t omega = brute_force_independence(h, all, 0, 0);
+    const CliqueResult r = solve_max_clique(g, "exact");
+    ASSERT_TRUE(r.status.ok());
+    ASSERT_TRUE(g.is_clique(r.vertices)) << "seed " << seed;
+    ASSERT_EQ(r.vertices.size(), omega) << "seed " << seed << " n " << n;
+    ASSERT_TRUE(r.proven_optimal);
+    const std::size_t missing = n * (n - 1) / 2 - g.num_edges();
+    complement_path += 2 * missing <= 8 * n;
+  }
+  EXPECT_GT(complement_path, 200);  // most of these take the complement search
+}
+
 TEST(CliqueSolvers, ExactIsDeterministic) {
   const ConsistencyGraph g = test::random_graph(120, 0.6, 77);
   const CliqueResult a = solve_max_clique(g, "exact");
@@ -121,6 +162,24 @@ TEST(CliqueSolvers, ExactIsDeterministic) {
 // Anytime behaviour: a dense random graph that takes far longer than the limit.
 TEST(CliqueSolvers, ExactHonoursTimeLimit) {
   const ConsistencyGraph g = test::random_graph(300, 0.9, 5);
+  CliqueOptions options;
+  options.time_limit_s = 0.3;
+  const auto start = std::chrono::steady_clock::now();
+  const CliqueResult r = solve_max_clique(g, "exact", options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status.code(), StatusCode::kTimeLimit);
+  EXPECT_FALSE(r.proven_optimal);
+  EXPECT_TRUE(g.is_clique(r.vertices));
+  EXPECT_GT(r.upper_bound, r.vertices.size());
+  EXPECT_LE(wall, 0.3 * 1.1);
+  EXPECT_GE(r.seconds, 0.3 * 0.9);
+}
+
+// The same on a near-complete graph, which the complement search handles (average complement
+// degree 6: a random sparse independent-set instance far beyond the limit).
+TEST(CliqueSolvers, ExactHonoursTimeLimitOnNearCompleteGraph) {
+  const ConsistencyGraph g = test::random_graph(3000, 0.998, 11);
   CliqueOptions options;
   options.time_limit_s = 0.3;
   const auto start = std::chrono::steady_clock::now();

@@ -69,6 +69,10 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph
     const geometry::Matrix6d ad = geometry::se3_adjoint(inv.dead_reckoning_[k + 1]);
     inv.prefix_[k + 1] = inv.prefix_[k] + ad * sigma * ad.transpose();
   }
+  inv.inverse_adjoint_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    inv.inverse_adjoint_[k] = geometry::se3_adjoint(inv.dead_reckoning_[k].inverse());
+  }
   for (const std::size_t c : graph.loop_closures) {
     const PoseGraph::Edge& e = graph.edges[c];
     inv.closures_.push_back(
@@ -86,7 +90,7 @@ void LoopClosureInvariant::chain(std::size_t u, std::size_t v, Eigen::Isometry3d
   }
   const std::size_t lo = std::min(u, v), hi = std::max(u, v);
   const Eigen::Isometry3d forward = dead_reckoning_[lo].inverse() * dead_reckoning_[hi];
-  const geometry::Matrix6d ad_inv = geometry::se3_adjoint(dead_reckoning_[hi].inverse());
+  const geometry::Matrix6d& ad_inv = inverse_adjoint_[hi];
   const geometry::Matrix6d c = ad_inv * (prefix_[hi] - prefix_[lo]) * ad_inv.transpose();
   if (u < v) {
     *d = forward;
@@ -116,15 +120,18 @@ double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   const geometry::Matrix6d cov =
       ja * ca.cov * ja.transpose() + j1 * c1 * j1.transpose() + jb * cb.cov * jb.transpose() + c2;
   const geometry::Vector6d e = geometry::se3_log(loop);
+  // Fixed-capacity storage: this runs L^2/2 times, so no heap allocation per pair.
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
   const int d = static_cast<int>(active_.size());
-  Eigen::MatrixXd s(d, d);
-  Eigen::VectorXd v(d);
+  Block s(d, d);
+  Vector v(d);
   for (int r = 0; r < d; ++r) {
     v[r] = e[active_[static_cast<std::size_t>(r)]];
     for (int c = 0; c < d; ++c)
       s(r, c) = cov(active_[static_cast<std::size_t>(r)], active_[static_cast<std::size_t>(c)]);
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
+  const Eigen::LDLT<Block> ldlt(s);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) {
     return std::numeric_limits<double>::infinity();
   }

@@ -49,7 +49,8 @@ class LoopClosureInvariant final : public PairwiseInvariant {
 
   std::vector<Closure> closures_;
   std::vector<Eigen::Isometry3d> dead_reckoning_;
-  std::vector<geometry::Matrix6d> prefix_;  // S_n
+  std::vector<geometry::Matrix6d> prefix_;           // S_n
+  std::vector<geometry::Matrix6d> inverse_adjoint_;  // Ad_{X_n^-1}
   std::vector<int> active_;
   double threshold_ = 0.0;
 };

@@ -1,0 +1,363 @@
+#include "complement_search.h"
+
+#include <algorithm>
+#include <bit>
+
+namespace concord::solvers {
+namespace {
+
+// Domination is tested from the low-degree side: a vertex u of degree <= this dominates its
+// neighbour v when N(u) \ {v} is inside N(v). Bounding d keeps one test at O(d^2 log) while
+// still catching the hubs (high-degree v) that the rule exists to delete.
+constexpr std::uint32_t kMaxDominatorDegree = 16;
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::size_t kChanged = static_cast<std::size_t>(-1);
+
+class IndependentSetSearch {
+ public:
+  IndependentSetSearch(std::vector<std::vector<std::uint32_t>> adjacency, std::size_t lower_bound,
+                       double time_limit_s, const Stopwatch& clock)
+      : adj_(std::move(adjacency)),
+        alive_(adj_.size(), 1),
+        degree_(adj_.size()),
+        alive_count_(adj_.size()),
+        queued_(adj_.size(), 0),
+        best_size_(lower_bound),
+        time_limit_s_(time_limit_s),
+        clock_(clock) {
+    for (std::size_t v = 0; v < adj_.size(); ++v) {
+      degree_[v] = static_cast<std::uint32_t>(adj_[v].size());
+      enqueue(static_cast<std::uint32_t>(v));
+    }
+  }
+
+  void run() { search(true); }
+
+  const std::vector<std::uint32_t>& best() const { return best_; }
+  std::size_t root_bound() const { return root_bound_; }
+  bool timed_out() const { return timed_out_; }
+  std::uint64_t nodes() const { return nodes_; }
+
+ private:
+  void enqueue(std::uint32_t v) {
+    if (!queued_[v]) {
+      queued_[v] = 1;
+      queue_.push_back(v);
+    }
+  }
+
+  void remove(std::uint32_t v) {
+    alive_[v] = 0;
+    --alive_count_;
+    trail_.push_back(v);
+    for (const std::uint32_t u : adj_[v]) {
+      if (alive_[u]) {
+        --degree_[u];
+        enqueue(u);
+      }
+    }
+  }
+
+  void take(std::uint32_t v) {
+    taken_.push_back(v);
+    remove(v);
+    for (const std::uint32_t u : adj_[v]) {
+      if (alive_[u]) remove(u);
+    }
+  }
+
+  // Restores the state to when the trail had `mark` entries (reverse order of removal).
+  void undo(std::size_t mark) {
+    while (trail_.size() > mark) {
+      const std::uint32_t v = trail_.back();
+      trail_.pop_back();
+      for (const std::uint32_t u : adj_[v]) {
+        if (alive_[u]) ++degree_[u];
+      }
+      alive_[v] = 1;
+      ++alive_count_;
+    }
+    for (const std::uint32_t v : queue_) queued_[v] = 0;
+    queue_.clear();
+  }
+
+  bool adjacent(std::uint32_t a, std::uint32_t b) const {
+    const std::vector<std::uint32_t>& row = adj_[a].size() <= adj_[b].size() ? adj_[a] : adj_[b];
+    const std::uint32_t other = adj_[a].size() <= adj_[b].size() ? b : a;
+    return std::binary_search(row.begin(), row.end(), other);
+  }
+
+  // Deletes every neighbour that u dominates; takes u once it is isolated (then N(u) was a
+  // clique, the simplicial rule).
+  void reduce_at(std::uint32_t u) {
+    if (degree_[u] > kMaxDominatorDegree) return;
+    bool removed = true;
+    while (removed && degree_[u] > 0) {
+      removed = false;
+      for (const std::uint32_t v : adj_[u]) {
+        if (!alive_[v] || degree_[v] < degree_[u]) continue;
+        bool dominated = true;
+        for (const std::uint32_t w : adj_[u]) {
+          if (w != v && alive_[w] && !adjacent(v, w)) {
+            dominated = false;
+            break;
+          }
+        }
+        if (dominated) {
+          remove(v);
+          removed = true;
+          break;
+        }
+      }
+    }
+    if (degree_[u] == 0) take(u);
+  }
+
+  // Degree/domination rules and the LP reduction until neither changes anything; returns the
+  // LP value of the remaining graph.
+  std::size_t reduce_fully() {
+    while (true) {
+      reduce();
+      if (alive_count_ == 0) return 0;
+      const std::size_t lp = lp_reduce();
+      if (lp != kChanged) return lp;
+    }
+  }
+
+  void reduce() {
+    while (!queue_.empty()) {
+      const std::uint32_t u = queue_.back();
+      queue_.pop_back();
+      queued_[u] = 0;
+      if (alive_[u]) reduce_at(u);
+    }
+  }
+
+  // Vertex-cover LP of the alive subgraph through its bipartite double cover B (left copy v,
+  // right copy v', an edge v-u' for every edge vu): a maximum matching of B (Hopcroft-Karp) and
+  // Koenig's cover C give the optimal half-integral LP x_v = ([v in C] + [v' in C]) / 2, whose
+  // value is |matching| / 2. Nemhauser-Trotter: some maximum independent set contains every
+  // x = 0 vertex and no x = 1 vertex, so both are settled here; returns the LP value of what is
+  // left (the x = 1/2 vertices), from which alive - LP bounds the independent set.
+  std::size_t lp_reduce() {
+    const std::uint32_t none = kNone;
+    const std::size_t n = adj_.size();
+    mate_left_.assign(n, none);
+    mate_right_.assign(n, none);
+    std::size_t matched = 0;
+    // Greedy start, then augmenting phases.
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (!alive_[v]) continue;
+      for (const std::uint32_t u : adj_[v]) {
+        if (alive_[u] && mate_right_[u] == none) {
+          mate_left_[v] = u;
+          mate_right_[u] = v;
+          ++matched;
+          break;
+        }
+      }
+    }
+    while (bfs_layers()) {
+      for (std::uint32_t v = 0; v < n; ++v) {
+        if (alive_[v] && mate_left_[v] == none && augment(v)) ++matched;
+      }
+    }
+    // Koenig: Z = vertices reachable from free left vertices by alternating paths.
+    in_z_left_.assign(n, 0);
+    in_z_right_.assign(n, 0);
+    std::vector<std::uint32_t>& stack = scratch_;
+    stack.clear();
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (alive_[v] && mate_left_[v] == none) {
+        in_z_left_[v] = 1;
+        stack.push_back(v);
+      }
+    }
+    while (!stack.empty()) {
+      const std::uint32_t v = stack.back();
+      stack.pop_back();
+      for (const std::uint32_t u : adj_[v]) {
+        if (!alive_[u] || in_z_right_[u]) continue;
+        in_z_right_[u] = 1;
+        const std::uint32_t w = mate_right_[u];
+        if (w != none && !in_z_left_[w]) {
+          in_z_left_[w] = 1;
+          stack.push_back(w);
+        }
+      }
+    }
+    // Left copy outside Z and right copy inside Z are the cover: x_v = 0 iff v in Z on the
+    // left and v' not in Z on the right; x_v = 1 iff the reverse.
+    std::vector<std::uint32_t> zero, one;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (!alive_[v]) continue;
+      if (in_z_left_[v] && !in_z_right_[v]) zero.push_back(v);
+      if (!in_z_left_[v] && in_z_right_[v]) one.push_back(v);
+    }
+    for (const std::uint32_t v : one) {
+      if (alive_[v]) remove(v);
+    }
+    for (const std::uint32_t v : zero) {
+      if (alive_[v]) take(v);
+    }
+    if (zero.empty() && one.empty()) return (matched + 1) / 2;
+    return kChanged;
+  }
+
+  bool bfs_layers() {
+    const std::size_t n = adj_.size();
+    layer_.assign(n, kNone);
+    std::vector<std::uint32_t>& frontier = scratch_;
+    frontier.clear();
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (alive_[v] && mate_left_[v] == kNone) {
+        layer_[v] = 0;
+        frontier.push_back(v);
+      }
+    }
+    bool found = false;
+    for (std::size_t head = 0; head < frontier.size(); ++head) {
+      const std::uint32_t v = frontier[head];
+      for (const std::uint32_t u : adj_[v]) {
+        if (!alive_[u]) continue;
+        const std::uint32_t w = mate_right_[u];
+        if (w == kNone) {
+          found = true;
+        } else if (layer_[w] == kNone) {
+          layer_[w] = layer_[v] + 1;
+          frontier.push_back(w);
+        }
+      }
+    }
+    return found;
+  }
+
+  bool augment(std::uint32_t v) {
+    for (const std::uint32_t u : adj_[v]) {
+      if (!alive_[u]) continue;
+      const std::uint32_t w = mate_right_[u];
+      if (w == kNone || (layer_[w] == layer_[v] + 1 && augment(w))) {
+        mate_left_[v] = u;
+        mate_right_[u] = v;
+        return true;
+      }
+    }
+    layer_[v] = kNone;
+    return false;
+  }
+
+  std::uint32_t max_degree_vertex() const {
+    std::uint32_t best = 0, best_degree = 0;
+    bool found = false;
+    for (std::uint32_t v = 0; v < adj_.size(); ++v) {
+      if (alive_[v] && (!found || degree_[v] > best_degree)) {
+        best = v;
+        best_degree = degree_[v];
+        found = true;
+      }
+    }
+    return best;
+  }
+
+  // Every node costs O(alive + edges), so the clock (tens of ns) is read at each one.
+  bool check_time() {
+    ++nodes_;
+    if (time_limit_s_ <= 0.0) return timed_out_;
+    if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
+    return timed_out_;
+  }
+
+  // Explores the current state and restores it before returning.
+  void search(bool root) {
+    if (check_time()) return;
+    const std::size_t entry_trail = trail_.size();
+    const std::size_t entry_taken = taken_.size();
+    std::size_t lp = reduce_fully();
+    if (alive_count_ == 0) {
+      if (taken_.size() > best_size_) {
+        best_size_ = taken_.size();
+        best_ = taken_;
+      }
+      if (root) root_bound_ = taken_.size();
+    } else {
+      const std::size_t bound = taken_.size() + alive_count_ - lp;
+      if (root) root_bound_ = bound;
+      if (bound > best_size_) {
+        const std::size_t reduced = trail_.size();
+        const std::uint32_t v = max_degree_vertex();
+        remove(v);
+        search(false);
+        undo(reduced);
+        if (!timed_out_) {
+          take(v);
+          search(false);
+          undo(reduced);
+        }
+      }
+    }
+    undo(entry_trail);
+    taken_.resize(entry_taken);
+  }
+
+  std::vector<std::vector<std::uint32_t>> adj_;
+  std::vector<char> alive_;
+  std::vector<std::uint32_t> degree_;
+  std::size_t alive_count_;
+  std::vector<std::uint32_t> trail_, taken_, best_, queue_;
+  std::vector<char> queued_;
+  std::vector<std::uint32_t> mate_left_, mate_right_, layer_, scratch_;
+  std::vector<char> in_z_left_, in_z_right_;
+  std::size_t best_size_;
+  std::size_t root_bound_ = 0;
+  double time_limit_s_;
+  const Stopwatch& clock_;
+  bool timed_out_ = false;
+  std::uint64_t nodes_ = 0;
+};
+
+std::size_t complement_edges(const ConsistencyGraph& graph) {
+  const std::size_t n = graph.num_vertices();
+  return n < 2 ? 0 : n * (n - 1) / 2 - graph.num_edges();
+}
+
+}  // namespace
+
+bool prefers_complement_search(const ConsistencyGraph& graph) {
+  // Average complement degree at most 8 (measured in docs/benchmarks.md: below it the reductions
+  // and the matching bound settle graphs on which colouring explores millions of nodes).
+  const std::size_t n = graph.num_vertices();
+  return n >= 2 && 2 * complement_edges(graph) <= 8 * n;
+}
+
+ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
+                                                std::size_t lower_bound, double time_limit_s,
+                                                const Stopwatch& clock) {
+  const std::size_t n = graph.num_vertices();
+  const std::size_t words = graph.words_per_row();
+  std::vector<std::vector<std::uint32_t>> complement(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const std::uint64_t* row = graph.row(v);
+    for (std::size_t k = 0; k < words; ++k) {
+      std::uint64_t missing = ~row[k];
+      if (k + 1 == words && n % 64 != 0) missing &= (std::uint64_t{1} << (n % 64)) - 1;
+      while (missing != 0) {
+        const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(missing));
+        missing &= missing - 1;
+        if (u != v) complement[v].push_back(static_cast<std::uint32_t>(u));
+      }
+    }
+  }
+  IndependentSetSearch search(std::move(complement), lower_bound, time_limit_s, clock);
+  search.run();
+  ComplementSearchResult out;
+  out.clique.assign(search.best().begin(), search.best().end());
+  std::sort(out.clique.begin(), out.clique.end());
+  out.timed_out = search.timed_out();
+  out.nodes = search.nodes();
+  out.upper_bound = out.timed_out ? std::max(search.root_bound(), lower_bound)
+                                  : std::max(out.clique.size(), lower_bound);
+  return out;
+}
+
+}  // namespace concord::solvers
