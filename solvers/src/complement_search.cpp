@@ -17,14 +17,15 @@ constexpr std::size_t kChanged = static_cast<std::size_t>(-1);
 class IndependentSetSearch {
  public:
   IndependentSetSearch(std::vector<std::vector<std::uint32_t>> adjacency, std::size_t lower_bound,
-                       double time_limit_s, const Stopwatch& clock)
+                       const CliqueOptions& options, const Stopwatch& clock)
       : adj_(std::move(adjacency)),
         alive_(adj_.size(), 1),
         degree_(adj_.size()),
         alive_count_(adj_.size()),
         queued_(adj_.size(), 0),
         best_size_(lower_bound),
-        time_limit_s_(time_limit_s),
+        time_limit_s_(options.time_limit_s),
+        node_limit_(options.node_limit),
         clock_(clock) {
     for (std::size_t v = 0; v < adj_.size(); ++v) {
       degree_[v] = static_cast<std::uint32_t>(adj_[v].size());
@@ -262,6 +263,7 @@ class IndependentSetSearch {
 
   // Every node costs O(alive + edges), so the clock (tens of ns) is read at each one.
   bool check_time() {
+    if (node_limit_ > 0 && nodes_ >= node_limit_) timed_out_ = true;
     ++nodes_;
     if (time_limit_s_ <= 0.0) return timed_out_;
     if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
@@ -311,6 +313,7 @@ class IndependentSetSearch {
   std::size_t best_size_;
   std::size_t root_bound_ = 0;
   double time_limit_s_;
+  std::uint64_t node_limit_;
   const Stopwatch& clock_;
   bool timed_out_ = false;
   std::uint64_t nodes_ = 0;
@@ -331,7 +334,8 @@ bool prefers_complement_search(const ConsistencyGraph& graph) {
 }
 
 ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
-                                                std::size_t lower_bound, double time_limit_s,
+                                                std::size_t lower_bound,
+                                                const CliqueOptions& options,
                                                 const Stopwatch& clock) {
   const std::size_t n = graph.num_vertices();
   const std::size_t words = graph.words_per_row();
@@ -348,7 +352,7 @@ ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
       }
     }
   }
-  IndependentSetSearch search(std::move(complement), lower_bound, time_limit_s, clock);
+  IndependentSetSearch search(std::move(complement), lower_bound, options, clock);
   search.run();
   ComplementSearchResult out;
   out.clique.assign(search.best().begin(), search.best().end());

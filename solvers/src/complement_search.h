@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "concord/core/clique.h"
 #include "concord/core/consistency_graph.h"
 #include "stopwatch.h"
 
@@ -38,10 +39,11 @@ struct ComplementSearchResult {
 // True when the complement is sparse enough for this search to be the better one.
 bool prefers_complement_search(const ConsistencyGraph& graph);
 
-// Searches for a clique larger than lower_bound until `clock` reaches time_limit_s (<= 0: no
-// limit).
+// Searches for a clique larger than lower_bound until `clock` reaches options.time_limit_s or
+// options.node_limit nodes are explored (0: no limit).
 ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
-                                                std::size_t lower_bound, double time_limit_s,
+                                                std::size_t lower_bound,
+                                                const CliqueOptions& options,
                                                 const Stopwatch& clock);
 
 }  // namespace concord::solvers

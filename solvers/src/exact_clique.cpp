@@ -34,12 +34,14 @@ class BranchAndBound {
  public:
   // max_clique_size bounds the recursion depth (max_core + 1 suffices).
   BranchAndBound(const ConsistencyGraph& graph, const std::vector<std::size_t>& vertices,
-                 std::size_t best_size, std::size_t max_clique_size, double time_limit_s)
+                 std::size_t best_size, std::size_t max_clique_size, double time_limit_s,
+                 std::uint64_t node_limit)
       : m_(vertices.size()),
         words_((vertices.size() + 63) / 64),
         adjacency_(m_ * words_, 0),
         best_size_(best_size),
-        time_limit_s_(time_limit_s) {
+        time_limit_s_(time_limit_s),
+        node_limit_(node_limit) {
     // Per-depth scratch, allocated once: frames hold references into these, so the outer
     // vectors must never reallocate during the search.
     const std::size_t depth_cap = std::min(m_, max_clique_size) + 1;
@@ -75,8 +77,9 @@ class BranchAndBound {
  private:
   const std::uint64_t* adj(std::size_t v) const { return adjacency_.data() + v * words_; }
 
-  // Counts the node; reads the clock every 256 nodes when there is a limit.
+  // Counts the node against the budget; reads the clock every 256 nodes when there is a limit.
   bool check_time() {
+    if (node_limit_ > 0 && nodes_ >= node_limit_) timed_out_ = true;
     if ((++nodes_ & 255) != 0 || time_limit_s_ <= 0.0) return timed_out_;
     if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
     return timed_out_;
@@ -208,15 +211,20 @@ class BranchAndBound {
   std::vector<std::vector<std::uint64_t>> child_stack_;
   std::vector<std::uint64_t> uncoloured_, klass_, classes_;
   double time_limit_s_;
+  std::uint64_t node_limit_;
   Stopwatch clock_;
   bool timed_out_ = false;
   std::size_t root_bound_ = std::numeric_limits<std::size_t>::max();
   std::uint64_t nodes_ = 0;
 };
 
-Status time_limit_status(double limit_s) {
-  return Status(StatusCode::kTimeLimit, "time limit of " + std::to_string(limit_s) +
-                                            " s reached; clique is the best found so far");
+// The status of a search stopped by its time limit or node budget, naming which.
+Status budget_status(const CliqueOptions& options, std::uint64_t nodes) {
+  const bool by_nodes = options.node_limit > 0 && nodes >= options.node_limit;
+  return Status(StatusCode::kTimeLimit,
+                (by_nodes ? "node limit of " + std::to_string(options.node_limit)
+                          : "time limit of " + std::to_string(options.time_limit_s) + " s") +
+                    " reached; clique is the best found so far");
 }
 
 class ExactCliqueSolver final : public TimedCliqueSolver {
@@ -234,11 +242,11 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
         options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
     if (result.vertices.size() < core_bound && prefers_complement_search(graph)) {
       const ComplementSearchResult search =
-          max_clique_by_complement(graph, result.vertices.size(), options.time_limit_s, clock);
+          max_clique_by_complement(graph, result.vertices.size(), options, clock);
       if (!search.clique.empty()) result.vertices = search.clique;
       result.nodes_explored = search.nodes;
       result.upper_bound = std::min(core_bound, search.upper_bound);
-      if (search.timed_out) result.status = time_limit_status(options.time_limit_s);
+      if (search.timed_out) result.status = budget_status(options, search.nodes);
     } else if (result.vertices.size() < core_bound) {
       // Densest first: reverse removal order, keeping only vertices that could beat the bound.
       std::vector<std::size_t> candidates;
@@ -247,7 +255,8 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
            ++it) {
         if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
       }
-      BranchAndBound search(graph, candidates, lower, core_bound, remaining_time);
+      BranchAndBound search(graph, candidates, lower, core_bound, remaining_time,
+                            options.node_limit);
       search.run();
       if (!search.best_local().empty()) {
         result.vertices.clear();
@@ -258,7 +267,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
       if (search.timed_out()) {
         result.upper_bound =
             std::max(result.vertices.size(), std::min(core_bound, search.root_bound()));
-        result.status = time_limit_status(options.time_limit_s);
+        result.status = budget_status(options, search.nodes());
       } else {
         result.upper_bound = result.vertices.size();
       }

@@ -20,6 +20,7 @@ struct PoseGraphArgs {
   std::size_t inject = 0, group_size = 5;
   std::uint64_t seed = 0;
   double time_limit_s = 0.0;
+  std::uint64_t node_limit = pose_graph::SolveParams{}.clique_node_limit;
   int threads = 1, max_iterations = 100;
   bool information_is_sqrt = false;
   bool json = false;
@@ -32,6 +33,7 @@ int run_posegraph(const PoseGraphArgs& args) {
   pose_graph::SolveParams params;
   params.strategy = *strategy;
   params.clique_time_limit_s = args.time_limit_s;
+  params.clique_node_limit = args.node_limit;
   params.threads = args.threads;
   params.optimize.max_iterations = args.max_iterations;
   params.optimize.threads = args.threads;
@@ -66,6 +68,12 @@ int run_posegraph(const PoseGraphArgs& args) {
   }
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
+  if (params.strategy.pcm && !solution->clique_proven_optimal) {
+    report_warning("clique search stopped by its budget (" +
+                   std::to_string(solution->clique_nodes) + " nodes): the clique is the best " +
+                   "found, the maximum is at most " +
+                   std::to_string(solution->clique_upper_bound) + " closures");
+  }
 
   // Against the injected truth: precision/recall of the kept closures, and the trajectory error
   // to the outlier-free least-squares optimum (both anchored at the first pose).
@@ -120,6 +128,8 @@ int run_posegraph(const PoseGraphArgs& args) {
     if (params.strategy.pcm) {
       out["consistency_edges"] = solution->graph_edges;
       out["clique_proven_optimal"] = solution->clique_proven_optimal;
+      out["clique_upper_bound"] = solution->clique_upper_bound;
+      out["clique_nodes"] = solution->clique_nodes;
     }
     out["rejection_seconds"] = solution->rejection_seconds;
     out["seconds"] = seconds;
@@ -159,6 +169,9 @@ void add_posegraph_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Outlier seed")->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "Clique time limit in s (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--node-limit", args->node_limit,
+                  "Clique search nodes (0 = none); stops deterministically with the best clique")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (graph, clique, Ceres)")
       ->capture_default_str();

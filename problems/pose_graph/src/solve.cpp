@@ -54,10 +54,13 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     out.graph_edges = cg->num_edges();
     CliqueOptions options;
     options.time_limit_s = params.clique_time_limit_s;
+    options.node_limit = params.clique_node_limit;
     options.threads = params.threads;
     const CliqueResult clique = solvers::solve_max_clique(*cg, strategy.pcm->solver, options);
     if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) return clique.status;
     out.clique_proven_optimal = clique.proven_optimal;
+    out.clique_upper_bound = clique.upper_bound;
+    out.clique_nodes = clique.nodes_explored;
     std::vector<bool> in_clique(graph.edges.size(), false);
     candidates.clear();
     for (const std::size_t v : clique.vertices) {

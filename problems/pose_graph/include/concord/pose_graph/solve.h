@@ -23,6 +23,13 @@ namespace concord::pose_graph {
 struct SolveParams {
   RejectionStrategy strategy;
   double clique_time_limit_s = 0.0;
+  // Node budget of the clique search (0 = none). Long trajectories give near-complete
+  // consistency graphs (w20000 at 30% wrong closures: 9671 closures, density 0.9992) whose
+  // maximum clique the exact search cannot prove in minutes; the budget stops it
+  // deterministically with the best clique so far, which the follow-up M-estimator then cleans.
+  // 200000 nodes: about 6 s on such a graph here, and far more than sphere2500 needs to prove
+  // its clique at 10-50% wrong closures (docs/results.md).
+  std::uint64_t clique_node_limit = 200000;
   int threads = 1;
   OptimizeParams optimize;
   Status validate() const;
@@ -34,6 +41,8 @@ struct Solution {
   OptimizeResult optimizer;       // of the final optimisation
   std::size_t graph_edges = 0;    // PCM
   bool clique_proven_optimal = false;
+  std::size_t clique_upper_bound = 0;  // on the number of mutually consistent closures
+  std::uint64_t clique_nodes = 0;
   int gnc_iterations = 0;
   double rejection_seconds = 0.0, seconds = 0.0;
 };
