@@ -5,8 +5,15 @@ namespace concord::solvers {
 CliqueSolverRegistry& clique_solvers() {
   static CliqueSolverRegistry registry = [] {
     CliqueSolverRegistry r;
-    r.add("exact", "bitset branch and bound with colouring bound; proven maximum, anytime",
-          make_exact_clique_solver);
+    r.add("exact",
+          "proven maximum, anytime: exact-colour, or exact-mis on near-complete graphs "
+          "(complement average degree <= 8)",
+          [] { return make_exact_clique_solver(ExactMethod::kAuto); });
+    r.add("exact-colour", "bitset branch and bound with a colouring bound (MCS/BBMC family)",
+          [] { return make_exact_clique_solver(ExactMethod::kColouring); });
+    r.add("exact-mis",
+          "maximum independent set of the complement by branch and reduce (LP reduction)",
+          [] { return make_exact_clique_solver(ExactMethod::kComplement); });
     r.add("greedy", "restarted greedy by core number; fast heuristic", make_greedy_clique_solver);
     r.add("kcore", "max k-core peeled to a clique (ROBIN-style)", make_kcore_clique_solver);
     r.add("bron-kerbosch", "Boost.Graph Bron-Kerbosch enumeration; exponential test oracle",

@@ -229,7 +229,18 @@ Status budget_status(const CliqueOptions& options, std::uint64_t nodes) {
 
 class ExactCliqueSolver final : public TimedCliqueSolver {
  public:
-  std::string name() const override { return "exact"; }
+  explicit ExactCliqueSolver(ExactMethod method) : method_(method) {}
+  std::string name() const override {
+    switch (method_) {
+      case ExactMethod::kColouring:
+        return "exact-colour";
+      case ExactMethod::kComplement:
+        return "exact-mis";
+      case ExactMethod::kAuto:
+        break;
+    }
+    return "exact";
+  }
   bool is_exact() const override { return true; }
 
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
@@ -240,7 +251,10 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     result.upper_bound = core_bound;
     const double remaining_time =
         options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
-    if (result.vertices.size() < core_bound && prefers_complement_search(graph)) {
+    const bool complement =
+        method_ == ExactMethod::kComplement ||
+        (method_ == ExactMethod::kAuto && prefers_complement_search(graph));
+    if (result.vertices.size() < core_bound && complement) {
       const ComplementSearchResult search =
           max_clique_by_complement(graph, result.vertices.size(), options, clock);
       if (!search.clique.empty()) result.vertices = search.clique;
@@ -276,12 +290,15 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     }
     result.proven_optimal = result.upper_bound == result.vertices.size();
   }
+
+ private:
+  ExactMethod method_;
 };
 
 }  // namespace
 
-std::unique_ptr<MaxCliqueSolver> make_exact_clique_solver() {
-  return std::make_unique<ExactCliqueSolver>();
+std::unique_ptr<MaxCliqueSolver> make_exact_clique_solver(ExactMethod method) {
+  return std::make_unique<ExactCliqueSolver>(method);
 }
 
 }  // namespace concord::solvers

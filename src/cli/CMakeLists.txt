@@ -15,6 +15,7 @@ add_executable(concord
   cmd_odometry.cpp
   cmd_compare.cpp
   compare_plots.cpp
+  evaluated_run.cpp
   odometry_options.cpp
   odometry_runner.cpp
   sequence_source.cpp

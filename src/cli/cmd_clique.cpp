@@ -68,7 +68,7 @@ void add_clique_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("clique", "Maximum clique of a DIMACS graph");
   auto args = std::make_shared<CliqueArgs>();
   cmd->add_option("--dimacs", args->dimacs, "DIMACS .clq file")->required();
-  cmd->add_option("--solver", args->solver, "exact | greedy | kcore | bron-kerbosch")
+  cmd->add_option("--solver", args->solver, "exact | exact-colour | exact-mis | greedy | kcore | bron-kerbosch")
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "Seconds; 0 = none (exact proves optimum)")
       ->capture_default_str();

@@ -14,6 +14,7 @@
 
 #include "cli_common.h"
 #include "compare_plots.h"
+#include "evaluated_run.h"
 #include "concord/core/params.h"
 #include "concord/sim/sim_source.h"
 #include "interrupt.h"
@@ -55,37 +56,9 @@ struct CompareArgs {
 // One (strategy, seed) cell of the matrix, evaluated.
 struct Cell {
   std::size_t strategy = 0, run = 0;
-  std::optional<OdometryRun> odometry;
-  std::vector<eval::SegmentErrors> rpe;
-  double ate_rmse_m = NAN;
+  std::optional<EvaluatedRun> result;
   Status status;
 };
-
-// Mean and standard deviation over a strategy's runs.
-struct Stat {
-  double mean = NAN, std = NAN;
-};
-Stat stat(const std::vector<double>& values) {
-  Stat s;
-  if (values.empty()) return s;
-  double sum = 0.0;
-  for (const double v : values) sum += v;
-  s.mean = sum / static_cast<double>(values.size());
-  double sq = 0.0;
-  for (const double v : values) sq += (v - s.mean) * (v - s.mean);
-  s.std = values.size() > 1 ? std::sqrt(sq / static_cast<double>(values.size() - 1)) : 0.0;
-  return s;
-}
-
-std::string folder_name(const std::string& strategy) {
-  std::string out;
-  for (const char c : strategy) out += (c == ':' || c == '+' || c == '/') ? '_' : c;
-  return out;
-}
-
-std::string csv_escape(const std::string& text) {
-  return text.find_first_of(",\"") == std::string::npos ? text : "\"" + text + "\"";
-}
 
 struct StrategySummary {
   std::string name;
@@ -102,10 +75,10 @@ StrategySummary summarise(const std::string& name, const std::vector<const Cell*
   s.name = name;
   std::vector<double> ate, ms, inlier;
   for (const Cell* c : cells) {
-    ms.push_back(c->odometry->ms_per_scan());
-    inlier.push_back(c->odometry->mean_inlier_ratio());
-    s.failed_scans += c->odometry->failed_frames;
-    if (!c->rpe.empty()) ate.push_back(c->ate_rmse_m);
+    ms.push_back(c->result->odometry.ms_per_scan());
+    inlier.push_back(c->result->odometry.mean_inlier_ratio());
+    s.failed_scans += c->result->odometry.failed_frames;
+    if (!c->result->rpe.empty()) ate.push_back(c->result->ate_rmse_m);
   }
   s.ms = stat(ms);
   s.inlier = stat(inlier);
@@ -117,7 +90,7 @@ StrategySummary summarise(const std::string& name, const std::vector<const Cell*
     eval::SegmentErrors mean;
     mean.length_m = lengths[l];
     for (const Cell* c : cells) {
-      const eval::SegmentErrors& e = c->rpe[l];
+      const eval::SegmentErrors& e = c->result->rpe[l];
       if (e.segments == 0) continue;
       trans.push_back(e.trans_rmse_m);
       rot.push_back(e.rot_deg_per_m);
@@ -215,61 +188,44 @@ int run_compare(const CompareArgs& args) {
   // does not depend on --jobs.
   std::vector<Cell> cells;
   for (std::size_t r = 0; r < sequences.size(); ++r) {
-    for (std::size_t s = 0; s < strategies.size(); ++s) cells.push_back({s, r, {}, {}, NAN, {}});
+    for (std::size_t s = 0; s < strategies.size(); ++s) cells.push_back({s, r, {}, {}});
   }
   const InterruptGuard interrupt;
-  std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> scans_done{0};
   std::size_t scans_total = 0;
   for (const Cell& c : cells) scans_total += sequences[c.run].size();
   std::mutex progress_mutex;
   Progress progress("compare", scans_total, show);
-  auto worker = [&] {
-    for (std::size_t i = next++; i < cells.size(); i = next++) {
-      Cell& cell = cells[i];
-      const LoadedSequence& sequence = sequences[cell.run];
-      std::size_t reported = 0;
-      Result<OdometryRun> run = run_odometry(
-          sequence, strategies[cell.strategy], *params, &interrupt.flag(), [&](std::size_t done) {
-            const std::size_t total = scans_done += done - reported;
-            reported = done;
-            if (done % 25 == 0) {
-              const std::lock_guard lock(progress_mutex);
-              progress.update(total);
-            }
-          });
-      if (!run.ok()) {
-        cell.status = run.status();
-        continue;
-      }
-      if (sequence.groundtruth) {
-        Result<TrajectoryMetrics> metrics =
-            evaluate_trajectory(*sequence.groundtruth, run->trajectory, args.lengths);
-        if (!metrics.ok()) {
-          cell.status = metrics.status();
-          continue;
-        }
-        cell.rpe = std::move(metrics->rpe);
-        cell.ate_rmse_m = metrics->ate_rmse_m;
-      }
-      // Per-strategy files are complete or absent: written (atomically) only after the run.
-      std::string dir =
-          (std::filesystem::path(args.out) / folder_name(strategies[cell.strategy])).string();
-      if (sequences.size() > 1) {
-        dir = (std::filesystem::path(dir) / ("seed" + std::to_string(*seeds[cell.run]))).string();
-      }
-      if (Status s = write_odometry_outputs(*run, sequence, dir); !s.ok()) {
-        cell.status = s;
-        continue;
-      }
-      cell.odometry = std::move(*run);
+  parallel_for(cells.size(), resolve_thread_count(args.jobs), [&](std::size_t i) {
+    Cell& cell = cells[i];
+    const LoadedSequence& sequence = sequences[cell.run];
+    std::size_t reported = 0;
+    Result<EvaluatedRun> run =
+        run_and_evaluate(sequence, strategies[cell.strategy], *params, args.lengths,
+                         &interrupt.flag(), [&](std::size_t done) {
+                           const std::size_t total = scans_done += done - reported;
+                           reported = done;
+                           if (done % 25 == 0) {
+                             const std::lock_guard lock(progress_mutex);
+                             progress.update(total);
+                           }
+                         });
+    if (!run.ok()) {
+      cell.status = run.status();
+      return;
     }
-  };
-  const int jobs = std::min<int>(resolve_thread_count(args.jobs), static_cast<int>(cells.size()));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
+    // Per-strategy files are complete or absent: written (atomically) only after the run.
+    std::string dir =
+        (std::filesystem::path(args.out) / folder_name(strategies[cell.strategy])).string();
+    if (sequences.size() > 1) {
+      dir = (std::filesystem::path(dir) / ("seed" + std::to_string(*seeds[cell.run]))).string();
+    }
+    if (Status s = write_odometry_outputs(run->odometry, sequence, dir); !s.ok()) {
+      cell.status = s;
+      return;
+    }
+    cell.result = std::move(*run);
+  });
   progress.finish();
   if (interrupt.interrupted()) {
     return report_error("interrupted: completed strategies' folders are in " + args.out +
@@ -342,34 +298,18 @@ int run_compare(const CompareArgs& args) {
 
   // summary.csv: one row per (strategy, seed).
   std::ostringstream csv;
-  csv << "strategy,seed";
-  for (const double l : args.lengths) {
-    const std::string L = format_length(l);
-    csv << ",rpe" << L << "_trans_rmse_m,rpe" << L << "_trans_pct,rpe" << L << "_rot_deg_per_m";
-  }
-  csv << ",ate_rmse_m,ms_per_scan,inlier_ratio,failed_scans\n";
+  csv << "strategy,seed" << metric_csv_header(args.lengths) << "\n";
   for (const Cell& c : cells) {
     csv << csv_escape(strategies[c.strategy]) << ","
-        << (seeds[c.run] ? std::to_string(*seeds[c.run]) : "");
-    for (std::size_t l = 0; l < args.lengths.size(); ++l) {
-      if (c.rpe.empty() || c.rpe[l].segments == 0) {
-        csv << ",,,";
-      } else {
-        csv << "," << format_number(c.rpe[l].trans_rmse_m) << ","
-            << format_number(c.rpe[l].trans_pct) << "," << format_number(c.rpe[l].rot_deg_per_m);
-      }
-    }
-    csv << "," << (c.rpe.empty() ? "" : format_number(c.ate_rmse_m)) << ","
-        << format_number(c.odometry->ms_per_scan()) << ","
-        << format_number(c.odometry->mean_inlier_ratio()) << "," << c.odometry->failed_frames
-        << "\n";
+        << (seeds[c.run] ? std::to_string(*seeds[c.run]) : "")
+        << metric_csv_fields(*c.result, args.lengths) << "\n";
   }
 
   // Plots from the first realisation (RPE curves use the mean over seeds).
   std::vector<PlotSeries> series;
   for (std::size_t s = 0; s < strategies.size(); ++s) {
     const Cell& first = cells[s];  // run 0 comes first in `cells`
-    series.push_back({strategies[s], first.odometry->trajectory, summaries[s].mean_rpe});
+    series.push_back({strategies[s], first.result->odometry.trajectory, summaries[s].mean_rpe});
   }
   const std::filesystem::path out(args.out);
   std::vector<std::string> plots;

@@ -33,10 +33,11 @@ std::size_t brute_force_omega(const ConsistencyGraph& g) {
 
 TEST(CliqueSolvers, RegistryHasBuiltins) {
   const std::vector<std::string> names = clique_solvers().names();
-  EXPECT_EQ(names, (std::vector<std::string>{"bron-kerbosch", "exact", "greedy", "kcore"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"bron-kerbosch", "exact", "exact-colour", "exact-mis",
+                                             "greedy", "kcore"}));
   const CliqueResult bad = solve_max_clique(ConsistencyGraph(3), "pmc");
   EXPECT_EQ(bad.status.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(bad.status.message().find("valid: bron-kerbosch, exact, greedy, kcore"),
+  EXPECT_NE(bad.status.message().find("valid: bron-kerbosch, exact, exact-colour, exact-mis, greedy"),
             std::string::npos);
 }
 
@@ -97,7 +98,7 @@ TEST(CliqueSolvers, MatchBruteForceOnRandomGraphs) {
       ASSERT_TRUE(std::is_sorted(r.vertices.begin(), r.vertices.end()));
       ASSERT_LE(r.vertices.size(), omega) << name << " seed " << seed;
       ASSERT_GE(r.upper_bound, omega) << name << " seed " << seed;
-      if (name == "exact" || name == "bron-kerbosch") {
+      if (name.starts_with("exact") || name == "bron-kerbosch") {
         ASSERT_EQ(r.vertices.size(), omega) << name << " seed " << seed << " n " << n;
         ASSERT_TRUE(r.proven_optimal);
       }
@@ -140,11 +141,13 @@ TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
     }
     const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
     const std::size_t omega = brute_force_independence(h, all, 0, 0);
-    const CliqueResult r = solve_max_clique(g, "exact");
-    ASSERT_TRUE(r.status.ok());
-    ASSERT_TRUE(g.is_clique(r.vertices)) << "seed " << seed;
-    ASSERT_EQ(r.vertices.size(), omega) << "seed " << seed << " n " << n;
-    ASSERT_TRUE(r.proven_optimal);
+    for (const char* name : {"exact", "exact-colour", "exact-mis"}) {
+      const CliqueResult r = solve_max_clique(g, name);
+      ASSERT_TRUE(r.status.ok());
+      ASSERT_TRUE(g.is_clique(r.vertices)) << name << " seed " << seed;
+      ASSERT_EQ(r.vertices.size(), omega) << name << " seed " << seed << " n " << n;
+      ASSERT_TRUE(r.proven_optimal);
+    }
     const std::size_t missing = n * (n - 1) / 2 - g.num_edges();
     complement_path += 2 * missing <= 8 * n;
   }

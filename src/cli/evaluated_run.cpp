@@ -1,0 +1,95 @@
+#include "evaluated_run.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "cli_common.h"
+#include "concord/core/rejection.h"
+#include "metrics_json.h"
+
+namespace concord::cli {
+
+Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std::string& strategy,
+                                      const radar_gicp::OdometryParams& params,
+                                      const std::vector<double>& lengths,
+                                      const std::atomic<bool>* cancel,
+                                      const std::function<void(std::size_t)>& progress) {
+  Result<OdometryRun> run = run_odometry(sequence, strategy, params, cancel, progress);
+  if (!run.ok()) return run.status();
+  EvaluatedRun out;
+  out.odometry = std::move(*run);
+  if (sequence.groundtruth) {
+    Result<TrajectoryMetrics> metrics =
+        evaluate_trajectory(*sequence.groundtruth, out.odometry.trajectory, lengths);
+    if (!metrics.ok()) return metrics.status();
+    out.rpe = std::move(metrics->rpe);
+    out.ate_rmse_m = metrics->ate_rmse_m;
+  }
+  return out;
+}
+
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) task(i);
+  };
+  const std::size_t threads_wanted =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, jobs)), count);
+  std::vector<std::thread> threads;
+  for (std::size_t j = 1; j < threads_wanted; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+}
+
+Stat stat(const std::vector<double>& values) {
+  Stat s;
+  if (values.empty()) return s;
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  s.mean = sum / static_cast<double>(values.size());
+  double sq = 0.0;
+  for (const double v : values) sq += (v - s.mean) * (v - s.mean);
+  s.std = values.size() > 1 ? std::sqrt(sq / static_cast<double>(values.size() - 1)) : 0.0;
+  return s;
+}
+
+std::string folder_name(const std::string& strategy) {
+  std::string out;
+  for (const char c : strategy) out += (c == ':' || c == '+' || c == '/') ? '_' : c;
+  return out;
+}
+
+std::string csv_escape(const std::string& text) {
+  return text.find_first_of(",\"") == std::string::npos ? text : "\"" + text + "\"";
+}
+
+std::string metric_csv_header(const std::vector<double>& lengths) {
+  std::string out;
+  for (const double l : lengths) {
+    const std::string L = format_length(l);
+    out += ",rpe" + L + "_trans_rmse_m,rpe" + L + "_trans_pct,rpe" + L + "_rot_deg_per_m";
+  }
+  return out + ",ate_rmse_m,ms_per_scan,inlier_ratio,failed_scans";
+}
+
+std::string metric_csv_fields(const EvaluatedRun& run, const std::vector<double>& lengths) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on chains of string '+'.
+  std::string out;
+  auto field = [&out](const std::string& text) {
+    out += ',';
+    out += text;
+  };
+  for (std::size_t l = 0; l < lengths.size(); ++l) {
+    const bool has = !run.rpe.empty() && run.rpe[l].segments > 0;
+    field(has ? format_number(run.rpe[l].trans_rmse_m) : "");
+    field(has ? format_number(run.rpe[l].trans_pct) : "");
+    field(has ? format_number(run.rpe[l].rot_deg_per_m) : "");
+  }
+  field(run.rpe.empty() ? "" : format_number(run.ate_rmse_m));
+  field(format_number(run.odometry.ms_per_scan()));
+  field(format_number(run.odometry.mean_inlier_ratio()));
+  field(std::to_string(run.odometry.failed_frames));
+  return out;
+}
+
+}  // namespace concord::cli

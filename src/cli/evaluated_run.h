@@ -1,0 +1,52 @@
+// What `concord compare` and `concord sweep` both do per cell of their matrix: one odometry run
+// of one strategy on one realisation of a sequence, scored against its ground truth; the
+// worker pool that runs the cells; and the summary statistics and CSV columns they share.
+#pragma once
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "concord/eval/trajectory_metrics.h"
+#include "odometry_runner.h"
+
+namespace concord::cli {
+
+struct EvaluatedRun {
+  OdometryRun odometry;
+  std::vector<eval::SegmentErrors> rpe;  // one per length; empty without ground truth
+  double ate_rmse_m = NAN;
+};
+
+// run_odometry, then the metrics when the sequence has ground truth.
+Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std::string& strategy,
+                                      const radar_gicp::OdometryParams& params,
+                                      const std::vector<double>& lengths,
+                                      const std::atomic<bool>* cancel,
+                                      const std::function<void(std::size_t)>& progress = {});
+
+// Calls task(i) for every i < count on `jobs` threads (the caller's included), handing out
+// indices in order. Each task must write only its own result slot, so results never depend on
+// the thread count.
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
+
+// Mean and sample standard deviation (0 for one value, NaN for none).
+struct Stat {
+  double mean = NAN, std = NAN;
+};
+Stat stat(const std::vector<double>& values);
+
+// A strategy as a folder name ("pcm:mahalanobis:exact" -> "pcm_mahalanobis_exact").
+std::string folder_name(const std::string& strategy);
+// A CSV field, quoted when it holds a comma or a quote.
+std::string csv_escape(const std::string& text);
+
+// The metric columns of summary.csv / sweep.csv: per length trans RMSE, trans %, rot deg/m,
+// then ATE, ms/scan, inlier ratio, failed scans. Fields start with a comma; missing metrics are
+// empty fields.
+std::string metric_csv_header(const std::vector<double>& lengths);
+std::string metric_csv_fields(const EvaluatedRun& run, const std::vector<double>& lengths);
+
+}  // namespace concord::cli
