@@ -14,6 +14,9 @@ add_executable(concord
   cmd_posegraph.cpp
   cmd_odometry.cpp
   cmd_compare.cpp
+  cmd_sweep.cpp
+  sweep_grid.cpp
+  sweep_plot.cpp
   compare_plots.cpp
   evaluated_run.cpp
   odometry_options.cpp

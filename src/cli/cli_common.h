@@ -39,6 +39,7 @@ void add_eval_command(CLI::App& app, Action& action);
 void add_register_command(CLI::App& app, Action& action);
 void add_odometry_command(CLI::App& app, Action& action);
 void add_compare_command(CLI::App& app, Action& action);
+void add_sweep_command(CLI::App& app, Action& action);
 void add_match_command(CLI::App& app, Action& action);
 void add_bench_match_command(CLI::App& app, Action& action);
 void add_posegraph_command(CLI::App& app, Action& action);

@@ -27,20 +27,6 @@
 namespace concord::cli {
 namespace {
 
-// The default matrix of issue #6: plain GICP, each M-estimator, PCM with both invariants and
-// both clique solvers, PCL's GICP, and the label oracle (dropped when there are no labels).
-const std::vector<std::string> kDefaultStrategies{"none",
-                                                  "mest:huber",
-                                                  "mest:cauchy",
-                                                  "mest:gm",
-                                                  "mest:tukey",
-                                                  "pcm:euclidean:exact",
-                                                  "pcm:euclidean:greedy",
-                                                  "pcm:mahalanobis:exact",
-                                                  "pcm:mahalanobis:greedy",
-                                                  "pcl-gicp",
-                                                  "oracle"};
-
 struct CompareArgs {
   std::string sequence = "sim:open_pit";
   std::vector<std::string> strategies;
@@ -167,7 +153,7 @@ int run_compare(const CompareArgs& args) {
   const LoadedSequence& reference = sequences.front();
   std::vector<std::string> strategies = args.strategies;
   if (strategies.empty()) {
-    for (const std::string& s : kDefaultStrategies) {
+    for (const std::string& s : default_strategies()) {
       if (s == "oracle" && reference.labels.empty()) continue;
       strategies.push_back(s);
     }
@@ -262,16 +248,7 @@ int run_compare(const CompareArgs& args) {
   summary["seeds"] = seed_list;
   summary["scans"] = reference.size();
   summary["lengths"] = io::Json::array_of(args.lengths);
-  io::Json settings = io::Json::object();
-  settings["mode"] = radar_gicp::to_string(params->mode);
-  settings["doppler_prior"] = params->doppler_prior;
-  settings["remove_moving"] = params->filter.remove_moving;
-  settings["keyframes"] = params->submap_keyframes;
-  settings["gate_m"] = params->gicp.max_correspondence_distance_m;
-  settings["euclidean_epsilon_m"] = params->gicp.euclidean_epsilon_m;
-  settings["mahalanobis_tau"] = params->gicp.mahalanobis_tau;
-  settings["association_sigma_m"] = params->gicp.association_sigma_m;
-  summary["odometry"] = settings;
+  summary["odometry"] = odometry_settings_json(*params);
   io::Json list = io::Json::array();
   for (const StrategySummary& s : summaries) {
     io::Json j = io::Json::object();
@@ -423,7 +400,7 @@ void add_compare_command(CLI::App& app, Action& action) {
                   "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
       ->capture_default_str();
   std::string defaults;
-  for (const std::string& s : kDefaultStrategies) defaults += (defaults.empty() ? "" : ",") + s;
+  for (const std::string& s : default_strategies()) defaults += (defaults.empty() ? "" : ",") + s;
   cmd->add_option("--strategies", args->strategies,
                   "Comma-separated strategies (default: " + defaults + ")")
       ->delimiter(',');

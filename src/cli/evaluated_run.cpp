@@ -9,6 +9,22 @@
 
 namespace concord::cli {
 
+const std::vector<std::string>& default_strategies() {
+  static const std::vector<std::string> strategies{
+      "none",
+      "mest:huber",
+      "mest:cauchy",
+      "mest:gm",
+      "mest:tukey",
+      "pcm:euclidean:exact",
+      "pcm:euclidean:greedy",
+      "pcm:mahalanobis:exact",
+      "pcm:mahalanobis:greedy",
+      "pcl-gicp",
+      "oracle"};
+  return strategies;
+}
+
 Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std::string& strategy,
                                       const radar_gicp::OdometryParams& params,
                                       const std::vector<double>& lengths,

@@ -14,6 +14,11 @@
 
 namespace concord::cli {
 
+// The default matrix of compare and sweep (issue #6): plain GICP, each M-estimator, PCM with
+// both invariants and both clique solvers, PCL's GICP, and the label oracle (dropped when the
+// sequence has no labels).
+const std::vector<std::string>& default_strategies();
+
 struct EvaluatedRun {
   OdometryRun odometry;
   std::vector<eval::SegmentErrors> rpe;  // one per length; empty without ground truth

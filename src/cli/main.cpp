@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add_register_command(app, action);
   add_odometry_command(app, action);
   add_compare_command(app, action);
+  add_sweep_command(app, action);
   add_match_command(app, action);
   add_bench_match_command(app, action);
   add_posegraph_command(app, action);

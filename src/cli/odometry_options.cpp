@@ -47,4 +47,21 @@ Result<radar_gicp::OdometryParams> to_odometry_params(const OdometryOptions& o) 
   return params;
 }
 
+io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
+  io::Json settings = io::Json::object();
+  settings["mode"] = radar_gicp::to_string(p.mode);
+  settings["doppler_prior"] = p.doppler_prior;
+  settings["remove_moving"] = p.filter.remove_moving;
+  settings["keyframes"] = p.submap_keyframes;
+  settings["keyframe_distance_m"] = p.keyframe_distance_m;
+  settings["gate_m"] = p.gicp.max_correspondence_distance_m;
+  settings["max_iterations"] = p.gicp.max_iterations;
+  settings["euclidean_epsilon_m"] = p.gicp.euclidean_epsilon_m;
+  settings["mahalanobis_tau"] = p.gicp.mahalanobis_tau;
+  settings["association_sigma_m"] = p.gicp.association_sigma_m;
+  settings["min_range_m"] = p.filter.min_range_m;
+  settings["voxel_m"] = p.filter.voxel_m;
+  return settings;
+}
+
 }  // namespace concord::cli

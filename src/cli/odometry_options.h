@@ -5,6 +5,7 @@
 #include <string>
 
 #include "concord/core/result.h"
+#include "concord/io/json.h"
 #include "concord/radar_gicp/odometry.h"
 
 namespace CLI {
@@ -22,5 +23,9 @@ struct OdometryOptions {
 
 void add_odometry_options(CLI::App& command, OdometryOptions& options);
 Result<radar_gicp::OdometryParams> to_odometry_params(const OdometryOptions& options);
+
+// The settings these options control, as recorded in summary.json (compare) and the sweep
+// manifest (a resumed sweep must run with the same ones).
+io::Json odometry_settings_json(const radar_gicp::OdometryParams& params);
 
 }  // namespace concord::cli

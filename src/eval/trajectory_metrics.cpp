@@ -111,10 +111,19 @@ Result<AteResult> absolute_trajectory_error(const io::Trajectory& gt, const io::
   AteResult out;
   if (alignment != Alignment::kNone) {
     Result<geometry::Similarity> sim = geometry::umeyama(p_est, p_gt, alignment == Alignment::kSim3);
-    if (!sim.ok()) return sim.status();
-    out.scale = sim->scale;
-    out.alignment.linear() = sim->rotation;
-    out.alignment.translation() = sim->translation;
+    if (sim.ok()) {
+      out.scale = sim->scale;
+      out.alignment.linear() = sim->rotation;
+      out.alignment.translation() = sim->translation;
+    } else if (sim.status().code() == StatusCode::kDegenerate) {
+      // An estimate that never moved (every scan failed): any rotation fits it equally, so the
+      // best alignment is the translation onto the ground truth's centroid.
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& p : p_gt) centroid += p;
+      out.alignment.translation() = centroid / static_cast<double>(p_gt.size()) - p_est.front();
+    } else {
+      return sim.status();
+    }
   }
   std::vector<double> errors;
   for (std::size_t i = 0; i < gt.size(); ++i) {

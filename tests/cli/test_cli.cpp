@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "concord/io/json.h"
 #include "concord/io/trajectory.h"
@@ -72,15 +73,15 @@ void expect_one_line_error(const CliRun& r, const std::string& fragment) {
 TEST(Cli, HelpListsEverySubcommand) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match", "clique",
-                          "posegraph", "bench-clique", "bench-match", "info"}) {
+  for (const char* cmd : {"simulate", "odometry", "compare", "sweep", "eval", "register", "match",
+                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* cmd : {"simulate", "odometry", "compare", "eval", "register", "match", "clique",
-                          "posegraph", "bench-clique", "bench-match", "info"}) {
+  for (const char* cmd : {"simulate", "odometry", "compare", "sweep", "eval", "register", "match",
+                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
     const CliRun r = run_cli(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -414,6 +415,91 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
                                 " --strategies oracle --out " + (dir / "out2").string());
   EXPECT_EQ(oracle.code, 1);
   expect_one_line_error(oracle, "needs detection labels");
+  std::filesystem::remove_all(dir);
+}
+
+// The metric columns of a sweep.csv row that do not depend on timing: everything but
+// ms_per_scan (second to last but two).
+std::vector<std::string> csv_rows_without_timing(const std::string& csv) {
+  std::vector<std::string> rows;
+  std::istringstream lines(csv);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> fields;
+    std::istringstream in(line);
+    std::string f;
+    while (std::getline(in, f, ',')) fields.push_back(f);
+    if (fields.size() > 3) fields.erase(fields.end() - 3);
+    std::string joined;
+    for (const std::string& x : fields) joined += x + ",";
+    rows.push_back(joined);
+  }
+  return rows;
+}
+
+TEST(Cli, SweepWritesRowsPlotsAndResumes) {
+  const auto dir = std::filesystem::temp_directory_path() / "concord_cli_sweep";
+  std::filesystem::remove_all(dir);
+  const std::string common =
+      "sweep --sequence 'sim:open_pit?frames=25' --lengths 1,10 --grid outliers=all,none "
+      "--grid pcm.tau=3.84,6.63 --strategies none,pcm:mahalanobis:greedy --out ";
+  const CliRun one = run_cli(common + (dir / "one").string() + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.err;
+  const CliRun two = run_cli(common + (dir / "two").string() + " --jobs 2 --json");
+  ASSERT_EQ(two.code, 0) << two.err;
+  // 2 x 2 settings x 2 strategies: a header and 8 rows, the swept keys as the first columns.
+  const std::string csv = read_text(dir / "one" / "sweep.csv");
+  EXPECT_EQ(count(csv, "\n"), 9u);
+  EXPECT_EQ(csv.rfind("outliers,pcm.tau,strategy,seed,rpe1_trans_rmse_m", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\nnone,6.63,pcm:mahalanobis:greedy,1,"), std::string::npos) << csv;
+  // Results do not depend on --jobs.
+  EXPECT_EQ(csv_rows_without_timing(csv),
+            csv_rows_without_timing(read_text(dir / "two" / "sweep.csv")));
+  // The table per key and one plot per key, one series per strategy.
+  EXPECT_NE(one.out.find("by outliers"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("pcm.tau=3.84"), std::string::npos) << one.out;
+  for (const char* plot : {"sweep_outliers.svg", "sweep_pcm.tau.svg"}) {
+    const std::string svg = read_text(dir / "one" / plot);
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << plot;
+    EXPECT_EQ(count(svg, "<g "), count(svg, "</g>")) << plot;
+    for (const char* name : {"none", "pcm:mahalanobis:greedy"}) {
+      EXPECT_EQ(count(svg, std::string("id=\"series-") + name + "\""), 1u) << plot << " " << name;
+    }
+  }
+  const io::Json j = parse_json_line(two.out);
+  EXPECT_EQ(field(j, "cells").as_number(), 8.0);
+  EXPECT_EQ(field(j, "axes").as_array().size(), 2u);
+  // Resume: a lost cell is recomputed, the others are read back, the CSV is the same.
+  std::vector<std::filesystem::path> cells;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "one" / "cells")) {
+    if (e.path().filename() != "config.json") cells.push_back(e.path());
+  }
+  ASSERT_EQ(cells.size(), 8u);
+  std::filesystem::remove(cells.front());
+  const CliRun resumed = run_cli(common + (dir / "one").string());
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming: 7 of 8"), std::string::npos) << resumed.err;
+  EXPECT_EQ(csv_rows_without_timing(csv),
+            csv_rows_without_timing(read_text(dir / "one" / "sweep.csv")));
+  // Other base settings in the same folder are refused, not mixed in.
+  const CliRun other = run_cli(common + (dir / "one").string() + " --doppler-prior");
+  EXPECT_EQ(other.code, 1);
+  expect_one_line_error(other, "other base settings");
+  // Bad grids name the problem.
+  CliRun bad = run_cli("sweep --grid colour=red --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "unknown key 'colour'");
+  bad = run_cli("sweep --grid outliers=ghost --out " + (dir / "bad").string());
+  expect_one_line_error(bad, "unknown kind 'ghost'");
+  bad = run_cli("sweep --grid sim.radar.bogus=1 --out " + (dir / "bad").string());
+  expect_one_line_error(bad, "radar.bogus");
+  bad = run_cli("sweep --grid pcm.tau=-1 --out " + (dir / "bad").string());
+  expect_one_line_error(bad, "mahalanobis_tau must be > 0");
+  bad = run_cli("sweep --sequence ../shared/data/velodyne_pair --grid outliers=none --out " +
+                (dir / "bad").string());
+  expect_one_line_error(bad, "is not a sim: sequence");
+  bad = run_cli("sweep --out " + (dir / "bad").string());
+  expect_one_line_error(bad, "nothing to sweep");
   std::filesystem::remove_all(dir);
 }
 

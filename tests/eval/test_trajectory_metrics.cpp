@@ -114,6 +114,20 @@ TEST(Ate, AlignmentRemovesRigidAndSimilarityOffsets) {
   EXPECT_EQ(parse_alignment("umeyama").status().code(), StatusCode::kInvalidArgument);
 }
 
+// An estimate that never moved (all registrations failed) is still scored: the best alignment
+// of a single point is the translation onto the ground truth's centroid, so the ATE is the RMS
+// distance of the ground truth from its centroid (a 0..9 m line: sqrt(8.25) m).
+TEST(Ate, StationaryEstimateIsScoredNotRejected) {
+  const io::Trajectory gt = straight_line(10, 1.0);
+  io::Trajectory still = gt;
+  for (io::StampedPose& p : still) p.T_world_sensor.translation() = Eigen::Vector3d(7, 7, 7);
+  for (const Alignment a : {Alignment::kSE3, Alignment::kSim3}) {
+    const Result<AteResult> ate = absolute_trajectory_error(gt, still, a);
+    ASSERT_TRUE(ate.ok()) << ate.status().to_string();
+    EXPECT_NEAR(ate->rmse_m, std::sqrt(8.25), 1e-12);
+  }
+}
+
 TEST(Associate, NearestWithinTolerance) {
   const io::Trajectory gt = straight_line(50, 1.0);
   io::Trajectory est = straight_line(50, 1.0);

@@ -131,6 +131,12 @@ Status GicpParams::validate() const {
   }
   if (min_correspondences < 3) return invalid_argument("gicp min_correspondences must be >= 3");
   if (max_graph_size < 3) return invalid_argument("gicp max_graph_size must be >= 3");
+  if (!(euclidean_epsilon_m > 0.0) || !std::isfinite(euclidean_epsilon_m)) {
+    return invalid_argument("gicp euclidean_epsilon_m must be > 0");
+  }
+  if (!(mahalanobis_tau > 0.0) || !std::isfinite(mahalanobis_tau)) {
+    return invalid_argument("gicp mahalanobis_tau must be > 0");
+  }
   if (!(association_sigma_m >= 0.0) || !std::isfinite(association_sigma_m)) {
     return invalid_argument("gicp association_sigma_m must be >= 0");
   }
