@@ -55,6 +55,55 @@ TEST(EgoVelocity, RecoversTheVelocityDespiteMovingDetections) {
   }
 }
 
+// A rigid mover that outnumbers the static scene (a haul truck passing close): its detections
+// all agree on the velocity relative to it, so plain RANSAC takes it for the ground. Gated by
+// the previous scan's velocity, the estimate stays on the static scene; ungated it does not.
+TEST(EgoVelocity, PredictionGateIgnoresAMoverThatOutnumbersTheScene) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Eigen::Vector3d v(8.0, 0.2, 0.0), truck(-9.0, 0.0, 0.0);  // an oncoming truck
+    Rng rng(seed);
+    PointCloud c;
+    std::vector<bool> truth;
+    for (int i = 0; i < 400; ++i) {
+      const bool on_truck = i < 300;  // 75% of the detections
+      const radar::SphericalPoint s =
+          on_truck ? radar::SphericalPoint{rng.uniform(8.0, 14.0), rng.uniform(-0.5, 0.5),
+                                           rng.uniform(-0.2, 0.25)}
+                   : radar::SphericalPoint{rng.uniform(5.0, 100.0), rng.uniform(-1.05, 1.05),
+                                           rng.uniform(-0.26, 0.26)};
+      const Eigen::Vector3d p = radar::spherical_to_cartesian(s);
+      const double d = radar::static_point_doppler(p, on_truck ? Eigen::Vector3d(v - truck) : v) +
+                       0.05 * rng.normal();
+      c.points.push_back(p);
+      c.doppler.push_back(static_cast<float>(d));
+      truth.push_back(!on_truck);
+    }
+    const Result<EgoVelocity> plain = estimate_ego_velocity(c, {});
+    ASSERT_TRUE(plain.ok());
+    EXPECT_GT((plain->velocity - v).norm(), 5.0) << "seed " << seed;  // the trap is real
+    // The previous scan's velocity, 0.1 s ago and 1 m/s off in speed and 5 degrees in direction.
+    const Eigen::Vector3d previous =
+        7.0 * (Eigen::AngleAxisd(0.087, Eigen::Vector3d::UnitZ()) * v.normalized());
+    const Result<EgoVelocity> gated =
+        estimate_ego_velocity(c, {}, VelocityPrediction{previous, 0.1});
+    ASSERT_TRUE(gated.ok()) << gated.status().message();
+    EXPECT_LT((gated->velocity - v).norm(), 0.1) << "seed " << seed;
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < truth.size(); ++i) wrong += gated->is_static[i] != truth[i];
+    EXPECT_LT(wrong, truth.size() / 20) << "seed " << seed;
+  }
+  // Nothing near the prediction: a clear status, not the mover's velocity.
+  const Result<EgoVelocity> lost = estimate_ego_velocity(
+      doppler_scan({8, 0, 0}, 0.0, 3), {}, VelocityPrediction{Eigen::Vector3d(20, 0, 0), 0.1});
+  EXPECT_EQ(lost.status().code(), StatusCode::kTooFewCorrespondences);
+  EXPECT_NE(lost.status().message().find("prediction"), std::string::npos);
+  EXPECT_EQ(estimate_ego_velocity(doppler_scan({8, 0, 0}, 0.0, 3), {},
+                                  VelocityPrediction{Eigen::Vector3d(NAN, 0, 0), 0.1})
+                .status()
+                .code(),
+            StatusCode::kInvalidArgument);
+}
+
 TEST(EgoVelocity, BadInputGivesAClearStatus) {
   PointCloud no_doppler;
   no_doppler.points = {{10, 0, 0}, {0, 10, 0}, {0, 0, 10}, {10, 10, 0}};

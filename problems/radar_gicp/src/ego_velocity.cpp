@@ -9,6 +9,13 @@
 namespace concord::radar_gicp {
 namespace {
 
+// The direction gate: at most 30 degrees between the predicted and the estimated velocity,
+// checked only above 1 m/s (slower, the direction is noise).
+constexpr double kMinDirectionCosine = 0.8660254037844387;
+constexpr double kMinSpeedForDirection = 1.0;
+// Refit rounds after RANSAC; the consensus set settles in 2-4.
+constexpr int kMaxRefits = 10;
+
 struct DopplerRow {
   Eigen::Vector3d u;  // unit direction; the model is  -u . v = d
   double d;
@@ -42,15 +49,41 @@ Status EgoVelocityParams::validate() const {
   if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
     return invalid_argument("ego_velocity min_inlier_fraction must be in [0, 1]");
   }
+  if (!(min_inlier_fraction_predicted >= 0.0 && min_inlier_fraction_predicted <= 1.0)) {
+    return invalid_argument("ego_velocity min_inlier_fraction_predicted must be in [0, 1]");
+  }
   if (!(min_range_m >= 0.0) || !std::isfinite(min_range_m)) {
     return invalid_argument("ego_velocity min_range_m must be >= 0");
+  }
+  if (Status s = validate_positive(max_acceleration_mps2, "ego_velocity max_acceleration_mps2");
+      !s.ok()) {
+    return s;
   }
   return ok_status();
 }
 
 Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
-                                          const EgoVelocityParams& params) {
+                                          const EgoVelocityParams& params,
+                                          const std::optional<VelocityPrediction>& prediction) {
   if (Status s = params.validate(); !s.ok()) return s;
+  if (prediction && !(prediction->velocity.allFinite() && std::isfinite(prediction->dt) &&
+                      prediction->dt >= 0.0)) {
+    return invalid_argument("ego-velocity prediction is not finite");
+  }
+  // The speed is gated tightly (it needs no rotation estimate), the direction loosely: the
+  // prediction's direction comes from the odometry's rotation, which may be off by a few degrees
+  // on feature-poor stretches, and a gate on the full vector there rejects the true velocity
+  // (measured: the floor straight of the simulated pit).
+  const double gate =
+      prediction ? params.max_acceleration_mps2 * prediction->dt + params.inlier_threshold_mps
+                 : 0.0;
+  const double predicted_speed = prediction ? prediction->velocity.norm() : 0.0;
+  auto admissible = [&](const Eigen::Vector3d& v) {
+    if (!prediction) return true;
+    if (std::abs(v.norm() - predicted_speed) > gate) return false;
+    if (predicted_speed < kMinSpeedForDirection || v.norm() < kMinSpeedForDirection) return true;
+    return v.dot(prediction->velocity) >= kMinDirectionCosine * v.norm() * predicted_speed;
+  };
   if (!cloud.has_doppler()) {
     return Status(StatusCode::kInvalidInput, "the scan has no Doppler values");
   }
@@ -79,6 +112,9 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
   Rng rng(params.seed);
   std::vector<bool> best(rows.size(), false), current(rows.size(), false);
   std::size_t best_count = 0;
+  // The prediction is the first hypothesis: near the truth it already selects most static
+  // detections, even when they are a minority of the scan.
+  if (prediction) best_count = consensus(prediction->velocity, best);
   for (int it = 0; it < params.ransac_iterations; ++it) {
     std::vector<bool> sample(rows.size(), false);
     for (int picked = 0; picked < 3;) {
@@ -90,7 +126,7 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
     }
     Eigen::Vector3d v;
     Eigen::Matrix3d normal;
-    if (!fit(rows, sample, &v, &normal)) continue;
+    if (!fit(rows, sample, &v, &normal) || !admissible(v)) continue;
     const std::size_t count = consensus(v, current);
     if (count > best_count) {
       best_count = count;
@@ -98,23 +134,40 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
     }
   }
   if (best_count < 3) {
+    if (prediction) {
+      return Status(StatusCode::kTooFewCorrespondences,
+                    "no ego-velocity within " + std::to_string(gate) +
+                        " m/s of the prediction has enough agreeing detections");
+    }
     return Status(StatusCode::kDegenerate, "no three detections with Doppler span 3D directions");
   }
-  // Refit on the consensus set and re-select once, so the result does not depend on which
-  // minimal set happened to win.
+  // Refit on the consensus set and re-select until the set stops changing (local
+  // optimisation), so the result does not depend on which minimal set or how rough a
+  // prediction started it: a hypothesis 1 m/s off selects only part of the static detections.
   Eigen::Vector3d v;
   Eigen::Matrix3d normal;
+  for (int round = 0; round < kMaxRefits; ++round) {
+    if (!fit(rows, best, &v, &normal)) {
+      return Status(StatusCode::kDegenerate,
+                    "the static-looking detections do not span 3D directions");
+    }
+    current = best;
+    best_count = consensus(v, best);
+    if (best == current) break;
+  }
   if (!fit(rows, best, &v, &normal)) {
     return Status(StatusCode::kDegenerate,
                   "the static-looking detections do not span 3D directions");
   }
-  best_count = consensus(v, best);
-  if (!fit(rows, best, &v, &normal)) {
-    return Status(StatusCode::kDegenerate,
-                  "the static-looking detections do not span 3D directions");
+  if (!admissible(v)) {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  "no ego-velocity within " + std::to_string(gate) +
+                      " m/s of the prediction has enough agreeing detections");
   }
   const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
-  if (best_count < 4 || fraction < params.min_inlier_fraction) {
+  const double min_fraction =
+      prediction ? params.min_inlier_fraction_predicted : params.min_inlier_fraction;
+  if (best_count < 4 || fraction < min_fraction) {
     return Status(StatusCode::kTooFewCorrespondences, std::to_string(best_count) + " of " +
                                                           std::to_string(cloud.size()) +
                                                           " detections agree on one ego-velocity");

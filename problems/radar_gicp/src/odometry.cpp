@@ -95,7 +95,8 @@ Status OdometryParams::validate() const {
 }
 
 Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams& params,
-                                 bool estimate_velocity) {
+                                 bool estimate_velocity,
+                                 const std::optional<VelocityPrediction>& prediction) {
   if (Status s = params.validate(); !s.ok()) return s;
   if (estimate_velocity) {
     if (Status s = params.ego_velocity.validate(); !s.ok()) return s;
@@ -106,7 +107,7 @@ Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams&
   if ((params.remove_moving || estimate_velocity) && scan.has_doppler()) {
     // A failed estimate (too few agreeing detections) keeps every detection: better a few
     // moving points than an empty scan.
-    Result<EgoVelocity> ego = estimate_ego_velocity(scan, params.ego_velocity);
+    Result<EgoVelocity> ego = estimate_ego_velocity(scan, params.ego_velocity, prediction);
     if (ego.ok()) {
       if (params.remove_moving) keep = ego->is_static;
       out.ego_velocity = std::move(*ego);
@@ -148,15 +149,20 @@ Eigen::Isometry3d RadarOdometry::predict(double time) const {
 std::optional<MotionPrior> RadarOdometry::motion_prior(const EgoVelocity& velocity,
                                                        const Eigen::Isometry3d& predicted,
                                                        double time) const {
-  if (!last_velocity_ || frames_ == 0) return std::nullopt;
+  if (frames_ == 0) return std::nullopt;
   const double half = 0.5 * (time - last_time_);
-  const Eigen::Matrix3d r_prev = last_pose_.linear(), r_pred = predicted.linear();
+  const Eigen::Matrix3d r_pred = predicted.linear();
+  // Trapezoid over the interval with the previous scan's velocity; when that scan had none,
+  // this scan's velocity for the whole interval.
+  const bool previous = last_velocity_ && last_velocity_->time == last_time_;
+  const Eigen::Matrix3d r_prev = previous ? last_velocity_->rotation : r_pred;
+  const EgoVelocity& first = previous ? last_velocity_->estimate : velocity;
   MotionPrior prior;
-  prior.origin = last_pose_.translation() + r_prev * last_velocity_->velocity * half;
+  prior.origin = last_pose_.translation() + r_prev * first.velocity * half;
   prior.body_offset = velocity.velocity * half;
   const Eigen::Matrix3d covariance =
       half * half *
-          (r_prev * last_velocity_->covariance * r_prev.transpose() +
+          (r_prev * first.covariance * r_prev.transpose() +
            r_pred * velocity.covariance * r_pred.transpose()) +
       params_.doppler_model_sigma_m * params_.doppler_model_sigma_m * Eigen::Matrix3d::Identity();
   // L = C^-1 for covariance = C C^T, so that L^T L = covariance^-1.
@@ -207,7 +213,16 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     return invalid_argument("scan times must increase (" + std::to_string(time) + " after " +
                             std::to_string(last_time_) + ")");
   }
-  Result<FilteredScan> filtered = filter_scan(scan, params_.filter, params_.doppler_prior);
+  Eigen::Isometry3d predicted = predict(time);
+  std::optional<VelocityPrediction> velocity_prediction;
+  if (last_velocity_) {
+    velocity_prediction = VelocityPrediction{
+        predicted.linear().transpose() * last_velocity_->rotation *
+            last_velocity_->estimate.velocity,
+        time - last_velocity_->time};
+  }
+  Result<FilteredScan> filtered =
+      filter_scan(scan, params_.filter, params_.doppler_prior, velocity_prediction);
   if (!filtered.ok()) return filtered.status();
 
   OdometryFrame frame;
@@ -215,7 +230,6 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
   frame.detections = scan.size();
   frame.points = filtered->cloud.size();
   if (filtered->ego_velocity) frame.ego_velocity = filtered->ego_velocity->velocity;
-  Eigen::Isometry3d predicted = predict(time);
   std::optional<MotionPrior> prior;
   if (params_.doppler_prior && filtered->ego_velocity) {
     prior = motion_prior(*filtered->ego_velocity, predicted, time);
@@ -256,7 +270,9 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
       frame.keyframe = true;
     }
   }
-  last_velocity_ = filtered->ego_velocity;
+  if (filtered->ego_velocity) {
+    last_velocity_ = VelocityFix{*filtered->ego_velocity, frame.T_world_sensor.linear(), time};
+  }
   previous_pose_ = last_pose_;
   previous_time_ = last_time_;
   last_pose_ = frame.T_world_sensor;

@@ -75,9 +75,11 @@ struct FilteredScan {
   PointCloud cloud;
   std::optional<EgoVelocity> ego_velocity;
 };
-// The ego-velocity is estimated when params.remove_moving or `estimate_velocity` asks for it.
+// The ego-velocity is estimated when params.remove_moving or `estimate_velocity` asks for it,
+// gated around `prediction` when one is given (EgoVelocityParams::max_acceleration_mps2).
 Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams& params,
-                                 bool estimate_velocity = false);
+                                 bool estimate_velocity = false,
+                                 const std::optional<VelocityPrediction>& prediction = std::nullopt);
 
 // The registration step, swappable: concord's align() by default; baselines such as PCL's GICP
 // plug in here and run on the same filtered scans and the same submap.
@@ -127,7 +129,14 @@ class RadarOdometry {
   Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
-  std::optional<EgoVelocity> last_velocity_;  // of the last scan, sensor frame
+  // The last ego-velocity estimate, the sensor's world rotation then and its time: the previous
+  // scan's half of the Doppler prior, and the prediction that gates the next estimate.
+  struct VelocityFix {
+    EgoVelocity estimate;
+    Eigen::Matrix3d rotation;
+    double time;
+  };
+  std::optional<VelocityFix> last_velocity_;
   std::deque<Keyframe> keyframes_;
   std::unique_ptr<PreparedCloud> target_;  // world frame; on the heap so ScanAligner pointers
                                            // survive moving the odometry
