@@ -4,10 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "cli_common.h"
 #include "concord/io/g2o.h"
+#include "concord/pose_graph/calibration.h"
 #include "concord/pose_graph/outliers.h"
 #include "concord/pose_graph/solve.h"
 #include "table.h"
@@ -23,6 +25,7 @@ struct PoseGraphArgs {
   std::uint64_t node_limit = pose_graph::SolveParams{}.clique_node_limit;
   int threads = 1, max_iterations = 100;
   bool information_is_sqrt = false;
+  std::string information_scale = "1";
   bool json = false;
 };
 
@@ -66,6 +69,29 @@ int run_posegraph(const PoseGraphArgs& args) {
     if (!flags.ok()) return report_error(flags.status());
     injected = *flags;
   }
+  // Information calibration, on the graph as the solver sees it (injected closures included).
+  double information_scale = 1.0;
+  const Result<pose_graph::InformationScale> estimate =
+      pose_graph::estimate_information_scale(*graph);
+  if (args.information_scale == "auto") {
+    if (!estimate.ok()) return report_error("--information-scale auto: " +
+                                            estimate.status().message());
+    information_scale = estimate->scale;
+  } else {
+    char* end = nullptr;
+    information_scale = std::strtod(args.information_scale.c_str(), &end);
+    if (end == args.information_scale.c_str() || *end != '\0' ||
+        !(information_scale > 0.0) || !std::isfinite(information_scale)) {
+      return report_error("--information-scale: expected a positive number or 'auto', got '" +
+                          args.information_scale + "'");
+    }
+    if (estimate.ok() && (estimate->scale > 10.0 || estimate->scale < 0.1)) {
+      report_warning("the loop closures' scores against the odometry suggest the stated "
+                     "information is off by a factor " + fixed(estimate->scale, 1) +
+                     " (--information-scale auto applies it)");
+    }
+  }
+  if (information_scale != 1.0) pose_graph::scale_information(*graph, information_scale);
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
   if (params.strategy.pcm && !solution->clique_proven_optimal) {
@@ -119,6 +145,8 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["ate_to_outlier_free_m"] = ate;
     }
     out["strategy"] = params.strategy.to_string();
+    out["information_scale"] = information_scale;
+    if (estimate.ok()) out["information_scale_estimate"] = estimate->scale;
     out["linear_solver"] = opt.linear_solver;
     out["sparse_library"] = opt.sparse_library;
     out["iterations"] = opt.iterations;
@@ -179,6 +207,11 @@ void add_posegraph_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_flag("--information-is-sqrt", args->information_is_sqrt,
                 "The file stores square-root information (1/sigma), as sphere2500 does");
+  cmd->add_option("--information-scale", args->information_scale,
+                  "Multiply every information matrix by this, or 'auto': estimated from the "
+                  "closures' scores against the odometry (for files whose stated covariances "
+                  "are off, as w100's)")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_posegraph(*args); }; });
 }

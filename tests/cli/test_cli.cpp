@@ -546,6 +546,28 @@ TEST(Cli, PosegraphRejectsInjectedClosures) {
   EXPECT_LT(field(parse_json_line(none.out), "precision").as_number(), 1.0);
 }
 
+// w100 states sigma = 1 m / 1 rad per 1 m step: as read, PCM admits the wrong closures; the
+// information calibrated from the closures (--information-scale auto) makes the default exact.
+TEST(Cli, PosegraphCalibratesW100sInformation) {
+  const std::string common =
+      "posegraph --g2o ../shared/data/pose_graphs/w100.graph --inject-outliers 86 --seed 1 --json";
+  const CliRun as_read = run_cli(common);
+  ASSERT_EQ(as_read.code, 0) << as_read.err;
+  EXPECT_NE(as_read.err.find("--information-scale auto"), std::string::npos) << as_read.err;
+  EXPECT_LT(field(parse_json_line(as_read.out), "precision").as_number(), 0.9);
+  const CliRun calibrated = run_cli(common + " --information-scale auto");
+  ASSERT_EQ(calibrated.code, 0) << calibrated.err;
+  const io::Json j = parse_json_line(calibrated.out);
+  EXPECT_GT(field(j, "information_scale").as_number(), 100.0);
+  EXPECT_EQ(field(j, "precision").as_number(), 1.0);
+  EXPECT_GE(field(j, "recall").as_number(), 0.95);
+  const CliRun bad = run_cli(common + " --information-scale -2");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("error: --information-scale: expected a positive number or 'auto'"),
+            std::string::npos)
+      << bad.err;
+}
+
 TEST(Cli, PosegraphErrorsNameTheProblem) {
   const std::filesystem::path bad = std::filesystem::temp_directory_path() /
                                     ("concord_pg_bad_" + std::to_string(getpid()) + ".g2o");

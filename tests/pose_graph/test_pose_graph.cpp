@@ -9,6 +9,7 @@
 #include "concord/core/random.h"
 #include "concord/geometry/se3.h"
 #include "concord/io/g2o.h"
+#include "concord/pose_graph/calibration.h"
 #include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/optimizer.h"
 #include "concord/pose_graph/outliers.h"
@@ -279,6 +280,63 @@ TEST(LoopInvariant, ScoresOfCorrectClosuresFollowChiSquare) {
     EXPECT_NEAR(mean, dof, 0.25 * dof) << dof << "-dof, " << disjoint << " disjoint pairs";
     EXPECT_GT(static_cast<double>(passed) / static_cast<double>(pairs), 0.995) << dof;
   }
+}
+
+// A closure against the odometry alone: one chain, no overlap, so the score is chi^2(d) to first
+// order (mean d) for correct closures.
+TEST(LoopInvariant, ClosureScoresFollowChiSquare) {
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(200, 300, planar, 6);
+    const PoseGraph g = *make_pose_graph(s.data);
+    const int dof = planar ? 3 : 6;
+    const LoopClosureInvariant inv = *LoopClosureInvariant::create(g, chi2_999(dof));
+    double sum = 0.0;
+    for (std::size_t c = 0; c < inv.size(); ++c) sum += inv.closure_score(c);
+    EXPECT_NEAR(sum / static_cast<double>(inv.size()), dof, 0.2 * dof) << dof;
+  }
+}
+
+// The information scale is recovered from the data when the file understates it 10^4x (sigma
+// stated 100x too wide, as w100's 1 m per 1 m step), with wrong closures, and stays near 1 when the file is right; applied, it turns PCM's
+// admit-everything test back into a working one.
+TEST(Calibration, RecoversAGlobalInformationFactor) {
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(200, 80, planar, 8);
+    const PoseGraph right = *make_pose_graph(s.data);
+    const Result<InformationScale> near_one = estimate_information_scale(right);
+    ASSERT_TRUE(near_one.ok()) << near_one.status().to_string();
+    EXPECT_GT(near_one->scale, 0.5);
+    EXPECT_LT(near_one->scale, 4.0);
+    PoseGraph loose = right;
+    scale_information(loose, 1e-4);
+    OutlierParams p;
+    p.count = 34;  // 30% of the closures
+    p.seed = 3;
+    const std::vector<bool> injected = *inject_outliers(loose, p, &s.truth);
+    const Result<InformationScale> k = estimate_information_scale(loose);
+    ASSERT_TRUE(k.ok());
+    EXPECT_GT(k->scale, 0.5e4) << (planar ? "2D" : "3D");
+    EXPECT_LT(k->scale, 4e4) << (planar ? "2D" : "3D");
+    EXPECT_NEAR(k->inlier_share, 80.0 / 114.0, 0.1);
+    SolveParams params;
+    params.strategy = *RejectionStrategy::parse("pcm:loop:exact");
+    auto precision_recall = [&](const PoseGraph& g) {
+      const Solution r = *solve_pose_graph(g, params);
+      std::size_t true_kept = 0;
+      for (const std::size_t c : r.kept) true_kept += !injected[c];
+      return std::pair{static_cast<double>(true_kept) / static_cast<double>(r.kept.size()),
+                       static_cast<double>(true_kept) / 80.0};
+    };
+    PoseGraph calibrated = loose;
+    scale_information(calibrated, k->scale);
+    const auto [precision, recall] = precision_recall(calibrated);
+    EXPECT_EQ(precision, 1.0) << (planar ? "2D" : "3D");
+    EXPECT_GE(recall, 0.95) << (planar ? "2D" : "3D");
+    EXPECT_LT(precision_recall(loose).first, 1.0) << "uncalibrated control, " << (planar ? "2D" : "3D");
+  }
+  const Synthetic tiny = make_synthetic(30, 4, true, 1);
+  EXPECT_EQ(estimate_information_scale(*make_pose_graph(tiny.data)).status().code(),
+            StatusCode::kTooFewCorrespondences);
 }
 
 TEST(LoopInvariant, NeedsTheOdometryChain) {

@@ -102,6 +102,42 @@ void LoopClosureInvariant::chain(std::size_t u, std::size_t v, Eigen::Isometry3d
   }
 }
 
+namespace {
+
+// e^T S^-1 e over the active dimensions; infinity when S is not positive definite.
+double mahalanobis(const geometry::Vector6d& e, const geometry::Matrix6d& cov,
+                   const std::vector<int>& active) {
+  // Fixed-capacity storage: this runs L^2/2 times, so no heap allocation per pair.
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+  const int d = static_cast<int>(active.size());
+  Block s(d, d);
+  Vector v(d);
+  for (int r = 0; r < d; ++r) {
+    v[r] = e[active[static_cast<std::size_t>(r)]];
+    for (int c = 0; c < d; ++c)
+      s(r, c) = cov(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]);
+  }
+  const Eigen::LDLT<Block> ldlt(s);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return v.dot(ldlt.solve(v));
+}
+
+}  // namespace
+
+double LoopClosureInvariant::closure_score(std::size_t a) const {
+  const Closure& c = closures_[a];
+  Eigen::Isometry3d d;
+  geometry::Matrix6d cd;
+  chain(c.from, c.to, &d, &cd);
+  // L = Z^-1 D; with Z exp(xi), D exp(eta): L exp(eta - Ad_{L^-1} xi) to first order.
+  const Eigen::Isometry3d loop = c.z.inverse() * d;
+  const geometry::Matrix6d j = geometry::se3_adjoint(loop.inverse());
+  return mahalanobis(geometry::se3_log(loop), cd + j * c.cov * j.transpose(), active_);
+}
+
 double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   const Closure& ca = closures_[a];
   const Closure& cb = closures_[b];
@@ -119,23 +155,7 @@ double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   const geometry::Matrix6d jb = -geometry::se3_adjoint(d2.inverse()) * geometry::se3_adjoint(cb.z);
   const geometry::Matrix6d cov =
       ja * ca.cov * ja.transpose() + j1 * c1 * j1.transpose() + jb * cb.cov * jb.transpose() + c2;
-  const geometry::Vector6d e = geometry::se3_log(loop);
-  // Fixed-capacity storage: this runs L^2/2 times, so no heap allocation per pair.
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-  const int d = static_cast<int>(active_.size());
-  Block s(d, d);
-  Vector v(d);
-  for (int r = 0; r < d; ++r) {
-    v[r] = e[active_[static_cast<std::size_t>(r)]];
-    for (int c = 0; c < d; ++c)
-      s(r, c) = cov(active_[static_cast<std::size_t>(r)], active_[static_cast<std::size_t>(c)]);
-  }
-  const Eigen::LDLT<Block> ldlt(s);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) {
-    return std::numeric_limits<double>::infinity();
-  }
-  return v.dot(ldlt.solve(v));
+  return mahalanobis(geometry::se3_log(loop), cov, active_);
 }
 
 }  // namespace concord::pose_graph

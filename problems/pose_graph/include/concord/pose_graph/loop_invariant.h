@@ -36,6 +36,9 @@ class LoopClosureInvariant final : public PairwiseInvariant {
   std::size_t size() const override { return closures_.size(); }
   std::string name() const override { return "loop"; }
   double score(std::size_t a, std::size_t b) const override;
+  // One closure against the odometry alone: the squared Mahalanobis norm of
+  // se3_log(Z^-1 D(from, to)), chi^2(d) for a correct closure when the information is right.
+  double closure_score(std::size_t a) const;
   double threshold() const override { return threshold_; }
 
  private:
