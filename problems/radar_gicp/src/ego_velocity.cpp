@@ -78,10 +78,14 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
       prediction ? params.max_acceleration_mps2 * prediction->dt + params.inlier_threshold_mps
                  : 0.0;
   const double predicted_speed = prediction ? prediction->velocity.norm() : 0.0;
+  bool check_direction = true;
   auto admissible = [&](const Eigen::Vector3d& v) {
     if (!prediction) return true;
     if (std::abs(v.norm() - predicted_speed) > gate) return false;
-    if (predicted_speed < kMinSpeedForDirection || v.norm() < kMinSpeedForDirection) return true;
+    if (!check_direction || predicted_speed < kMinSpeedForDirection ||
+        v.norm() < kMinSpeedForDirection) {
+      return true;
+    }
     return v.dot(prediction->velocity) >= kMinDirectionCosine * v.norm() * predicted_speed;
   };
   if (!cloud.has_doppler()) {
@@ -101,88 +105,100 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
                       std::to_string(params.min_range_m) + " m (need 3)");
   }
   const double threshold = params.inlier_threshold_mps;
-  auto consensus = [&](const Eigen::Vector3d& v, std::vector<bool>& in) {
+  auto consensus = [&](const Eigen::Vector3d& v, std::vector<bool>& in, double band) {
     std::size_t count = 0;
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      in[k] = std::abs(rows[k].d + rows[k].u.dot(v)) <= threshold;
+      in[k] = std::abs(rows[k].d + rows[k].u.dot(v)) <= band;
       count += in[k] ? 1 : 0;
     }
     return count;
   };
-  Rng rng(params.seed);
-  std::vector<bool> best(rows.size(), false), current(rows.size(), false);
-  std::size_t best_count = 0;
-  // The prediction is the first hypothesis: near the truth it already selects most static
-  // detections, even when they are a minority of the scan.
-  if (prediction) best_count = consensus(prediction->velocity, best);
-  for (int it = 0; it < params.ransac_iterations; ++it) {
-    std::vector<bool> sample(rows.size(), false);
-    for (int picked = 0; picked < 3;) {
-      const std::size_t k = rng.below(rows.size());
-      if (!sample[k]) {
-        sample[k] = true;
-        ++picked;
+  // One robust fit under the current gate.
+  auto attempt = [&]() -> Result<EgoVelocity> {
+    Rng rng(params.seed);
+    std::vector<bool> best(rows.size(), false), current(rows.size(), false);
+    std::size_t best_count = 0;
+    // The prediction is the first hypothesis, with the band widened by the gate (it may be off
+    // by that much): near the truth it selects most static detections even when they are a
+    // small minority of the scan, and the refit below narrows the band.
+    if (prediction) best_count = consensus(prediction->velocity, best, threshold + gate);
+    for (int it = 0; it < params.ransac_iterations; ++it) {
+      std::vector<bool> sample(rows.size(), false);
+      for (int picked = 0; picked < 3;) {
+        const std::size_t k = rng.below(rows.size());
+        if (!sample[k]) {
+          sample[k] = true;
+          ++picked;
+        }
+      }
+      Eigen::Vector3d v;
+      Eigen::Matrix3d normal;
+      if (!fit(rows, sample, &v, &normal) || !admissible(v)) continue;
+      const std::size_t count = consensus(v, current, threshold);
+      if (count > best_count) {
+        best_count = count;
+        best.swap(current);
       }
     }
+    if (best_count < 3) {
+      if (prediction) {
+        return Status(StatusCode::kTooFewCorrespondences,
+                      "no ego-velocity within " + std::to_string(gate) +
+                          " m/s of the prediction has enough agreeing detections");
+      }
+      return Status(StatusCode::kDegenerate, "no three detections with Doppler span 3D directions");
+    }
+    // Refit on the consensus set and re-select until the set stops changing (local
+    // optimisation), so the result does not depend on which minimal set or how rough a
+    // prediction started it: a hypothesis 1 m/s off selects only part of the static detections.
     Eigen::Vector3d v;
     Eigen::Matrix3d normal;
-    if (!fit(rows, sample, &v, &normal) || !admissible(v)) continue;
-    const std::size_t count = consensus(v, current);
-    if (count > best_count) {
-      best_count = count;
-      best.swap(current);
+    for (int round = 0; round < kMaxRefits; ++round) {
+      if (!fit(rows, best, &v, &normal)) {
+        return Status(StatusCode::kDegenerate,
+                      "the static-looking detections do not span 3D directions");
+      }
+      current = best;
+      best_count = consensus(v, best, threshold);
+      if (best == current) break;
     }
-  }
-  if (best_count < 3) {
-    if (prediction) {
-      return Status(StatusCode::kTooFewCorrespondences,
-                    "no ego-velocity within " + std::to_string(gate) +
-                        " m/s of the prediction has enough agreeing detections");
-    }
-    return Status(StatusCode::kDegenerate, "no three detections with Doppler span 3D directions");
-  }
-  // Refit on the consensus set and re-select until the set stops changing (local
-  // optimisation), so the result does not depend on which minimal set or how rough a
-  // prediction started it: a hypothesis 1 m/s off selects only part of the static detections.
-  Eigen::Vector3d v;
-  Eigen::Matrix3d normal;
-  for (int round = 0; round < kMaxRefits; ++round) {
     if (!fit(rows, best, &v, &normal)) {
       return Status(StatusCode::kDegenerate,
                     "the static-looking detections do not span 3D directions");
     }
-    current = best;
-    best_count = consensus(v, best);
-    if (best == current) break;
+    if (!admissible(v)) {
+      return Status(StatusCode::kTooFewCorrespondences,
+                    "no ego-velocity within " + std::to_string(gate) +
+                        " m/s of the prediction has enough agreeing detections");
+    }
+    const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
+    const double min_fraction =
+        prediction ? params.min_inlier_fraction_predicted : params.min_inlier_fraction;
+    if (best_count < 4 || fraction < min_fraction) {
+      return Status(StatusCode::kTooFewCorrespondences, std::to_string(best_count) + " of " +
+                                                            std::to_string(cloud.size()) +
+                                                            " detections agree on one ego-velocity");
+    }
+    double sse = 0.0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      if (best[k]) sse += std::pow(rows[k].d + rows[k].u.dot(v), 2);
+    }
+    const double variance = sse / static_cast<double>(best_count - 3);
+    EgoVelocity out;
+    out.velocity = v;
+    out.covariance = variance * normal.inverse();
+    out.inliers = best_count;
+    out.is_static.assign(cloud.size(), false);
+    for (std::size_t k = 0; k < rows.size(); ++k) out.is_static[row_point[k]] = best[k];
+    return out;
+  };
+  Result<EgoVelocity> out = attempt();
+  if (!out.ok() && prediction && out.status().code() == StatusCode::kTooFewCorrespondences) {
+    // The direction gate uses the odometry's rotation; when that went wrong (a lost scan), the
+    // speed gate alone still keeps other objects out in most geometries.
+    check_direction = false;
+    out = attempt();
   }
-  if (!fit(rows, best, &v, &normal)) {
-    return Status(StatusCode::kDegenerate,
-                  "the static-looking detections do not span 3D directions");
-  }
-  if (!admissible(v)) {
-    return Status(StatusCode::kTooFewCorrespondences,
-                  "no ego-velocity within " + std::to_string(gate) +
-                      " m/s of the prediction has enough agreeing detections");
-  }
-  const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
-  const double min_fraction =
-      prediction ? params.min_inlier_fraction_predicted : params.min_inlier_fraction;
-  if (best_count < 4 || fraction < min_fraction) {
-    return Status(StatusCode::kTooFewCorrespondences, std::to_string(best_count) + " of " +
-                                                          std::to_string(cloud.size()) +
-                                                          " detections agree on one ego-velocity");
-  }
-  double sse = 0.0;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (best[k]) sse += std::pow(rows[k].d + rows[k].u.dot(v), 2);
-  }
-  const double variance = sse / static_cast<double>(best_count - 3);
-  EgoVelocity out;
-  out.velocity = v;
-  out.covariance = variance * normal.inverse();
-  out.inliers = best_count;
-  out.is_static.assign(cloud.size(), false);
-  for (std::size_t k = 0; k < rows.size(); ++k) out.is_static[row_point[k]] = best[k];
   return out;
 }
 
