@@ -27,17 +27,7 @@
 namespace concord::cli {
 namespace {
 
-struct CompareArgs {
-  std::string sequence = "sim:open_pit";
-  std::vector<std::string> strategies;
-  std::optional<std::uint64_t> seed;
-  int repeat = 1;
-  int jobs = 0;
-  std::string out;
-  std::vector<double> lengths{1, 10, 50, 100};
-  OdometryOptions options;
-  bool json = false;
-};
+using CompareArgs = MatrixArgs;
 
 // One (strategy, seed) cell of the matrix, evaluated.
 struct Cell {
@@ -396,26 +386,7 @@ void add_compare_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("compare",
                                  "Run every strategy on a sequence and print the comparison table");
   auto args = std::make_shared<CompareArgs>();
-  cmd->add_option("--sequence", args->sequence,
-                  "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
-      ->capture_default_str();
-  std::string defaults;
-  for (const std::string& s : default_strategies()) defaults += (defaults.empty() ? "" : ",") + s;
-  cmd->add_option("--strategies", args->strategies,
-                  "Comma-separated strategies (default: " + defaults + ")")
-      ->delimiter(',');
-  cmd->add_option("--seed", args->seed, "Simulator seed (sim: sequences; default 1)");
-  cmd->add_option("--repeat", args->repeat, "Seeds seed..seed+K-1: mean ± std over K runs")
-      ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs,
-                  "Strategies run in parallel (0 = all cores); results do not depend on it")
-      ->capture_default_str();
-  cmd->add_option("--out", args->out, "Output folder")->required();
-  cmd->add_option("--lengths", args->lengths, "Segment lengths in metres")
-      ->delimiter(',')
-      ->capture_default_str();
-  add_odometry_options(*cmd, args->options);
-  cmd->add_flag("--json", args->json, "Print summary.json on stdout");
+  add_matrix_options(*cmd, *args, "Strategies", "summary.json");
   cmd->callback([&action, args] { action = [args] { return run_compare(*args); }; });
 }
 

@@ -26,18 +26,9 @@
 namespace concord::cli {
 namespace {
 
-struct SweepArgs {
-  std::string sequence = "sim:open_pit";
+struct SweepArgs : MatrixArgs {
   std::vector<std::string> grid;
   bool ablation = false;
-  std::vector<std::string> strategies;
-  std::optional<std::uint64_t> seed;
-  int repeat = 1;
-  int jobs = 0;
-  std::string out;
-  std::vector<double> lengths{1, 10, 50, 100};
-  OdometryOptions options;
-  bool json = false;
 };
 
 struct SweepCell {
@@ -383,31 +374,11 @@ void add_sweep_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
       "sweep", "Run the strategy matrix over a grid of settings (resumable), with plots");
   auto args = std::make_shared<SweepArgs>();
-  cmd->add_option("--sequence", args->sequence,
-                  "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
-      ->capture_default_str();
+  add_matrix_options(*cmd, *args, "Cells", "sweep.json");
   cmd->add_option("--grid", args->grid, "KEY=V1,V2,... (repeatable); keys:\n" +
                                             describe_grid_keys());
   cmd->add_flag("--ablation", args->ablation,
                 "Ablation by outlier type: adds --grid outliers=all,ghosts,clutter,moving,none");
-  std::string defaults;
-  for (const std::string& s : default_strategies()) defaults += (defaults.empty() ? "" : ",") + s;
-  cmd->add_option("--strategies", args->strategies,
-                  "Comma-separated strategies (default: " + defaults + ")")
-      ->delimiter(',');
-  cmd->add_option("--seed", args->seed, "First simulator seed (sim: sequences; default 1)");
-  cmd->add_option("--repeat", args->repeat, "Seeds seed..seed+K-1 per setting")
-      ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs,
-                  "Cells run in parallel (0 = all cores); results do not depend on it")
-      ->capture_default_str();
-  cmd->add_option("--out", args->out, "Output folder (rerun with the same one to resume)")
-      ->required();
-  cmd->add_option("--lengths", args->lengths, "Segment lengths in metres")
-      ->delimiter(',')
-      ->capture_default_str();
-  add_odometry_options(*cmd, args->options);
-  cmd->add_flag("--json", args->json, "Print sweep.json on stdout");
   cmd->callback([&action, args] { action = [args] { return run_sweep(*args); }; });
 }
 

@@ -1,5 +1,6 @@
 #include "evaluated_run.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <thread>
 
@@ -23,6 +24,30 @@ const std::vector<std::string>& default_strategies() {
       "pcl-gicp",
       "oracle"};
   return strategies;
+}
+
+void add_matrix_options(CLI::App& cmd, MatrixArgs& args, const std::string& what_runs,
+                        const std::string& json_file) {
+  cmd.add_option("--sequence", args.sequence,
+                 "Sequence folder or sim:open_pit[?seed=S&frames=N&key=value...]")
+      ->capture_default_str();
+  std::string defaults;
+  for (const std::string& s : default_strategies()) defaults += (defaults.empty() ? "" : ",") + s;
+  cmd.add_option("--strategies", args.strategies,
+                 "Comma-separated strategies (default: " + defaults + ")")
+      ->delimiter(',');
+  cmd.add_option("--seed", args.seed, "First simulator seed (sim: sequences; default 1)");
+  cmd.add_option("--repeat", args.repeat, "Seeds seed..seed+K-1: mean ± std over K runs")
+      ->capture_default_str();
+  cmd.add_option("--jobs", args.jobs,
+                 what_runs + " run in parallel (0 = all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd.add_option("--out", args.out, "Output folder")->required();
+  cmd.add_option("--lengths", args.lengths, "Segment lengths in metres")
+      ->delimiter(',')
+      ->capture_default_str();
+  add_odometry_options(cmd, args.options);
+  cmd.add_flag("--json", args.json, "Print " + json_file + " on stdout");
 }
 
 Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std::string& strategy,

@@ -10,9 +10,32 @@
 #include <vector>
 
 #include "concord/eval/trajectory_metrics.h"
+#include "odometry_options.h"
 #include "odometry_runner.h"
 
+namespace CLI {
+class App;
+}
+
 namespace concord::cli {
+
+// The command line compare and sweep share: sequence, strategies, seeds, workers, output folder,
+// segment lengths and the odometry options.
+struct MatrixArgs {
+  std::string sequence = "sim:open_pit";
+  std::vector<std::string> strategies;  // empty: default_strategies()
+  std::optional<std::uint64_t> seed;
+  int repeat = 1;
+  int jobs = 0;
+  std::string out;
+  std::vector<double> lengths{1, 10, 50, 100};
+  OdometryOptions options;
+  bool json = false;
+};
+// `what_runs` names the unit --jobs parallelises ("Strategies", "Cells"); `json_file` what
+// --json prints.
+void add_matrix_options(CLI::App& command, MatrixArgs& args, const std::string& what_runs,
+                        const std::string& json_file);
 
 // The default matrix of compare and sweep (issue #6): plain GICP, each M-estimator, PCM with
 // both invariants and both clique solvers, PCL's GICP, and the label oracle (dropped when the

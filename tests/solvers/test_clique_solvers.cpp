@@ -162,9 +162,8 @@ TEST(CliqueSolvers, ExactIsDeterministic) {
   EXPECT_EQ(a.nodes_explored, b.nodes_explored);
 }
 
-// Anytime behaviour: a dense random graph that takes far longer than the limit.
-TEST(CliqueSolvers, ExactHonoursTimeLimit) {
-  const ConsistencyGraph g = test::random_graph(300, 0.9, 5);
+// Anytime behaviour on a graph that takes far longer than the limit.
+void expect_time_limit_honoured(const ConsistencyGraph& g) {
   CliqueOptions options;
   options.time_limit_s = 0.3;
   const auto start = std::chrono::steady_clock::now();
@@ -179,22 +178,28 @@ TEST(CliqueSolvers, ExactHonoursTimeLimit) {
   EXPECT_GE(r.seconds, 0.3 * 0.9);
 }
 
-// The same on a near-complete graph, which the complement search handles (average complement
-// degree 6: a random sparse independent-set instance far beyond the limit).
-TEST(CliqueSolvers, ExactHonoursTimeLimitOnNearCompleteGraph) {
-  const ConsistencyGraph g = test::random_graph(3000, 0.998, 11);
-  CliqueOptions options;
-  options.time_limit_s = 0.3;
-  const auto start = std::chrono::steady_clock::now();
-  const CliqueResult r = solve_max_clique(g, "exact", options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(r.status.code(), StatusCode::kTimeLimit);
-  EXPECT_FALSE(r.proven_optimal);
-  EXPECT_TRUE(g.is_clique(r.vertices));
-  EXPECT_GT(r.upper_bound, r.vertices.size());
-  EXPECT_LE(wall, 0.3 * 1.1);
-  EXPECT_GE(r.seconds, 0.3 * 0.9);
+TEST(CliqueSolvers, ExactHonoursTimeLimit) {
+  // Dense (the colouring search) and near-complete (the complement search: average complement
+  // degree 6, a random sparse independent-set instance).
+  expect_time_limit_honoured(test::random_graph(300, 0.9, 5));
+  expect_time_limit_honoured(test::random_graph(3000, 0.998, 11));
+}
+
+TEST(CliqueSolvers, ExactHonoursNodeLimitDeterministically) {
+  for (const double density : {0.9, 0.998}) {
+    const ConsistencyGraph g = test::random_graph(density > 0.99 ? 3000 : 300, density, 5);
+    CliqueOptions options;
+    options.node_limit = 2000;
+    const CliqueResult a = solve_max_clique(g, "exact", options);
+    const CliqueResult b = solve_max_clique(g, "exact", options);
+    EXPECT_EQ(a.status.code(), StatusCode::kTimeLimit) << density;
+    EXPECT_NE(a.status.message().find("node limit"), std::string::npos) << a.status.message();
+    EXPECT_FALSE(a.proven_optimal);
+    EXPECT_TRUE(g.is_clique(a.vertices));
+    EXPECT_LE(a.nodes_explored, 2001u);
+    EXPECT_EQ(a.vertices, b.vertices);
+    EXPECT_EQ(a.upper_bound, b.upper_bound);
+  }
 }
 
 }  // namespace
