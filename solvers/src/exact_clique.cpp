@@ -14,8 +14,8 @@
 #include <bit>
 #include <limits>
 
-#include "concord/solvers/clique_solvers.h"
 #include "complement_search.h"
+#include "concord/solvers/clique_solvers.h"
 #include "concord/solvers/degeneracy.h"
 #include "greedy_clique.h"
 #include "timed_solver.h"
@@ -97,8 +97,8 @@ class BranchAndBound {
     uncoloured_ = p;
     const std::size_t low_classes = kmin > 1 ? kmin - 1 : 0;  // classes 1..kmin-1 are kept
     if (classes_.size() < low_classes * words_) classes_.resize(low_classes * words_);
-    std::fill(classes_.begin(), classes_.begin() + static_cast<std::ptrdiff_t>(low_classes * words_),
-              0);
+    std::fill(classes_.begin(),
+              classes_.begin() + static_cast<std::ptrdiff_t>(low_classes * words_), 0);
     std::size_t k = 0;
     std::size_t remaining = 0;
     for (const std::uint64_t w : uncoloured_) remaining += w != 0;  // non-empty words
@@ -107,7 +107,8 @@ class BranchAndBound {
       klass_ = uncoloured_;
       for (std::size_t word = 0; word < words_; ++word) {
         while (klass_[word] != 0) {
-          const std::size_t v = 64 * word + static_cast<std::size_t>(std::countr_zero(klass_[word]));
+          const std::size_t v =
+              64 * word + static_cast<std::size_t>(std::countr_zero(klass_[word]));
           const std::uint64_t bit = std::uint64_t{1} << (v & 63);
           uncoloured_[word] &= ~bit;
           klass_[word] &= ~bit;
@@ -251,9 +252,8 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     result.upper_bound = core_bound;
     const double remaining_time =
         options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
-    const bool complement =
-        method_ == ExactMethod::kComplement ||
-        (method_ == ExactMethod::kAuto && prefers_complement_search(graph));
+    const bool complement = method_ == ExactMethod::kComplement ||
+                            (method_ == ExactMethod::kAuto && prefers_complement_search(graph));
     if (result.vertices.size() < core_bound && complement) {
       const ComplementSearchResult search =
           max_clique_by_complement(graph, result.vertices.size(), options, clock);

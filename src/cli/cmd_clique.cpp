@@ -53,8 +53,7 @@ int run_clique(const CliqueArgs& args) {
             << "solver " << args.solver << ": clique of size " << result.vertices.size()
             << (result.proven_optimal ? " (proven maximum)"
                                       : " (upper bound " + std::to_string(result.upper_bound) + ")")
-            << " in " << fixed(result.seconds, 4) << " s, " << result.nodes_explored
-            << " nodes\n";
+            << " in " << fixed(result.seconds, 4) << " s, " << result.nodes_explored << " nodes\n";
   if (!result.status.ok()) report_warning(result.status.message());
   std::cout << "vertices:";
   for (const std::size_t v : one_based) std::cout << ' ' << v;
@@ -68,7 +67,8 @@ void add_clique_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("clique", "Maximum clique of a DIMACS graph");
   auto args = std::make_shared<CliqueArgs>();
   cmd->add_option("--dimacs", args->dimacs, "DIMACS .clq file")->required();
-  cmd->add_option("--solver", args->solver, "exact | exact-colour | exact-mis | greedy | kcore | bron-kerbosch")
+  cmd->add_option("--solver", args->solver,
+                  "exact | exact-colour | exact-mis | greedy | kcore | bron-kerbosch")
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "Seconds; 0 = none (exact proves optimum)")
       ->capture_default_str();

@@ -14,9 +14,9 @@
 
 #include "cli_common.h"
 #include "compare_plots.h"
-#include "evaluated_run.h"
 #include "concord/core/params.h"
 #include "concord/sim/sim_source.h"
+#include "evaluated_run.h"
 #include "interrupt.h"
 #include "metrics_json.h"
 #include "odometry_options.h"

@@ -74,21 +74,22 @@ int run_posegraph(const PoseGraphArgs& args) {
   const Result<pose_graph::InformationScale> estimate =
       pose_graph::estimate_information_scale(*graph);
   if (args.information_scale == "auto") {
-    if (!estimate.ok()) return report_error("--information-scale auto: " +
-                                            estimate.status().message());
+    if (!estimate.ok())
+      return report_error("--information-scale auto: " + estimate.status().message());
     information_scale = estimate->scale;
   } else {
     char* end = nullptr;
     information_scale = std::strtod(args.information_scale.c_str(), &end);
-    if (end == args.information_scale.c_str() || *end != '\0' ||
-        !(information_scale > 0.0) || !std::isfinite(information_scale)) {
+    if (end == args.information_scale.c_str() || *end != '\0' || !(information_scale > 0.0) ||
+        !std::isfinite(information_scale)) {
       return report_error("--information-scale: expected a positive number or 'auto', got '" +
                           args.information_scale + "'");
     }
     if (estimate.ok() && (estimate->scale > 10.0 || estimate->scale < 0.1)) {
-      report_warning("the loop closures' scores against the odometry suggest the stated "
-                     "information is off by a factor " + fixed(estimate->scale, 1) +
-                     " (--information-scale auto applies it)");
+      report_warning(
+          "the loop closures' scores against the odometry suggest the stated "
+          "information is off by a factor " +
+          fixed(estimate->scale, 1) + " (--information-scale auto applies it)");
     }
   }
   if (information_scale != 1.0) pose_graph::scale_information(*graph, information_scale);
@@ -97,8 +98,8 @@ int run_posegraph(const PoseGraphArgs& args) {
   if (params.strategy.pcm && !solution->clique_proven_optimal) {
     report_warning("clique search stopped by its budget (" +
                    std::to_string(solution->clique_nodes) + " nodes): the clique is the best " +
-                   "found, the maximum is at most " +
-                   std::to_string(solution->clique_upper_bound) + " closures");
+                   "found, the maximum is at most " + std::to_string(solution->clique_upper_bound) +
+                   " closures");
   }
 
   // Against the injected truth: precision/recall of the kept closures, and the trajectory error

@@ -48,7 +48,7 @@ std::optional<std::string> read_text(const std::string& path) {
   return text.str();
 }
 
-// A saved cell, or nullopt when the file is missing or not one this sweep wrote.
+// Reads a saved cell into `cell`; false when the file is missing or not one this sweep wrote.
 bool load_cell(const std::string& path, std::size_t lengths, SweepCell& cell) {
   const std::optional<std::string> text = read_text(path);
   if (!text) return false;
@@ -215,8 +215,8 @@ int run_sweep(const SweepArgs& args) {
     parallel_for(pending.size(), resolve_thread_count(args.jobs), [&](std::size_t p) {
       SweepCell& cell = cells[pending[p]];
       Result<EvaluatedRun> run =
-          run_and_evaluate(*sequence, strategies[cell.strategy],
-                           setting_params_list[cell.setting], args.lengths, &interrupt.flag());
+          run_and_evaluate(*sequence, strategies[cell.strategy], setting_params_list[cell.setting],
+                           args.lengths, &interrupt.flag());
       if (!run.ok()) {
         cell.status = run.status();
         return;
@@ -228,8 +228,8 @@ int run_sweep(const SweepArgs& args) {
       cell.csv_fields = metric_csv_fields(*run, args.lengths);
       const io::Json j = cell_json(cell, settings[cell.setting].label(), strategies[cell.strategy],
                                    seed_text(cell.seed));
-      if (Status s = write_file_atomically((cell_dir / (cell.id + ".json")).string(),
-                                           j.dump() + "\n");
+      if (Status s =
+              write_file_atomically((cell_dir / (cell.id + ".json")).string(), j.dump() + "\n");
           !s.ok()) {
         cell.status = s;
         return;
@@ -375,8 +375,8 @@ void add_sweep_command(CLI::App& app, Action& action) {
       "sweep", "Run the strategy matrix over a grid of settings (resumable), with plots");
   auto args = std::make_shared<SweepArgs>();
   add_matrix_options(*cmd, *args, "Cells", "sweep.json");
-  cmd->add_option("--grid", args->grid, "KEY=V1,V2,... (repeatable); keys:\n" +
-                                            describe_grid_keys());
+  cmd->add_option("--grid", args->grid,
+                  "KEY=V1,V2,... (repeatable); keys:\n" + describe_grid_keys());
   cmd->add_flag("--ablation", args->ablation,
                 "Ablation by outlier type: adds --grid outliers=all,ghosts,clutter,moving,none");
   cmd->callback([&action, args] { action = [args] { return run_sweep(*args); }; });

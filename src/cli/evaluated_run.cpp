@@ -11,18 +11,17 @@
 namespace concord::cli {
 
 const std::vector<std::string>& default_strategies() {
-  static const std::vector<std::string> strategies{
-      "none",
-      "mest:huber",
-      "mest:cauchy",
-      "mest:gm",
-      "mest:tukey",
-      "pcm:euclidean:exact",
-      "pcm:euclidean:greedy",
-      "pcm:mahalanobis:exact",
-      "pcm:mahalanobis:greedy",
-      "pcl-gicp",
-      "oracle"};
+  static const std::vector<std::string> strategies{"none",
+                                                   "mest:huber",
+                                                   "mest:cauchy",
+                                                   "mest:gm",
+                                                   "mest:tukey",
+                                                   "pcm:euclidean:exact",
+                                                   "pcm:euclidean:greedy",
+                                                   "pcm:mahalanobis:exact",
+                                                   "pcm:mahalanobis:greedy",
+                                                   "pcl-gicp",
+                                                   "oracle"};
   return strategies;
 }
 

@@ -119,6 +119,9 @@ Result<GridAxis> parse_grid_axis(const std::string& text) {
     return axis;
   }
   if (axis.key.rfind("sim.", 0) == 0) {
+    if (axis.key == "sim.seed") {
+      return invalid_argument("--grid sim.seed: seeds come from --seed and --repeat");
+    }
     for (const std::string& v : axis.values) {
       sim::SimParams probe;
       if (Status s = probe.set(axis.key.substr(4), v); !s.ok()) {
@@ -154,7 +157,8 @@ std::string Setting::label() const {
 std::string Setting::file_id() const {
   if (values.empty()) return "default";
   std::string out;
-  for (const auto& [key, value] : values) out += (out.empty() ? "" : "__") + file_safe(key + "-" + value);
+  for (const auto& [key, value] : values)
+    out += (out.empty() ? "" : "__") + file_safe(key + "-" + value);
   return out;
 }
 

@@ -55,8 +55,9 @@ Result<std::vector<SegmentErrors>> relative_pose_error(const io::Trajectory& gt,
   if (Status s = check_pair(gt, est); !s.ok()) return s;
   std::vector<double> distance(gt.size(), 0.0);  // ground-truth path length from frame 0
   for (std::size_t i = 1; i < gt.size(); ++i) {
-    distance[i] = distance[i - 1] + (gt[i].T_world_sensor.translation() -
-                                     gt[i - 1].T_world_sensor.translation()).norm();
+    distance[i] =
+        distance[i - 1] +
+        (gt[i].T_world_sensor.translation() - gt[i - 1].T_world_sensor.translation()).norm();
   }
   std::vector<SegmentErrors> out;
   for (const double length : lengths) {
@@ -110,7 +111,8 @@ Result<AteResult> absolute_trajectory_error(const io::Trajectory& gt, const io::
   }
   AteResult out;
   if (alignment != Alignment::kNone) {
-    Result<geometry::Similarity> sim = geometry::umeyama(p_est, p_gt, alignment == Alignment::kSim3);
+    Result<geometry::Similarity> sim =
+        geometry::umeyama(p_est, p_gt, alignment == Alignment::kSim3);
     if (sim.ok()) {
       out.scale = sim->scale;
       out.alignment.linear() = sim->rotation;
@@ -144,7 +146,8 @@ Result<std::pair<io::Trajectory, io::Trajectory>> associate(const io::Trajectory
   io::Trajectory matched_gt, matched_est;
   std::size_t g = 0;
   for (const io::StampedPose& e : est) {
-    while (g + 1 < gt.size() && std::abs(gt[g + 1].time - e.time) <= std::abs(gt[g].time - e.time)) {
+    while (g + 1 < gt.size() &&
+           std::abs(gt[g + 1].time - e.time) <= std::abs(gt[g].time - e.time)) {
       ++g;
     }
     if (!gt.empty() && std::abs(gt[g].time - e.time) <= max_dt) {

@@ -139,7 +139,8 @@ TEST(Cli, CliqueErrorsNameTheProblem) {
   r = run_cli("clique --dimacs " + test::shared_data("dimacs/MANN_a9.clq") + " --solver pmc");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r,
-                        "unknown clique solver 'pmc' (valid: bron-kerbosch, exact, greedy, kcore)");
+                        "unknown clique solver 'pmc' (valid: bron-kerbosch, exact, exact-colour, "
+                        "exact-mis, greedy, kcore)");
   std::filesystem::remove(bad);
 }
 
@@ -148,7 +149,7 @@ TEST(Cli, InfoReportsSuiteSparse) {
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Json j = parse_json_line(r.out);
   EXPECT_TRUE(field(j, "ceres_suitesparse").as_bool());
-  EXPECT_EQ(field(j, "clique_solvers").as_array().size(), 4u);
+  EXPECT_EQ(field(j, "clique_solvers").as_array().size(), 6u);
   EXPECT_EQ(field(j, "robust_kernels").as_array().size(), 6u);
 }
 

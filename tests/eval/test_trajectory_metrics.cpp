@@ -90,11 +90,12 @@ TEST(Ate, AlignmentRemovesRigidAndSimilarityOffsets) {
   for (int k = 0; k < 40; ++k) {
     io::StampedPose p;
     p.time = k;
-    p.T_world_sensor.translation() = Eigen::Vector3d(10 * std::cos(0.1 * k), 5 * std::sin(0.13 * k), 0.2 * k);
+    p.T_world_sensor.translation() =
+        Eigen::Vector3d(10 * std::cos(0.1 * k), 5 * std::sin(0.13 * k), 0.2 * k);
     gt.push_back(p);
   }
-  const Eigen::Isometry3d g =
-      Eigen::Translation3d(3, -2, 1) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized());
+  const Eigen::Isometry3d g = Eigen::Translation3d(3, -2, 1) *
+                              Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized());
   io::Trajectory rigid = gt, scaled = gt;
   for (std::size_t k = 0; k < gt.size(); ++k) {
     rigid[k].T_world_sensor = g * gt[k].T_world_sensor;

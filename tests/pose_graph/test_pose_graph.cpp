@@ -297,8 +297,8 @@ TEST(LoopInvariant, ClosureScoresFollowChiSquare) {
 }
 
 // The information scale is recovered from the data when the file understates it 10^4x (sigma
-// stated 100x too wide, as w100's 1 m per 1 m step), with wrong closures, and stays near 1 when the file is right; applied, it turns PCM's
-// admit-everything test back into a working one.
+// stated 100x too wide, as w100's 1 m per 1 m step), with wrong closures, and stays near 1 when the
+// file is right; applied, it turns PCM's admit-everything test back into a working one.
 TEST(Calibration, RecoversAGlobalInformationFactor) {
   for (const bool planar : {true, false}) {
     const Synthetic s = make_synthetic(200, 80, planar, 8);
@@ -332,7 +332,8 @@ TEST(Calibration, RecoversAGlobalInformationFactor) {
     const auto [precision, recall] = precision_recall(calibrated);
     EXPECT_EQ(precision, 1.0) << (planar ? "2D" : "3D");
     EXPECT_GE(recall, 0.95) << (planar ? "2D" : "3D");
-    EXPECT_LT(precision_recall(loose).first, 1.0) << "uncalibrated control, " << (planar ? "2D" : "3D");
+    EXPECT_LT(precision_recall(loose).first, 1.0)
+        << "uncalibrated control, " << (planar ? "2D" : "3D");
   }
   const Synthetic tiny = make_synthetic(30, 4, true, 1);
   EXPECT_EQ(estimate_information_scale(*make_pose_graph(tiny.data)).status().code(),

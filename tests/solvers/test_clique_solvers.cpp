@@ -37,8 +37,9 @@ TEST(CliqueSolvers, RegistryHasBuiltins) {
                                              "greedy", "kcore"}));
   const CliqueResult bad = solve_max_clique(ConsistencyGraph(3), "pmc");
   EXPECT_EQ(bad.status.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(bad.status.message().find("valid: bron-kerbosch, exact, exact-colour, exact-mis, greedy"),
-            std::string::npos);
+  EXPECT_NE(
+      bad.status.message().find("valid: bron-kerbosch, exact, exact-colour, exact-mis, greedy"),
+      std::string::npos);
 }
 
 TEST(CliqueSolvers, UserSolverCanBeRegistered) {

@@ -27,7 +27,7 @@ struct CliqueOptions {
   // Search-node budget of `exact`; 0 = none. Unlike the clock, it stops at the same node on any
   // machine, so a budget-limited result is still deterministic. Hitting it reports kTimeLimit.
   std::uint64_t node_limit = 0;
-  int threads = 1;            // solvers that parallelise give the same clique for any count
+  int threads = 1;  // solvers that parallelise give the same clique for any count
   Status validate() const;
 };
 

@@ -62,8 +62,7 @@ Status EgoVelocityParams::validate() const {
   return ok_status();
 }
 
-Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
-                                          const EgoVelocityParams& params,
+Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud, const EgoVelocityParams& params,
                                           const std::optional<VelocityPrediction>& prediction) {
   if (Status s = params.validate(); !s.ok()) return s;
   if (prediction && !(prediction->velocity.allFinite() && std::isfinite(prediction->dt) &&
@@ -175,9 +174,9 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud,
     const double min_fraction =
         prediction ? params.min_inlier_fraction_predicted : params.min_inlier_fraction;
     if (best_count < 4 || fraction < min_fraction) {
-      return Status(StatusCode::kTooFewCorrespondences, std::to_string(best_count) + " of " +
-                                                            std::to_string(cloud.size()) +
-                                                            " detections agree on one ego-velocity");
+      return Status(StatusCode::kTooFewCorrespondences,
+                    std::to_string(best_count) + " of " + std::to_string(cloud.size()) +
+                        " detections agree on one ego-velocity");
     }
     double sse = 0.0;
     for (std::size_t k = 0; k < rows.size(); ++k) {

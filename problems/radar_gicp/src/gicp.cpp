@@ -15,7 +15,9 @@ namespace concord::radar_gicp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 struct Match {
   std::size_t source, target;
@@ -200,18 +202,18 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     // 2. Reject.
     kept = matches;
     if (params.strategy.pcm) {
-      Result<std::vector<Match>> filtered = pcm_filter(matches, source, target, params,
-                                                       result.timings);
+      Result<std::vector<Match>> filtered =
+          pcm_filter(matches, source, target, params, result.timings);
       if (!filtered.ok()) {
         result.status = filtered.status();
         break;
       }
       kept = std::move(*filtered);
       if (kept.size() < static_cast<std::size_t>(params.min_correspondences)) {
-        result.status = Status(StatusCode::kTooFewCorrespondences,
-                               "the maximum clique has " + std::to_string(kept.size()) +
-                                   " matches (need " +
-                                   std::to_string(params.min_correspondences) + ")");
+        result.status =
+            Status(StatusCode::kTooFewCorrespondences,
+                   "the maximum clique has " + std::to_string(kept.size()) + " matches (need " +
+                       std::to_string(params.min_correspondences) + ")");
         break;
       }
     }
@@ -272,8 +274,8 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   const Eigen::Matrix3d r = q.toRotationMatrix();
   for (const Match& m : kept) {
     Eigen::Matrix3d l;
-    if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target],
-                                      r, &l)) {
+    if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target], r,
+                                      &l)) {
       continue;
     }
     Eigen::Matrix<double, 3, 6> a;
@@ -299,9 +301,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   result.degenerate = eig.eigenvalues()(0) < kDegenerateRatio * largest;
   if (!result.degenerate) result.covariance = h.inverse();
   if (result.status.ok() && !converged) {
-    result.status = Status(StatusCode::kNotConverged,
-                           "stopped at the iteration limit (" +
-                               std::to_string(params.max_iterations) + ")");
+    result.status =
+        Status(StatusCode::kNotConverged,
+               "stopped at the iteration limit (" + std::to_string(params.max_iterations) + ")");
   }
   result.timings.total_s = since(start);
   return result;

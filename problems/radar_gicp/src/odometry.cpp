@@ -216,10 +216,10 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
   Eigen::Isometry3d predicted = predict(time);
   std::optional<VelocityPrediction> velocity_prediction;
   if (last_velocity_) {
-    velocity_prediction = VelocityPrediction{
-        predicted.linear().transpose() * last_velocity_->rotation *
-            last_velocity_->estimate.velocity,
-        time - last_velocity_->time};
+    velocity_prediction =
+        VelocityPrediction{predicted.linear().transpose() * last_velocity_->rotation *
+                               last_velocity_->estimate.velocity,
+                           time - last_velocity_->time};
   }
   Result<FilteredScan> filtered =
       filter_scan(scan, params_.filter, params_.doppler_prior, velocity_prediction);

@@ -8,8 +8,8 @@
 // (LoopClosureInvariant::closure_score) is chi^2(d) / k distributed; wrong closures score far
 // higher, so the correct ones are the lower part of the scores.
 //
-// Estimator, first stage (iterated): p = share of closures with k s <= chi^2_d(0.999) (p = 1 at the start),
-// then k = median(chi^2_d) / (p/2-quantile of the scores), i.e. the median of the presumed
+// Estimator, first stage (iterated): p = share of closures with k s <= chi^2_d(0.999) (p = 1 at the
+// start), then k = median(chi^2_d) / (p/2-quantile of the scores), i.e. the median of the presumed
 // correct closures is matched to chi^2(d)'s median; until k changes by less than 1%. It assumes
 // at least half of the closures are correct and the file's information is right up to one factor
 // (its shape: the ratio of translation to rotation and between edges, is kept).
@@ -21,9 +21,9 @@
 namespace concord::pose_graph {
 
 struct InformationScale {
-  double scale = 1.0;          // multiply every information matrix by this
-  double inlier_share = 1.0;   // closures consistent with the odometry at that scale
-  std::size_t closures = 0;    // closures with a finite score
+  double scale = 1.0;         // multiply every information matrix by this
+  double inlier_share = 1.0;  // closures consistent with the odometry at that scale
+  std::size_t closures = 0;   // closures with a finite score
   int iterations = 0;
 };
 

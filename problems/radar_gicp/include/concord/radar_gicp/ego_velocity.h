@@ -39,12 +39,12 @@ struct EgoVelocityParams {
   // minority of static detections suffices (measured: a truck crossing the pit floor leaves
   // ~100 static detections among ~500, under 20%, and the estimate must not fail there).
   double min_inlier_fraction_predicted = 0.05;
-  double min_range_m = 0.5;           // directions of closer points are too noisy
+  double min_range_m = 0.5;  // directions of closer points are too noisy
   // Gate around a prediction: ||v| - |v_predicted|| <= max_acceleration_mps2 * dt +
   // inlier_threshold_mps. 10 m/s^2 (about 1 g) is above what wheeled vehicles reach braking or
   // accelerating; a scan-to-scan change beyond it is another object, not the ego-motion.
   double max_acceleration_mps2 = 10.0;
-  std::uint64_t seed = 7;             // fixed so the estimate is deterministic
+  std::uint64_t seed = 7;  // fixed so the estimate is deterministic
   Status validate() const;
 };
 

@@ -77,9 +77,9 @@ struct FilteredScan {
 };
 // The ego-velocity is estimated when params.remove_moving or `estimate_velocity` asks for it,
 // gated around `prediction` when one is given (EgoVelocityParams::max_acceleration_mps2).
-Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams& params,
-                                 bool estimate_velocity = false,
-                                 const std::optional<VelocityPrediction>& prediction = std::nullopt);
+Result<FilteredScan> filter_scan(
+    const PointCloud& scan, const ScanFilterParams& params, bool estimate_velocity = false,
+    const std::optional<VelocityPrediction>& prediction = std::nullopt);
 
 // The registration step, swappable: concord's align() by default; baselines such as PCL's GICP
 // plug in here and run on the same filtered scans and the same submap.
