@@ -250,8 +250,6 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     result.vertices = greedy_max_clique(graph, degeneracy, kGreedyRestarts);
     const std::size_t core_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.upper_bound = core_bound;
-    const double remaining_time =
-        options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
     const bool complement = method_ == ExactMethod::kComplement ||
                             (method_ == ExactMethod::kAuto && prefers_complement_search(graph));
     if (result.vertices.size() < core_bound && complement) {
@@ -269,6 +267,8 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
            ++it) {
         if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
       }
+      const double remaining_time =
+          options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
       BranchAndBound search(graph, candidates, lower, core_bound, remaining_time,
                             options.node_limit);
       search.run();

@@ -44,6 +44,9 @@ void add_match_command(CLI::App& app, Action& action);
 void add_bench_match_command(CLI::App& app, Action& action);
 void add_posegraph_command(CLI::App& app, Action& action);
 
+// The whole of `text` as a number (std::from_chars: no spaces, no trailing characters).
+bool parse_number(const std::string& text, double* value);
+
 // Segment lengths as JSON keys: "1", "10", "0.5".
 std::string format_length(double length);
 

@@ -1,9 +1,9 @@
 #include "sweep_grid.h"
 
-#include <charconv>
 #include <functional>
 #include <sstream>
 
+#include "cli_common.h"
 #include "concord/sim/sim_source.h"
 
 namespace concord::cli {
@@ -59,12 +59,6 @@ std::vector<std::pair<std::string, std::string>> outlier_settings(const std::str
   if (!ghosts) out.emplace_back("radar.ghost_rate", "0");
   if (!moving) out.emplace_back("radar.trucks", "0");
   return out;
-}
-
-bool parse_number(const std::string& text, double* value) {
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
-  return ec == std::errc() && ptr == end;
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #include "sweep_plot.h"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 
+#include "cli_common.h"
 #include "concord/io/svg.h"
 
 namespace concord::cli {
@@ -14,9 +14,7 @@ Status write_sweep_plot(const std::string& title, const std::string& x_title,
   std::vector<double> x(x_values.size());
   bool numeric = true;
   for (std::size_t i = 0; i < x_values.size(); ++i) {
-    const std::string& v = x_values[i];
-    const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x[i]);
-    numeric = numeric && ec == std::errc() && ptr == v.data() + v.size();
+    numeric = parse_number(x_values[i], &x[i]) && numeric;
   }
   if (!numeric) {
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i);

@@ -22,14 +22,11 @@ Result<InformationScale> estimate_information_scale(const PoseGraph& graph) {
   const int dof = graph.dimension == 2 ? 3 : 6;
   Result<LoopClosureInvariant> invariant = LoopClosureInvariant::create(graph, chi2_999(dof));
   if (!invariant.ok()) return invariant.status();
-  std::vector<double> scores;
-  std::vector<std::pair<double, std::size_t>> scored;  // (score, closure)
+  std::vector<double> by_closure(invariant->size());  // infinite: not scorable
+  std::vector<double> scores;                         // the finite ones, sorted below
   for (std::size_t c = 0; c < invariant->size(); ++c) {
-    const double s = invariant->closure_score(c);
-    if (std::isfinite(s)) {
-      scores.push_back(std::max(s, 1e-300));
-      scored.emplace_back(scores.back(), c);
-    }
+    by_closure[c] = std::max(invariant->closure_score(c), 1e-300);
+    if (std::isfinite(by_closure[c])) scores.push_back(by_closure[c]);
   }
   if (scores.size() < kMinClosures) {
     return Status(StatusCode::kTooFewCorrespondences,
@@ -68,13 +65,11 @@ Result<InformationScale> estimate_information_scale(const PoseGraph& graph) {
   // median is 13x below chi^2(6)'s) but their tail is close: this estimate gives 1.5 on
   // sphere2500, whose information is right. Wrong closures that slipped into the presumed set
   // only raise the quantile, i.e. loosen the test.
-  std::sort(scored.begin(), scored.end());
-  std::vector<std::size_t> presumed;
+  std::vector<std::size_t> presumed;  // ascending closure index
   const double threshold = chi2_999(dof) / out.scale;
-  for (const auto& [s, c] : scored) {
-    if (s <= threshold) presumed.push_back(c);
+  for (std::size_t c = 0; c < by_closure.size(); ++c) {
+    if (by_closure[c] <= threshold) presumed.push_back(c);
   }
-  std::sort(presumed.begin(), presumed.end());
   const std::size_t pairs = presumed.size() * (presumed.size() - 1) / 2;
   const std::size_t stride = std::max<std::size_t>(1, pairs / kMaxPairs);
   std::vector<double> pair_scores;

@@ -77,6 +77,11 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud, const EgoVelo
       prediction ? params.max_acceleration_mps2 * prediction->dt + params.inlier_threshold_mps
                  : 0.0;
   const double predicted_speed = prediction ? prediction->velocity.norm() : 0.0;
+  auto outside_gate = [&] {
+    return Status(StatusCode::kTooFewCorrespondences,
+                  "no ego-velocity within " + std::to_string(gate) +
+                      " m/s of the prediction has enough agreeing detections");
+  };
   bool check_direction = true;
   auto admissible = [&](const Eigen::Vector3d& v) {
     if (!prediction) return true;
@@ -141,9 +146,7 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud, const EgoVelo
     }
     if (best_count < 3) {
       if (prediction) {
-        return Status(StatusCode::kTooFewCorrespondences,
-                      "no ego-velocity within " + std::to_string(gate) +
-                          " m/s of the prediction has enough agreeing detections");
+        return outside_gate();
       }
       return Status(StatusCode::kDegenerate, "no three detections with Doppler span 3D directions");
     }
@@ -166,9 +169,7 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud, const EgoVelo
                     "the static-looking detections do not span 3D directions");
     }
     if (!admissible(v)) {
-      return Status(StatusCode::kTooFewCorrespondences,
-                    "no ego-velocity within " + std::to_string(gate) +
-                        " m/s of the prediction has enough agreeing detections");
+      return outside_gate();
     }
     const double fraction = static_cast<double>(best_count) / static_cast<double>(cloud.size());
     const double min_fraction =
