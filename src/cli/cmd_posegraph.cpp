@@ -95,7 +95,7 @@ int run_posegraph(const PoseGraphArgs& args) {
   if (information_scale != 1.0) pose_graph::scale_information(*graph, information_scale);
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
-  if (params.strategy.pcm && !solution->clique_proven_optimal) {
+  if (solution->clique_stopped) {
     report_warning("clique search stopped by its budget (" +
                    std::to_string(solution->clique_nodes) + " nodes): the clique is the best " +
                    "found, the maximum is at most " + std::to_string(solution->clique_upper_bound) +

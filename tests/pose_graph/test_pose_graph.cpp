@@ -409,6 +409,34 @@ TEST(Solve, PcmRejectsRandomWrongClosures) {
   }
 }
 
+// The solution says when the clique search was cut short (what the CLI warns about); a
+// heuristic that ran to its end is not "stopped", proven or not.
+TEST(Solve, ReportsACliqueSearchStoppedByItsBudget) {
+  // A chi^2 threshold of 1 (not 0.999's 16.3) breaks many pairs of correct closures, so the
+  // greedy start is not provably maximum and the search has to branch.
+  const Synthetic s = make_synthetic(300, 200, true, 11);
+  PoseGraph g = *make_pose_graph(s.data);
+  OutlierParams p;
+  p.count = 100;
+  p.seed = 9;
+  ASSERT_TRUE(inject_outliers(g, p, &s.truth).ok());
+  SolveParams params;
+  params.strategy = *RejectionStrategy::parse("pcm:loop:exact:1");
+  params.clique_node_limit = 0;
+  const Solution full = *solve_pose_graph(g, params);
+  EXPECT_FALSE(full.clique_stopped);
+  EXPECT_TRUE(full.clique_proven_optimal);
+  ASSERT_GT(full.clique_nodes, 1u) << "the search must need more than one node for this test";
+  params.clique_node_limit = 1;
+  const Solution cut = *solve_pose_graph(g, params);
+  EXPECT_TRUE(cut.clique_stopped);
+  EXPECT_FALSE(cut.clique_proven_optimal);
+  params.strategy = *RejectionStrategy::parse("pcm:loop:greedy:1");
+  const Solution heuristic = *solve_pose_graph(g, params);
+  EXPECT_FALSE(heuristic.clique_proven_optimal);  // not proven ...
+  EXPECT_FALSE(heuristic.clique_stopped);         // ... yet not stopped either
+}
+
 TEST(Solve, StrategiesAreValidated) {
   const PoseGraph g = *make_pose_graph(make_synthetic(20, 5, true, 1).data);
   SolveParams p;

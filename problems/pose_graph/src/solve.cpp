@@ -59,6 +59,7 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     const CliqueResult clique = solvers::solve_max_clique(*cg, strategy.pcm->solver, options);
     if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) return clique.status;
     out.clique_proven_optimal = clique.proven_optimal;
+    out.clique_stopped = clique.status.code() == StatusCode::kTimeLimit;
     out.clique_upper_bound = clique.upper_bound;
     out.clique_nodes = clique.nodes_explored;
     std::vector<bool> in_clique(graph.edges.size(), false);

@@ -41,6 +41,7 @@ struct Solution {
   OptimizeResult optimizer;       // of the final optimisation
   std::size_t graph_edges = 0;    // PCM
   bool clique_proven_optimal = false;
+  bool clique_stopped = false;         // the time limit or node budget ended the search
   std::size_t clique_upper_bound = 0;  // on the number of mutually consistent closures
   std::uint64_t clique_nodes = 0;
   int gnc_iterations = 0;
