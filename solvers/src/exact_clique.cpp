@@ -4,12 +4,17 @@
 //    and max_core + 1 the first upper bound. Vertices of core number < |best| cannot be in a
 //    larger clique and are dropped.
 // 2. The rest are renumbered so that the last-removed (densest) vertices come first, and the
-//    search runs on their bitset rows: each node greedily colours its candidate set P (colour
-//    classes are independent sets, so a clique takes at most one vertex per class) and branches
-//    on vertices from the highest colour down, pruning as soon as |C| + colour <= |best|.
+//    search runs on their bitset rows. The root branches on each vertex with its neighbours at
+//    earlier positions (expand_root). Every other node greedily colours its candidate set P
+//    (colour classes are independent sets, so a clique takes at most one vertex per class) and
+//    branches on vertices from the highest colour down, pruning as soon as
+//    |C| + colour <= |best|. In dense graphs the branching vertices are then filtered by MaxSAT
+//    reasoning (Li & Quan's MaxCLQ): unit propagation over the kept classes shows for many of
+//    them that they cannot extend the clique beyond the incumbent, so they need no branch
+//    (prune_by_unit_propagation); in the others Re-NUMBER moves some into kept classes.
 // 3. Anytime: the clock is read every 256 nodes. When the limit hits, the best clique found is
-//    returned with a valid upper bound: the root branches left unexplored all have colour at
-//    most that of the root branch being explored, so no unseen clique is larger than it.
+//    returned with a valid upper bound: every unseen clique ends at a root position not yet
+//    done, and those positions' bounds are known.
 #include <algorithm>
 #include <bit>
 #include <limits>
@@ -30,6 +35,27 @@ namespace {
 // only used while the incumbent needs fewer than this many kept classes.
 constexpr std::size_t kMaxRenumberClasses = 128;
 
+// MaxSAT reasoning (prune_by_unit_propagation) needs unit classes to appear after a few
+// choices, that is small colour classes, which dense graphs have (about 2-3 vertices per class
+// at density 0.9, 5-8 at 0.5-0.7). Measured on the DIMACS must tier: from density 0.9 it cuts
+// run time 2-4x (sanr200_0.9, san400_0.9_1, gen200_p0.9_55, C125.9); at 0.5-0.7 it slows the
+// search 1.3-2.6x (DSJC500_5, san1000, san400_0.7_*). Below this density the search uses
+// Re-NUMBER instead, which with MaxSAT reasoning on only adds cost (the reasoning refutes
+// what it would have moved). Also capped by kMaxRenumberClasses: large incumbents (registration
+// graphs) are proven by the plain colouring bound.
+constexpr double kMaxSatMinDensity = 0.8;
+
+// The root branches by position (expand_root_by_position) from this density, by colour below.
+// Measured on the DIMACS must tier: from density 0.7 positions take 2-100x fewer nodes on the
+// san/gen instances (their planted cliques sit together at the front of the degeneracy
+// order) and 20% more on brock200_1; at 0.5 and on sparse registration graphs colours are
+// 10-25% faster (N = 5000 at 99% outliers: 17 ms vs 41 ms), pruning most of the root at once.
+constexpr double kPositionRootMinDensity = 0.7;
+
+// Live count of a class that unit propagation has satisfied (a vertex of it is chosen): it is
+// never decremented, so it never reads as empty or unit.
+constexpr std::size_t kSatisfied = std::numeric_limits<std::size_t>::max();
+
 class BranchAndBound {
  public:
   // max_clique_size bounds the recursion depth (max_core + 1 suffices).
@@ -46,6 +72,7 @@ class BranchAndBound {
     // vectors must never reallocate during the search.
     const std::size_t depth_cap = std::min(m_, max_clique_size) + 1;
     order_stack_.resize(depth_cap);
+    class_of_.resize(m_);
     colour_stack_.resize(depth_cap);
     child_stack_.assign(depth_cap, std::vector<std::uint64_t>(words_, 0));
     // Induced subgraph on `vertices`, renumbered 0..m-1 in the given order.
@@ -57,6 +84,13 @@ class BranchAndBound {
         if (j < m_) adjacency_[i * words_ + (j >> 6)] |= std::uint64_t{1} << (j & 63);
       }
     }
+    std::size_t edges_twice = 0;
+    for (const std::uint64_t w : adjacency_)
+      edges_twice += static_cast<std::size_t>(std::popcount(w));
+    const double density =
+        m_ >= 2 ? static_cast<double>(edges_twice) / static_cast<double>(m_ * (m_ - 1)) : 0.0;
+    use_maxsat_ = density >= kMaxSatMinDensity;
+    position_root_ = density >= kPositionRootMinDensity;
   }
 
   // Runs the search; returns local indices of the best clique found that beats the initial
@@ -65,7 +99,11 @@ class BranchAndBound {
     std::vector<std::uint64_t> root(words_, 0);
     for (std::size_t i = 0; i < m_; ++i) root[i >> 6] |= std::uint64_t{1} << (i & 63);
     current_.reserve(m_);
-    expand(0, root);
+    if (position_root_) {
+      expand_root_by_position(root);
+    } else {
+      expand(0, root);
+    }
   }
 
   bool timed_out() const { return timed_out_; }
@@ -113,7 +151,7 @@ class BranchAndBound {
           uncoloured_[word] &= ~bit;
           klass_[word] &= ~bit;
           remaining -= uncoloured_[word] == 0;
-          if (k >= kmin && low_classes >= 2 && low_classes <= kMaxRenumberClasses &&
+          if (!use_maxsat_ && k >= kmin && low_classes >= 2 && low_classes <= kMaxRenumberClasses &&
               renumber(v, low_classes)) {
             continue;
           }
@@ -168,6 +206,196 @@ class BranchAndBound {
     return false;
   }
 
+  // MaxSAT reasoning over the colouring (Li & Quan's MaxCLQ; Li, Jiang & Manya's incremental
+  // form). Read the kept classes S_1..S_t (t = kmin - 1) and a unit {v} per branching vertex as
+  // soft clauses "take one vertex of this set", with "not both" for every non-adjacent pair: a
+  // clique satisfies exactly as many clauses as it has vertices. Unit propagation from {v}
+  // that empties a class proves a subset of clauses jointly unsatisfiable; when the subsets of
+  // the pruned vertices are pairwise disjoint, every clique in S_1..S_t plus the pruned
+  // vertices misses at least one clause per pruned vertex, so it has at most t vertices, and
+  // the pruned vertices need no branch of their own. Each found subset is consumed.
+  // Keeps the unpruned branching vertices in order/colours and returns the highest colour of a
+  // pruned one (0 if none), which the caller's colour bound must still account for.
+  std::size_t prune_by_unit_propagation(std::size_t t, std::vector<std::size_t>& order,
+                                        std::vector<std::size_t>& colours) {
+    index_kept_classes(t);
+    std::size_t kept = 0;
+    std::size_t max_pruned_colour = 0;
+    for (std::size_t idx = 0; idx < order.size(); ++idx) {
+      if (refuted_by_unit_propagation(order[idx], t)) {
+        max_pruned_colour = std::max(max_pruned_colour, colours[idx]);
+        continue;
+      }
+      order[kept] = order[idx];
+      colours[kept] = colours[idx];
+      ++kept;
+    }
+    order.resize(kept);
+    colours.resize(kept);
+    return max_pruned_colour;
+  }
+
+  // Lists the members of the kept classes (classes_) and their union, the propagation's
+  // starting state.
+  void index_kept_classes(std::size_t t) {
+    kept_.assign(words_, 0);
+    class_start_.assign(t + 1, 0);
+    members_.clear();
+    for (std::size_t i = 0; i < t; ++i) {
+      const std::uint64_t* klass = classes_.data() + i * words_;
+      for (std::size_t w = 0; w < words_; ++w) {
+        kept_[w] |= klass[w];
+        for (std::uint64_t bits = klass[w]; bits != 0; bits &= bits - 1) {
+          const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+          class_of_[u] = i;
+          members_.push_back(u);
+        }
+      }
+      class_start_[i + 1] = members_.size();
+    }
+    reason_words_ = (t + 63) / 64;
+    if (reasons_.size() < t * reason_words_) reasons_.resize(t * reason_words_);
+    live_.resize(t);
+    consumed_.assign(t, 0);
+    subset_.assign(reason_words_, 0);
+    units_.reserve(t);
+  }
+
+  // Unit propagation from {v} over the unconsumed kept classes. A literal is removed when its
+  // vertex is not adjacent to v or to a chosen vertex, so each step walks the non-neighbours
+  // (few in the dense graphs where this reasoning pays) instead of every class. On a conflict,
+  // the classes of the unsatisfiable subset are consumed (dropped from kept_) and it returns
+  // true. (Failed-literal detection on top, tried: under 1% fewer nodes, more time.)
+  bool refuted_by_unit_propagation(std::size_t v, std::size_t t) {
+    alive_ = kept_;
+    for (std::size_t i = 0; i < t; ++i) live_[i] = class_start_[i + 1] - class_start_[i];
+    std::fill_n(reasons_.data(), t * reason_words_, 0);
+    units_.clear();
+    std::size_t conflict = remove_non_neighbours(v, t, t);
+    if (conflict == t) {
+      // Classes that were singletons already are units too.
+      for (std::size_t i = 0; i < t; ++i) {
+        if (!consumed_[i] && class_start_[i + 1] - class_start_[i] == 1) units_.push_back(i);
+      }
+      conflict = propagate_units(t);
+    }
+    if (conflict != t) {
+      add_conflict_subset(conflict, reasons_.data() + conflict * reason_words_);
+      consume_subset();
+      return true;
+    }
+    return false;
+  }
+
+  // Processes the unit queue until it is empty or a class empties; returns that class or t.
+  std::size_t propagate_units(std::size_t t) {
+    for (std::size_t head = 0; head < units_.size(); ++head) {
+      const std::size_t j = units_[head];
+      std::size_t u = 0;
+      for (std::size_t k = class_start_[j]; k < class_start_[j + 1]; ++k) {
+        const std::size_t member = members_[k];
+        if ((alive_[member >> 6] >> (member & 63)) & 1) u = member;
+      }
+      // u is chosen: it leaves the live set (it is not its own neighbour), and class j, now
+      // satisfied, is never looked at again. Every vertex still live is adjacent to u.
+      live_[j] = kSatisfied;
+      alive_[u >> 6] &= ~(std::uint64_t{1} << (u & 63));
+      const std::size_t conflict = remove_non_neighbours(u, j, t);
+      if (conflict != t) return conflict;
+    }
+    return t;
+  }
+
+  // Removes the live kept vertices not adjacent to `from`, whose choice `cause` (a class, or t
+  // for the branching vertex itself) explains the removals. Returns the first class emptied,
+  // or t.
+  std::size_t remove_non_neighbours(std::size_t from, std::size_t cause, std::size_t t) {
+    const std::uint64_t* row = adj(from);
+    for (std::size_t w = 0; w < words_; ++w) {
+      std::uint64_t bits = alive_[w] & ~row[w];
+      alive_[w] &= ~bits;
+      for (; bits != 0; bits &= bits - 1) {
+        const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+        const std::size_t i = class_of_[u];
+        if (live_[i] == kSatisfied) continue;
+        if (cause < t) {
+          std::uint64_t* reasons_i = reasons_.data() + i * reason_words_;
+          const std::uint64_t* reasons_c = reasons_.data() + cause * reason_words_;
+          for (std::size_t r = 0; r < reason_words_; ++r) reasons_i[r] |= reasons_c[r];
+          reasons_i[cause >> 6] |= std::uint64_t{1} << (cause & 63);
+        }
+        if (--live_[i] == 0) return i;
+        if (live_[i] == 1) units_.push_back(i);
+      }
+    }
+    return t;
+  }
+
+  // The unsatisfiable subset grows by the emptied class and the choices that emptied it
+  // (their reasons included, recursively).
+  void add_conflict_subset(std::size_t conflict, const std::uint64_t* reasons) {
+    for (std::size_t r = 0; r < reason_words_; ++r) subset_[r] |= reasons[r];
+    subset_[conflict >> 6] |= std::uint64_t{1} << (conflict & 63);
+  }
+
+  void consume_subset() {
+    for (std::size_t r = 0; r < reason_words_; ++r) {
+      for (std::uint64_t bits = subset_[r]; bits != 0; bits &= bits - 1) {
+        const std::size_t i = 64 * r + static_cast<std::size_t>(std::countr_zero(bits));
+        consumed_[i] = 1;
+        for (std::size_t k = class_start_[i]; k < class_start_[i + 1]; ++k) {
+          kept_[members_[k] >> 6] &= ~(std::uint64_t{1} << (members_[k] & 63));
+        }
+      }
+      subset_[r] = 0;
+    }
+  }
+
+  // The root branches like any node (by colour) or, in dense graphs, by position, last first
+  // (Tomita's MCS numbering; PMC does the same): vertex i's subproblem is its neighbours at
+  // earlier positions, in this degeneracy order at most its core number of them, and
+  // earlier neighbours + 1 bounds every clique whose last vertex is i (see
+  // kPositionRootMinDensity for the choice).
+  void expand_root_by_position(std::vector<std::uint64_t>& p) {
+    // prefix_bound[i]: bound of the cliques whose last vertex is at position <= i.
+    std::vector<std::size_t> prefix_bound(m_, 0);
+    for (std::size_t i = 0; i < m_; ++i) {
+      std::size_t earlier = 0;
+      const std::uint64_t* row = adj(i);
+      for (std::size_t k = 0; k <= (i >> 6); ++k) {
+        const std::uint64_t below =
+            k < (i >> 6) ? ~std::uint64_t{0} : (std::uint64_t{1} << (i & 63)) - 1;
+        earlier += static_cast<std::size_t>(std::popcount(row[k] & below));
+      }
+      prefix_bound[i] = std::max(i > 0 ? prefix_bound[i - 1] : 0, earlier + 1);
+    }
+    root_bound_ = m_ > 0 ? prefix_bound[m_ - 1] : 0;
+    std::vector<std::uint64_t>& child = child_stack_[0];
+    for (std::size_t i = m_; i-- > 0;) {
+      root_bound_ = std::min(root_bound_, prefix_bound[i]);
+      if (prefix_bound[i] <= best_size_) return;
+      if (check_time()) return;
+      const std::uint64_t* row = adj(i);
+      std::size_t earlier = 0;  // later positions are already removed from p
+      for (std::size_t k = 0; k < words_; ++k) {
+        child[k] = p[k] & row[k];
+        earlier += static_cast<std::size_t>(std::popcount(child[k]));
+      }
+      if (earlier + 1 > best_size_) {
+        current_.assign(1, i);
+        if (earlier == 0) {
+          best_size_ = 1;
+          best_local_ = current_;
+        } else {
+          expand(1, child);
+        }
+        current_.clear();
+        if (timed_out_) return;
+      }
+      p[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+    }
+  }
+
   void expand(std::size_t depth, std::vector<std::uint64_t>& p) {
     if (check_time()) return;
     std::vector<std::size_t>& order = order_stack_[depth];
@@ -176,9 +404,16 @@ class BranchAndBound {
     const std::size_t kmin = best_size_ >= size_c ? best_size_ - size_c + 1 : 1;
     const std::size_t used = colour(p, kmin, order, colours);
     if (depth == 0) root_bound_ = used;
+    // Pruned vertices stay in P (children may take them), so once the incumbent grows the
+    // colour test must cover them too: the remaining P then spans colours up to this.
+    std::size_t pruned_colour = 0;
+    if (use_maxsat_ && !order.empty() && kmin > 1 && kmin - 1 <= kMaxRenumberClasses) {
+      pruned_colour = prune_by_unit_propagation(kmin - 1, order, colours);
+    }
     for (std::size_t idx = order.size(); idx-- > 0;) {
-      if (size_c + colours[idx] <= best_size_) return;
-      if (depth == 0) root_bound_ = colours[idx];
+      const std::size_t remaining_colour = std::max(colours[idx], pruned_colour);
+      if (size_c + remaining_colour <= best_size_) return;
+      if (depth == 0) root_bound_ = remaining_colour;
       const std::size_t v = order[idx];
       std::vector<std::uint64_t>& child = child_stack_[depth];
       const std::uint64_t* row = adj(v);
@@ -211,6 +446,16 @@ class BranchAndBound {
   std::vector<std::vector<std::size_t>> order_stack_, colour_stack_;
   std::vector<std::vector<std::uint64_t>> child_stack_;
   std::vector<std::uint64_t> uncoloured_, klass_, classes_;
+  // Unit-propagation scratch: the unconsumed kept vertices and those still live in one
+  // propagation; per kept vertex its class; per class its members (members_ from
+  // class_start_[i]), live count, the classes whose units removed its vertices, whether it is
+  // consumed; the unit queue.
+  std::vector<std::uint64_t> kept_, alive_, reasons_, subset_;
+  std::vector<std::size_t> class_of_, class_start_, members_, live_, units_;
+  std::vector<unsigned char> consumed_;
+  std::size_t reason_words_ = 0;
+  bool use_maxsat_ = false;
+  bool position_root_ = false;
   double time_limit_s_;
   std::uint64_t node_limit_;
   Stopwatch clock_;

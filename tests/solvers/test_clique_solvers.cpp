@@ -155,6 +155,32 @@ TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
   EXPECT_GT(complement_path, 200);  // most of these take the complement search
 }
 
+// Dense graphs (density 0.8-0.95) are where exact-colour prunes branches by MaxSAT reasoning
+// (unit propagation over the colour classes); the same independence oracle checks it. A wrong
+// unsatisfiable subset (for example, one not consumed, so two pruned vertices share clauses)
+// makes it miss the maximum clique on some of these graphs.
+TEST(CliqueSolvers, ColouringSearchWithMaxSatPruningMatchesIndependenceOracle) {
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    Rng rng(seed + 9000);
+    const std::size_t n = 30 + rng.below(35);
+    const double density = 0.8 + 0.15 * rng.uniform();
+    const ConsistencyGraph g = test::random_graph(n, density, seed + 700000);
+    std::vector<std::uint64_t> h(n, 0);
+    for (std::size_t u = 0; u < n; ++u) {
+      for (std::size_t v = 0; v < n; ++v) {
+        if (u != v && !g.has_edge(u, v)) h[u] |= std::uint64_t{1} << v;
+      }
+    }
+    const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+    const std::size_t omega = brute_force_independence(h, all, 0, 0);
+    const CliqueResult r = solve_max_clique(g, "exact-colour");
+    ASSERT_TRUE(r.status.ok());
+    ASSERT_TRUE(g.is_clique(r.vertices)) << "seed " << seed;
+    ASSERT_EQ(r.vertices.size(), omega) << "seed " << seed << " n " << n;
+    ASSERT_TRUE(r.proven_optimal);
+  }
+}
+
 TEST(CliqueSolvers, ExactIsDeterministic) {
   const ConsistencyGraph g = test::random_graph(120, 0.6, 77);
   const CliqueResult a = solve_max_clique(g, "exact");
