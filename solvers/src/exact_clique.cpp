@@ -73,6 +73,7 @@ class BranchAndBound {
     const std::size_t depth_cap = std::min(m_, max_clique_size) + 1;
     order_stack_.resize(depth_cap);
     class_of_.resize(m_);
+    removed_by_.resize(m_);
     colour_stack_.resize(depth_cap);
     child_stack_.assign(depth_cap, std::vector<std::uint64_t>(words_, 0));
     // Induced subgraph on `vertices`, renumbered 0..m-1 in the given order.
@@ -240,7 +241,9 @@ class BranchAndBound {
   void index_kept_classes(std::size_t t) {
     kept_.assign(words_, 0);
     class_start_.assign(t + 1, 0);
+    class_size_.resize(t);
     members_.clear();
+    singletons_.clear();
     for (std::size_t i = 0; i < t; ++i) {
       const std::uint64_t* klass = classes_.data() + i * words_;
       for (std::size_t w = 0; w < words_; ++w) {
@@ -252,9 +255,10 @@ class BranchAndBound {
         }
       }
       class_start_[i + 1] = members_.size();
+      class_size_[i] = class_start_[i + 1] - class_start_[i];
+      if (class_size_[i] == 1) singletons_.push_back(i);
     }
     reason_words_ = (t + 63) / 64;
-    if (reasons_.size() < t * reason_words_) reasons_.resize(t * reason_words_);
     live_.resize(t);
     consumed_.assign(t, 0);
     subset_.assign(reason_words_, 0);
@@ -268,23 +272,19 @@ class BranchAndBound {
   // true. (Failed-literal detection on top, tried: under 1% fewer nodes, more time.)
   bool refuted_by_unit_propagation(std::size_t v, std::size_t t) {
     alive_ = kept_;
-    for (std::size_t i = 0; i < t; ++i) live_[i] = class_start_[i + 1] - class_start_[i];
-    std::fill_n(reasons_.data(), t * reason_words_, 0);
+    std::copy(class_size_.begin(), class_size_.end(), live_.begin());
     units_.clear();
     std::size_t conflict = remove_non_neighbours(v, t, t);
     if (conflict == t) {
       // Classes that were singletons already are units too.
-      for (std::size_t i = 0; i < t; ++i) {
-        if (!consumed_[i] && class_start_[i + 1] - class_start_[i] == 1) units_.push_back(i);
+      for (const std::size_t i : singletons_) {
+        if (!consumed_[i]) units_.push_back(i);
       }
       conflict = propagate_units(t);
     }
-    if (conflict != t) {
-      add_conflict_subset(conflict, reasons_.data() + conflict * reason_words_);
-      consume_subset();
-      return true;
-    }
-    return false;
+    if (conflict == t) return false;
+    consume_conflict_subset(conflict, t);
+    return true;
   }
 
   // Processes the unit queue until it is empty or a class empties; returns that class or t.
@@ -300,6 +300,7 @@ class BranchAndBound {
       // satisfied, is never looked at again. Every vertex still live is adjacent to u.
       live_[j] = kSatisfied;
       alive_[u >> 6] &= ~(std::uint64_t{1} << (u & 63));
+      removed_by_[u] = kSatisfied;
       const std::size_t conflict = remove_non_neighbours(u, j, t);
       if (conflict != t) return conflict;
     }
@@ -307,8 +308,8 @@ class BranchAndBound {
   }
 
   // Removes the live kept vertices not adjacent to `from`, whose choice `cause` (a class, or t
-  // for the branching vertex itself) explains the removals. Returns the first class emptied,
-  // or t.
+  // for the branching vertex itself) explains the removals and is recorded for each. Returns
+  // the first class emptied, or t.
   std::size_t remove_non_neighbours(std::size_t from, std::size_t cause, std::size_t t) {
     const std::uint64_t* row = adj(from);
     for (std::size_t w = 0; w < words_; ++w) {
@@ -318,12 +319,7 @@ class BranchAndBound {
         const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
         const std::size_t i = class_of_[u];
         if (live_[i] == kSatisfied) continue;
-        if (cause < t) {
-          std::uint64_t* reasons_i = reasons_.data() + i * reason_words_;
-          const std::uint64_t* reasons_c = reasons_.data() + cause * reason_words_;
-          for (std::size_t r = 0; r < reason_words_; ++r) reasons_i[r] |= reasons_c[r];
-          reasons_i[cause >> 6] |= std::uint64_t{1} << (cause & 63);
-        }
+        removed_by_[u] = cause;
         if (--live_[i] == 0) return i;
         if (live_[i] == 1) units_.push_back(i);
       }
@@ -331,23 +327,31 @@ class BranchAndBound {
     return t;
   }
 
-  // The unsatisfiable subset grows by the emptied class and the choices that emptied it
-  // (their reasons included, recursively).
-  void add_conflict_subset(std::size_t conflict, const std::uint64_t* reasons) {
-    for (std::size_t r = 0; r < reason_words_; ++r) subset_[r] |= reasons[r];
+  // Consumes the unsatisfiable subset of a conflict: the emptied class, the unit classes whose
+  // choices removed its vertices, theirs in turn, and so on (read back from removed_by_, so
+  // propagation itself records one number per removal). Every member of a class on this path
+  // that is not live was removed or chosen in this propagation, so removed_by_ is current.
+  void consume_conflict_subset(std::size_t conflict, std::size_t t) {
+    std::fill_n(subset_.data(), reason_words_, 0);
     subset_[conflict >> 6] |= std::uint64_t{1} << (conflict & 63);
-  }
-
-  void consume_subset() {
-    for (std::size_t r = 0; r < reason_words_; ++r) {
-      for (std::uint64_t bits = subset_[r]; bits != 0; bits &= bits - 1) {
-        const std::size_t i = 64 * r + static_cast<std::size_t>(std::countr_zero(bits));
-        consumed_[i] = 1;
-        for (std::size_t k = class_start_[i]; k < class_start_[i + 1]; ++k) {
-          kept_[members_[k] >> 6] &= ~(std::uint64_t{1} << (members_[k] & 63));
+    units_.assign(1, conflict);  // reused as the path stack
+    while (!units_.empty()) {
+      const std::size_t i = units_.back();
+      units_.pop_back();
+      consumed_[i] = 1;
+      for (std::size_t k = class_start_[i]; k < class_start_[i + 1]; ++k) {
+        const std::size_t u = members_[k];
+        kept_[u >> 6] &= ~(std::uint64_t{1} << (u & 63));
+        if ((alive_[u >> 6] >> (u & 63)) & 1) continue;
+        const std::size_t cause = removed_by_[u];
+        if (cause >= t) continue;  // removed by v, or the class's chosen vertex
+        std::uint64_t& word = subset_[cause >> 6];
+        const std::uint64_t bit = std::uint64_t{1} << (cause & 63);
+        if ((word & bit) == 0) {
+          word |= bit;
+          units_.push_back(cause);
         }
       }
-      subset_[r] = 0;
     }
   }
 
@@ -447,11 +451,12 @@ class BranchAndBound {
   std::vector<std::vector<std::uint64_t>> child_stack_;
   std::vector<std::uint64_t> uncoloured_, klass_, classes_;
   // Unit-propagation scratch: the unconsumed kept vertices and those still live in one
-  // propagation; per kept vertex its class; per class its members (members_ from
-  // class_start_[i]), live count, the classes whose units removed its vertices, whether it is
-  // consumed; the unit queue.
-  std::vector<std::uint64_t> kept_, alive_, reasons_, subset_;
-  std::vector<std::size_t> class_of_, class_start_, members_, live_, units_;
+  // propagation; per kept vertex its class and the class whose choice removed it; per class its
+  // members (members_ from class_start_[i]), live count and whether it is consumed; the unit
+  // queue and the conflict's subset.
+  std::vector<std::uint64_t> kept_, alive_, subset_;
+  std::vector<std::size_t> class_of_, removed_by_, class_start_, class_size_, singletons_, members_,
+      live_, units_;
   std::vector<unsigned char> consumed_;
   std::size_t reason_words_ = 0;
   bool use_maxsat_ = false;
