@@ -3,6 +3,7 @@ concord_add_library(solvers ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/degeneracy.cpp
   src/boost_graph_view.cpp
   src/greedy_clique.cpp
+  src/clique_local_search.cpp
   src/greedy_solver.cpp
   src/complement_search.cpp
   src/exact_clique.cpp

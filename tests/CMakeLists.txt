@@ -39,11 +39,14 @@ target_link_libraries(io_tests PRIVATE concord_io)
 concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp
   solvers/test_clique_solvers.cpp
+  solvers/test_clique_local_search.cpp
   solvers/test_ceres_loss.cpp
   solvers/test_dimacs_instances.cpp
   solvers/test_gnc.cpp
 )
 target_link_libraries(solvers_tests PRIVATE concord_solvers concord_io)
+# The local search is internal to the solvers (no public header); its test reads it directly.
+target_include_directories(solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
 
 # PCL's PCD reader as the oracle for concord's own.
 concord_test_executable(pcl_oracle_tests io/test_pcd_vs_pcl.cpp)

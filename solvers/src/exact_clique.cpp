@@ -19,6 +19,7 @@
 #include <bit>
 #include <limits>
 
+#include "clique_local_search.h"
 #include "complement_search.h"
 #include "concord/solvers/clique_solvers.h"
 #include "concord/solvers/degeneracy.h"
@@ -242,19 +243,23 @@ class BranchAndBound {
     kept_.assign(words_, 0);
     class_start_.assign(t + 1, 0);
     class_size_.resize(t);
-    members_.clear();
     singletons_.clear();
+    members_.resize(m_);
+    std::size_t* members = members_.data();
+    std::size_t* class_of = class_of_.data();
+    std::uint64_t* kept = kept_.data();
+    std::size_t count = 0;
     for (std::size_t i = 0; i < t; ++i) {
       const std::uint64_t* klass = classes_.data() + i * words_;
       for (std::size_t w = 0; w < words_; ++w) {
-        kept_[w] |= klass[w];
+        kept[w] |= klass[w];
         for (std::uint64_t bits = klass[w]; bits != 0; bits &= bits - 1) {
           const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-          class_of_[u] = i;
-          members_.push_back(u);
+          class_of[u] = i;
+          members[count++] = u;
         }
       }
-      class_start_[i + 1] = members_.size();
+      class_start_[i + 1] = count;
       class_size_[i] = class_start_[i + 1] - class_start_[i];
       if (class_size_[i] == 1) singletons_.push_back(i);
     }
@@ -311,17 +316,23 @@ class BranchAndBound {
   // for the branching vertex itself) explains the removals and is recorded for each. Returns
   // the first class emptied, or t.
   std::size_t remove_non_neighbours(std::size_t from, std::size_t cause, std::size_t t) {
+    // The hottest loop of the dense searches: raw pointers, so that the stores below are not
+    // taken to alias the vectors' own pointers and reloaded each time.
     const std::uint64_t* row = adj(from);
+    std::uint64_t* alive = alive_.data();
+    const std::size_t* class_of = class_of_.data();
+    std::size_t* live = live_.data();
+    std::size_t* removed_by = removed_by_.data();
     for (std::size_t w = 0; w < words_; ++w) {
-      std::uint64_t bits = alive_[w] & ~row[w];
-      alive_[w] &= ~bits;
+      std::uint64_t bits = alive[w] & ~row[w];
+      alive[w] &= ~bits;
       for (; bits != 0; bits &= bits - 1) {
         const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-        const std::size_t i = class_of_[u];
-        if (live_[i] == kSatisfied) continue;
-        removed_by_[u] = cause;
-        if (--live_[i] == 0) return i;
-        if (live_[i] == 1) units_.push_back(i);
+        const std::size_t i = class_of[u];
+        if (live[i] == kSatisfied) continue;
+        removed_by[u] = cause;
+        if (--live[i] == 0) return i;
+        if (live[i] == 1) units_.push_back(i);
       }
     }
     return t;
@@ -469,6 +480,44 @@ class BranchAndBound {
   std::uint64_t nodes_ = 0;
 };
 
+// Nodes the colouring search may take before the local search is asked for a better
+// incumbent. Registration graphs are proven in at most a few thousand nodes (N = 5000 at 50%
+// outliers: about 5000), so the local search never delays them; DIMACS instances that take
+// longer are where a weak incumbent costs most (gen400_p0.9_75: greedy finds 47 of 75).
+constexpr std::uint64_t kProbeNodes = 20000;
+// Local-search moves per vertex, capped so that steps x vertices (each move scans the
+// vertices) stays near 2e8, a fraction of a second.
+constexpr std::uint64_t kLocalSearchStepsPerVertex = 100;
+constexpr std::uint64_t kLocalSearchWork = 200000000;
+
+// One run of the colouring branch and bound over the vertices whose core number admits a
+// clique larger than `lower`, densest first (reverse removal order).
+struct ColouringRun {
+  std::vector<std::size_t> clique;  // graph vertices, sorted; empty when none beats `lower`
+  std::uint64_t nodes = 0;
+  bool stopped = false;  // by the time limit or the node budget
+  std::size_t upper_bound = 0;
+};
+
+ColouringRun run_colouring_search(const ConsistencyGraph& graph, const Degeneracy& degeneracy,
+                                  std::size_t lower, double time_left_s, std::uint64_t node_limit) {
+  std::vector<std::size_t> candidates;
+  for (auto it = degeneracy.removal_order.rbegin(); it != degeneracy.removal_order.rend(); ++it) {
+    if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
+  }
+  const std::size_t core_bound = degeneracy.max_core + 1;
+  BranchAndBound search(graph, candidates, lower, core_bound, time_left_s, node_limit);
+  search.run();
+  ColouringRun run;
+  for (const std::size_t i : search.best_local()) run.clique.push_back(candidates[i]);
+  std::sort(run.clique.begin(), run.clique.end());
+  run.nodes = search.nodes();
+  run.stopped = search.timed_out();
+  run.upper_bound = std::max(std::max(lower, run.clique.size()),
+                             run.stopped ? std::min(core_bound, search.root_bound()) : 0);
+  return run;
+}
+
 // The status of a search stopped by its time limit or node budget, naming which.
 Status budget_status(const CliqueOptions& options, std::uint64_t nodes) {
   const bool by_nodes = options.node_limit > 0 && nodes >= options.node_limit;
@@ -494,6 +543,41 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
   }
   bool is_exact() const override { return true; }
 
+  // The colouring search from the greedy incumbent in result.vertices. When it has not
+  // finished after kProbeNodes, the local search looks for a larger incumbent and the search
+  // restarts from it (the probe's nodes are counted; its work is lost, a small fraction).
+  static void search_by_colouring(const ConsistencyGraph& graph, const Degeneracy& degeneracy,
+                                  const CliqueOptions& options, const Stopwatch& clock,
+                                  CliqueResult& result) {
+    const auto time_left = [&] {
+      return options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds())
+                                        : 0.0;
+    };
+    const bool probe_first = options.node_limit == 0 || options.node_limit > kProbeNodes;
+    ColouringRun run = run_colouring_search(graph, degeneracy, result.vertices.size(), time_left(),
+                                            probe_first ? kProbeNodes : options.node_limit);
+    std::uint64_t nodes = run.nodes;
+    if (!run.clique.empty()) result.vertices = run.clique;
+    const bool time_left_over =
+        options.time_limit_s <= 0.0 || clock.seconds() < options.time_limit_s;
+    if (run.stopped && probe_first && time_left_over) {
+      const std::uint64_t n = graph.num_vertices();
+      LocalSearchBudget budget;
+      budget.max_steps = std::min(kLocalSearchStepsPerVertex * n, kLocalSearchWork / n);
+      budget.deadline_s = options.time_limit_s;
+      const std::vector<std::size_t> improved =
+          local_search_clique(graph, result.vertices, budget, clock);
+      if (improved.size() > result.vertices.size()) result.vertices = improved;
+      run = run_colouring_search(graph, degeneracy, result.vertices.size(), time_left(),
+                                 options.node_limit > 0 ? options.node_limit - nodes : 0);
+      nodes += run.nodes;
+      if (!run.clique.empty()) result.vertices = run.clique;
+    }
+    result.nodes_explored = nodes;
+    result.upper_bound = std::max(result.vertices.size(), run.upper_bound);
+    if (run.stopped) result.status = budget_status(options, nodes);
+  }
+
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
            CliqueResult& result) const override {
     const Degeneracy degeneracy = compute_degeneracy(graph);
@@ -510,31 +594,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
       result.upper_bound = std::min(core_bound, search.upper_bound);
       if (search.timed_out) result.status = budget_status(options, search.nodes);
     } else if (result.vertices.size() < core_bound) {
-      // Densest first: reverse removal order, keeping only vertices that could beat the bound.
-      std::vector<std::size_t> candidates;
-      const std::size_t lower = result.vertices.size();
-      for (auto it = degeneracy.removal_order.rbegin(); it != degeneracy.removal_order.rend();
-           ++it) {
-        if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
-      }
-      const double remaining_time =
-          options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
-      BranchAndBound search(graph, candidates, lower, core_bound, remaining_time,
-                            options.node_limit);
-      search.run();
-      if (!search.best_local().empty()) {
-        result.vertices.clear();
-        for (const std::size_t i : search.best_local()) result.vertices.push_back(candidates[i]);
-        std::sort(result.vertices.begin(), result.vertices.end());
-      }
-      result.nodes_explored = search.nodes();
-      if (search.timed_out()) {
-        result.upper_bound =
-            std::max(result.vertices.size(), std::min(core_bound, search.root_bound()));
-        result.status = budget_status(options, search.nodes());
-      } else {
-        result.upper_bound = result.vertices.size();
-      }
+      search_by_colouring(graph, degeneracy, options, clock, result);
     } else {
       result.upper_bound = result.vertices.size();
     }
