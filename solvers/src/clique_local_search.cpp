@@ -45,6 +45,8 @@ class PlateauSearch {
     for_each_non_neighbour(v, [&](std::size_t w) { ++missing_[w]; });
   }
 
+  std::uint64_t work() const { return work_; }
+
   void remove(std::size_t u, std::uint64_t step) {
     in_clique_[u] = 0;
     clique_.erase(std::find(clique_.begin(), clique_.end(), u));
@@ -52,16 +54,19 @@ class PlateauSearch {
     tabu_until_[u] = step + kTabuTenure;
   }
 
-  // Vertices outside the clique, not tabu, missing exactly `count` clique neighbours.
-  const std::vector<std::size_t>& candidates(std::size_t count, std::uint64_t step) {
-    candidates_.clear();
+  // One pass over the vertices outside the clique and not tabu: those adjacent to every member
+  // (adds) and those adjacent to all members but one (swaps).
+  void collect_moves(std::uint64_t step) {
+    adds_.clear();
+    swaps_.clear();
+    work_ += n_;
     for (std::size_t v = 0; v < n_; ++v) {
-      if (!in_clique_[v] && missing_[v] == count && tabu_until_[v] <= step) {
-        candidates_.push_back(v);
-      }
+      if (in_clique_[v] || missing_[v] > 1 || tabu_until_[v] > step) continue;
+      (missing_[v] == 0 ? adds_ : swaps_).push_back(v);
     }
-    return candidates_;
   }
+  const std::vector<std::size_t>& adds() const { return adds_; }
+  const std::vector<std::size_t>& swaps() const { return swaps_; }
 
   // The one clique member not adjacent to v (v misses exactly one).
   std::size_t blocking_member(std::size_t v) const {
@@ -86,12 +91,14 @@ class PlateauSearch {
 
  private:
   template <typename F>
-  void for_each_non_neighbour(std::size_t v, F&& f) const {
+  void for_each_non_neighbour(std::size_t v, F&& f) {
     const std::uint64_t* row = graph_.row(v);
+    work_ += words_;
     for (std::size_t k = 0; k < words_; ++k) {
       std::uint64_t bits = ~row[k];
       if (k + 1 == words_ && (n_ & 63) != 0) bits &= (std::uint64_t{1} << (n_ & 63)) - 1;
       for (; bits != 0; bits &= bits - 1) {
+        ++work_;
         const std::size_t w = 64 * k + static_cast<std::size_t>(std::countr_zero(bits));
         if (w != v) f(w);
       }
@@ -104,7 +111,8 @@ class PlateauSearch {
   std::vector<unsigned char> in_clique_;
   std::vector<std::size_t> missing_;  // clique members not adjacent to the vertex
   std::vector<std::uint64_t> tabu_until_;
-  std::vector<std::size_t> clique_, candidates_;
+  std::vector<std::size_t> clique_, adds_, swaps_;
+  std::uint64_t work_ = 0;
 };
 
 }  // namespace
@@ -120,11 +128,12 @@ std::vector<std::size_t> local_search_clique(const ConsistencyGraph& graph,
   for (const std::size_t v : start) search.add(v);
   SplitMix rng(0x636f6e636f7264ULL);  // fixed: results must not depend on the run
   std::uint64_t plateau = 0;
-  for (std::uint64_t step = 1; step <= budget.max_steps; ++step) {
+  for (std::uint64_t step = 1; search.work() < budget.max_work; ++step) {
     if (budget.deadline_s > 0.0 && (step & 1023) == 0 && clock.seconds() >= budget.deadline_s) {
       break;
     }
-    const std::vector<std::size_t>& adds = search.candidates(0, step);
+    search.collect_moves(step);
+    const std::vector<std::size_t>& adds = search.adds();
     if (!adds.empty()) {
       search.add(adds[rng.below(adds.size())]);
       if (search.clique().size() > best.size()) {
@@ -133,7 +142,7 @@ std::vector<std::size_t> local_search_clique(const ConsistencyGraph& graph,
       }
       continue;
     }
-    const std::vector<std::size_t>& swaps = search.candidates(1, step);
+    const std::vector<std::size_t>& swaps = search.swaps();
     if (!swaps.empty() && plateau < kPlateauLimit) {
       const std::size_t v = swaps[rng.below(swaps.size())];
       search.remove(search.blocking_member(v), step);

@@ -12,8 +12,11 @@
 namespace concord::solvers {
 
 struct LocalSearchBudget {
-  std::uint64_t max_steps = 0;  // moves (add, swap or perturbation); the result depends on it
-  double deadline_s = 0.0;      // on the solve's clock, in seconds; 0 = none
+  // Vertex visits: each move scans every vertex and updates the non-neighbours of the vertices
+  // it moves. Counting work rather than moves keeps the cost proportional on sparse graphs,
+  // whose moves touch many more non-neighbours. The result depends on it.
+  std::uint64_t max_work = 0;
+  double deadline_s = 0.0;  // on the solve's clock, in seconds; 0 = none
 };
 
 // Plateau search in the manner of Grosso, Locatelli & Pullan's iterated local search and
@@ -23,7 +26,7 @@ struct LocalSearchBudget {
 // cycled), and when neither exists or the plateau has gone on too long without a larger
 // clique, perturbs: a random vertex enters and its non-neighbours leave. Random choices come
 // from a fixed-seed generator, so the result depends only on the graph, `start` and
-// max_steps (and on the deadline, when it is hit first). Returns the largest clique seen,
+// max_work (and on the deadline, when it is hit first). Returns the largest clique seen,
 // sorted ascending.
 std::vector<std::size_t> local_search_clique(const ConsistencyGraph& graph,
                                              const std::vector<std::size_t>& start,

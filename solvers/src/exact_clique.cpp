@@ -63,7 +63,10 @@ class BranchAndBound {
   BranchAndBound(const ConsistencyGraph& graph, const std::vector<std::size_t>& vertices,
                  std::size_t best_size, std::size_t max_clique_size, double time_limit_s,
                  std::uint64_t node_limit)
-      : m_(vertices.size()),
+      : graph_(graph),
+        vertices_(vertices),
+        local_(graph.num_vertices(), vertices.size()),
+        m_(vertices.size()),
         words_((vertices.size() + 63) / 64),
         adjacency_(m_ * words_, 0),
         best_size_(best_size),
@@ -78,11 +81,10 @@ class BranchAndBound {
     colour_stack_.resize(depth_cap);
     child_stack_.assign(depth_cap, std::vector<std::uint64_t>(words_, 0));
     // Induced subgraph on `vertices`, renumbered 0..m-1 in the given order.
-    std::vector<std::size_t> local(graph.num_vertices(), m_);
-    for (std::size_t i = 0; i < m_; ++i) local[vertices[i]] = i;
+    for (std::size_t i = 0; i < m_; ++i) local_[vertices[i]] = i;
     for (std::size_t i = 0; i < m_; ++i) {
       for (const std::size_t u : graph.neighbors(vertices[i])) {
-        const std::size_t j = local[u];
+        const std::size_t j = local_[u];
         if (j < m_) adjacency_[i * words_ + (j >> 6)] |= std::uint64_t{1} << (j & 63);
       }
     }
@@ -108,6 +110,17 @@ class BranchAndBound {
     }
   }
 
+  // After `nodes` nodes, the local search is to look for a clique larger than the best so
+  // far (`initial`, graph vertices, until the search finds a better one); the search goes on
+  // with what it finds, so no work is lost.
+  void improve_incumbent_after(std::uint64_t nodes, const std::vector<std::size_t>& initial,
+                               const LocalSearchBudget& budget, const Stopwatch& clock) {
+    improve_at_ = nodes;
+    initial_ = initial;
+    local_search_budget_ = budget;
+    solve_clock_ = &clock;
+  }
+
   bool timed_out() const { return timed_out_; }
   std::size_t root_bound() const { return root_bound_; }
   std::uint64_t nodes() const { return nodes_; }
@@ -119,6 +132,7 @@ class BranchAndBound {
 
   // Counts the node against the budget; reads the clock every 256 nodes when there is a limit.
   bool check_time() {
+    if (improve_at_ > 0 && nodes_ == improve_at_) improve_incumbent();
     if (node_limit_ > 0 && nodes_ >= node_limit_) timed_out_ = true;
     if ((++nodes_ & 255) != 0 || time_limit_s_ <= 0.0) return timed_out_;
     if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
@@ -452,6 +466,27 @@ class BranchAndBound {
     }
   }
 
+  void improve_incumbent() {
+    std::vector<std::size_t> start;
+    for (const std::size_t i : best_local_) start.push_back(vertices_[i]);
+    if (start.empty()) start = initial_;
+    const std::vector<std::size_t> found =
+        local_search_clique(graph_, start, local_search_budget_, *solve_clock_);
+    if (found.size() <= best_size_) return;
+    // A clique larger than the incumbent has only vertices of core number >= the incumbent,
+    // all of them in this search.
+    std::vector<std::size_t> mapped;
+    for (const std::size_t v : found) {
+      if (local_[v] == m_) return;
+      mapped.push_back(local_[v]);
+    }
+    best_size_ = mapped.size();
+    best_local_ = std::move(mapped);
+  }
+
+  const ConsistencyGraph& graph_;
+  std::vector<std::size_t> vertices_;  // graph vertex of each local index
+  std::vector<std::size_t> local_;     // local index of each graph vertex (m_ if not here)
   std::size_t m_;
   std::size_t words_;
   std::vector<std::uint64_t> adjacency_;
@@ -471,6 +506,10 @@ class BranchAndBound {
   std::vector<unsigned char> consumed_;
   std::size_t reason_words_ = 0;
   bool use_maxsat_ = false;
+  std::uint64_t improve_at_ = 0;  // node count at which the local search runs (0 = never)
+  std::vector<std::size_t> initial_;
+  LocalSearchBudget local_search_budget_;
+  const Stopwatch* solve_clock_ = nullptr;
   bool position_root_ = false;
   double time_limit_s_;
   std::uint64_t node_limit_;
@@ -480,43 +519,17 @@ class BranchAndBound {
   std::uint64_t nodes_ = 0;
 };
 
-// Nodes the colouring search may take before the local search is asked for a better
-// incumbent. Registration graphs are proven in at most a few thousand nodes (N = 5000 at 50%
-// outliers: about 5000), so the local search never delays them; DIMACS instances that take
-// longer are where a weak incumbent costs most (gen400_p0.9_75: greedy finds 47 of 75).
+// Nodes the colouring search takes before the local search is asked for a better incumbent.
+// Registration graphs are proven in at most a few thousand nodes (N = 5000 at 50% outliers: about
+// 5000), so the local search never delays them; DIMACS instances that take longer are where a weak
+// incumbent costs most (gen400_p0.9_75: greedy finds 47 of 75).
 constexpr std::uint64_t kProbeNodes = 20000;
-// Local-search moves per vertex, capped so that steps x vertices (each move scans the
-// vertices) stays near 2e8, a fraction of a second.
-constexpr std::uint64_t kLocalSearchStepsPerVertex = 100;
-constexpr std::uint64_t kLocalSearchWork = 200000000;
-
-// One run of the colouring branch and bound over the vertices whose core number admits a
-// clique larger than `lower`, densest first (reverse removal order).
-struct ColouringRun {
-  std::vector<std::size_t> clique;  // graph vertices, sorted; empty when none beats `lower`
-  std::uint64_t nodes = 0;
-  bool stopped = false;  // by the time limit or the node budget
-  std::size_t upper_bound = 0;
-};
-
-ColouringRun run_colouring_search(const ConsistencyGraph& graph, const Degeneracy& degeneracy,
-                                  std::size_t lower, double time_left_s, std::uint64_t node_limit) {
-  std::vector<std::size_t> candidates;
-  for (auto it = degeneracy.removal_order.rbegin(); it != degeneracy.removal_order.rend(); ++it) {
-    if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
-  }
-  const std::size_t core_bound = degeneracy.max_core + 1;
-  BranchAndBound search(graph, candidates, lower, core_bound, time_left_s, node_limit);
-  search.run();
-  ColouringRun run;
-  for (const std::size_t i : search.best_local()) run.clique.push_back(candidates[i]);
-  std::sort(run.clique.begin(), run.clique.end());
-  run.nodes = search.nodes();
-  run.stopped = search.timed_out();
-  run.upper_bound = std::max(std::max(lower, run.clique.size()),
-                             run.stopped ? std::min(core_bound, search.root_bound()) : 0);
-  return run;
-}
+// Local-search work (vertex visits, clique_local_search.h) per squared vertex count, and its
+// cap. gen400_p0.9_75's 75-clique takes about 1e6 visits (2000 moves of ~500), a quarter of
+// this budget there; the cap keeps the search near 20 ms on any graph (about 4 ns a visit),
+// small against the searches that get this far.
+constexpr std::uint64_t kLocalSearchWorkPerSquaredVertex = 25;
+constexpr std::uint64_t kLocalSearchWork = 5000000;
 
 // The status of a search stopped by its time limit or node budget, naming which.
 Status budget_status(const CliqueOptions& options, std::uint64_t nodes) {
@@ -543,39 +556,40 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
   }
   bool is_exact() const override { return true; }
 
-  // The colouring search from the greedy incumbent in result.vertices. When it has not
-  // finished after kProbeNodes, the local search looks for a larger incumbent and the search
-  // restarts from it (the probe's nodes are counted; its work is lost, a small fraction).
+  // The colouring search from the greedy incumbent in result.vertices, over the vertices whose
+  // core number admits a larger clique, densest first (reverse removal order). After
+  // kProbeNodes the local search may raise its incumbent.
   static void search_by_colouring(const ConsistencyGraph& graph, const Degeneracy& degeneracy,
                                   const CliqueOptions& options, const Stopwatch& clock,
                                   CliqueResult& result) {
-    const auto time_left = [&] {
-      return options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds())
-                                        : 0.0;
-    };
-    const bool probe_first = options.node_limit == 0 || options.node_limit > kProbeNodes;
-    ColouringRun run = run_colouring_search(graph, degeneracy, result.vertices.size(), time_left(),
-                                            probe_first ? kProbeNodes : options.node_limit);
-    std::uint64_t nodes = run.nodes;
-    if (!run.clique.empty()) result.vertices = run.clique;
-    const bool time_left_over =
-        options.time_limit_s <= 0.0 || clock.seconds() < options.time_limit_s;
-    if (run.stopped && probe_first && time_left_over) {
-      const std::uint64_t n = graph.num_vertices();
-      LocalSearchBudget budget;
-      budget.max_steps = std::min(kLocalSearchStepsPerVertex * n, kLocalSearchWork / n);
-      budget.deadline_s = options.time_limit_s;
-      const std::vector<std::size_t> improved =
-          local_search_clique(graph, result.vertices, budget, clock);
-      if (improved.size() > result.vertices.size()) result.vertices = improved;
-      run = run_colouring_search(graph, degeneracy, result.vertices.size(), time_left(),
-                                 options.node_limit > 0 ? options.node_limit - nodes : 0);
-      nodes += run.nodes;
-      if (!run.clique.empty()) result.vertices = run.clique;
+    const std::size_t lower = result.vertices.size();
+    std::vector<std::size_t> candidates;
+    for (auto it = degeneracy.removal_order.rbegin(); it != degeneracy.removal_order.rend(); ++it) {
+      if (degeneracy.core_number[*it] >= lower) candidates.push_back(*it);
     }
-    result.nodes_explored = nodes;
-    result.upper_bound = std::max(result.vertices.size(), run.upper_bound);
-    if (run.stopped) result.status = budget_status(options, nodes);
+    const std::size_t core_bound = degeneracy.max_core + 1;
+    const double remaining_time =
+        options.time_limit_s > 0.0 ? std::max(1e-9, options.time_limit_s - clock.seconds()) : 0.0;
+    BranchAndBound search(graph, candidates, lower, core_bound, remaining_time, options.node_limit);
+    const std::uint64_t n = graph.num_vertices();
+    LocalSearchBudget budget;
+    budget.max_work = std::min(kLocalSearchWorkPerSquaredVertex * n * n, kLocalSearchWork);
+    budget.deadline_s = options.time_limit_s;
+    search.improve_incumbent_after(kProbeNodes, result.vertices, budget, clock);
+    search.run();
+    if (!search.best_local().empty()) {
+      result.vertices.clear();
+      for (const std::size_t i : search.best_local()) result.vertices.push_back(candidates[i]);
+      std::sort(result.vertices.begin(), result.vertices.end());
+    }
+    result.nodes_explored = search.nodes();
+    if (search.timed_out()) {
+      result.upper_bound =
+          std::max(result.vertices.size(), std::min(core_bound, search.root_bound()));
+      result.status = budget_status(options, search.nodes());
+    } else {
+      result.upper_bound = result.vertices.size();
+    }
   }
 
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,

@@ -19,7 +19,7 @@ TEST(CliqueLocalSearch, ReturnsCliquesNoSmallerThanItsStartAndIsDeterministic) {
     const ConsistencyGraph g = test::random_graph(n, density, seed + 31000);
     const std::vector<std::size_t> start = solve_max_clique(g, "greedy").vertices;
     LocalSearchBudget budget;
-    budget.max_steps = 50 * n;
+    budget.max_work = 50 * n * n;
     const std::vector<std::size_t> a = local_search_clique(g, start, budget, clock);
     const std::vector<std::size_t> b = local_search_clique(g, start, budget, clock);
     ASSERT_TRUE(g.is_clique(a)) << "seed " << seed;
@@ -32,7 +32,7 @@ TEST(CliqueLocalSearch, ReturnsCliquesNoSmallerThanItsStartAndIsDeterministic) {
 TEST(CliqueLocalSearch, WholeGraphCliqueEndsTheSearch) {
   const ConsistencyGraph g = test::random_graph(12, 1.0, 5);
   LocalSearchBudget budget;
-  budget.max_steps = 1000;
+  budget.max_work = 100000;
   EXPECT_EQ(local_search_clique(g, {0}, budget, Stopwatch()).size(), 12u);
 }
 
@@ -42,7 +42,8 @@ TEST(CliqueLocalSearch, FindsThePlantedCliqueGreedyMisses) {
   const std::vector<std::size_t> start = solve_max_clique(g->graph, "greedy").vertices;
   ASSERT_LT(start.size(), 75u);
   LocalSearchBudget budget;
-  budget.max_steps = 100 * g->graph.num_vertices();  // the exact solver's budget
+  const std::uint64_t n = g->graph.num_vertices();
+  budget.max_work = 25 * n * n;  // the exact solver's budget
   const std::vector<std::size_t> found = local_search_clique(g->graph, start, budget, Stopwatch());
   EXPECT_TRUE(g->graph.is_clique(found));
   EXPECT_EQ(found.size(), 75u);  // omega (OMEGA.tsv)
