@@ -28,7 +28,7 @@ if ! command -v cliquer >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q cliquer >/dev/null \
     || { $sudo_cmd apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q cliquer >/dev/null; }
 fi
-concord=build/bin/concord
+concord=${CONCORD:-build/bin/concord}
 [ -x "$concord" ] || { echo "error: build concord first (scripts/test or cmake --build --preset release)" >&2; exit 1; }
 data=../shared/data/dimacs
 

@@ -78,10 +78,8 @@ int run_posegraph(const PoseGraphArgs& args) {
       return report_error("--information-scale auto: " + estimate.status().message());
     information_scale = estimate->scale;
   } else {
-    char* end = nullptr;
-    information_scale = std::strtod(args.information_scale.c_str(), &end);
-    if (end == args.information_scale.c_str() || *end != '\0' || !(information_scale > 0.0) ||
-        !std::isfinite(information_scale)) {
+    if (!parse_number(args.information_scale, &information_scale) ||
+        !(information_scale > 0.0) || !std::isfinite(information_scale)) {
       return report_error("--information-scale: expected a positive number or 'auto', got '" +
                           args.information_scale + "'");
     }
