@@ -403,7 +403,7 @@ class BranchAndBound {
     for (std::size_t i = m_; i-- > 0;) {
       root_bound_ = std::min(root_bound_, prefix_bound[i]);
       if (prefix_bound[i] <= best_size_) return;
-      if (check_time()) return;
+      if (check_time()) return tighten_root_bound(p);
       const std::uint64_t* row = adj(i);
       std::size_t earlier = 0;  // later positions are already removed from p
       for (std::size_t k = 0; k < words_; ++k) {
@@ -419,10 +419,18 @@ class BranchAndBound {
           expand(1, child);
         }
         current_.clear();
-        if (timed_out_) return;
+        if (timed_out_) return tighten_root_bound(p);
       }
       p[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
     }
+  }
+
+  // Stopped at a root position: every unseen clique lies in p (the positions not yet done,
+  // the current one included), so a colouring of p bounds them too, usually far below the
+  // positions' bound (C500.9: 433 by positions).
+  void tighten_root_bound(const std::vector<std::uint64_t>& p) {
+    root_bound_ =
+        std::min(root_bound_, colour(p, best_size_ + 1, order_stack_[0], colour_stack_[0]));
   }
 
   void expand(std::size_t depth, std::vector<std::uint64_t>& p) {
