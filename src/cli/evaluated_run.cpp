@@ -16,6 +16,7 @@ const std::vector<std::string>& default_strategies() {
                                                    "mest:cauchy",
                                                    "mest:gm",
                                                    "mest:tukey",
+                                                   "gnc:tls",
                                                    "pcm:euclidean:exact",
                                                    "pcm:euclidean:greedy",
                                                    "pcm:mahalanobis:exact",

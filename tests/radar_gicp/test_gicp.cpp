@@ -20,18 +20,26 @@ PointCloud structured_scene(std::uint64_t seed, double noise) {
   for (int i = 0; i < 1500; ++i) {
     const double u = rng.uniform(0, 20), v = rng.uniform(-10, 10), h = rng.uniform(0, 4);
     switch (i % 3) {
-      case 0: c.points.emplace_back(u, v, 0.0); break;
-      case 1: c.points.emplace_back(20.0, v, h); break;
-      default: c.points.emplace_back(u, -10.0 + 0.05 * u, h); break;
+      case 0:
+        c.points.emplace_back(u, v, 0.0);
+        break;
+      case 1:
+        c.points.emplace_back(20.0, v, h);
+        break;
+      default:
+        c.points.emplace_back(u, -10.0 + 0.05 * u, h);
+        break;
     }
   }
   for (int b = 0; b < 4; ++b) {
     const Eigen::Vector3d corner(rng.uniform(3, 15), rng.uniform(-6, 6), 0.0);
     for (int i = 0; i < 100; ++i) {
-      c.points.push_back(corner + Eigen::Vector3d(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)));
+      c.points.push_back(corner +
+                         Eigen::Vector3d(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)));
     }
   }
-  for (Eigen::Vector3d& p : c.points) p += noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+  for (Eigen::Vector3d& p : c.points)
+    p += noise * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
   return c;
 }
 
@@ -50,7 +58,8 @@ TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
   const CovarianceParams cp;
   const Result<PreparedCloud> s = prepare_cloud(source, cp), t = prepare_cloud(target, cp);
   ASSERT_TRUE(s.ok() && t.ok());
-  for (const char* strategy : {"none", "mest:huber", "pcm:euclidean:exact:0.1"}) {
+  for (const char* strategy :
+       {"none", "mest:huber", "gnc:tls", "gnc:gm", "pcm:euclidean:exact:0.1+gnc:tls"}) {
     GicpParams params;
     params.strategy = *RejectionStrategy::parse(strategy);
     const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
@@ -62,6 +71,37 @@ TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
     EXPECT_FALSE(r.degenerate) << strategy;
     EXPECT_GT(r.inliers.size(), 100u) << strategy;
   }
+}
+
+// A moving object: a dense block seen in both clouds but displaced 0.5 m along x between
+// them, inside the association gate. Least squares averages it into the pose; GNC-TLS (and
+// PCM before it) must reject it and land on the static scene's motion.
+TEST(Gicp, GncRejectsAMovingObjectThatBiasesLeastSquares) {
+  PointCloud target = structured_scene(2, 0.01);
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(0.3, 0.2, 0.0) * Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitZ());
+  PointCloud source = transformed(structured_scene(2, 0.01), truth.inverse());
+  Rng rng(7);
+  for (int i = 0; i < 900; ++i) {
+    const Eigen::Vector3d p(rng.uniform(8, 11), rng.uniform(-2, 1), rng.uniform(0, 2));
+    target.points.push_back(p);
+    source.points.push_back(truth.inverse() * (p + Eigen::Vector3d(0.5, 0.0, 0.0)));
+  }
+  const CovarianceParams cp;
+  const Result<PreparedCloud> s = prepare_cloud(source, cp), t = prepare_cloud(target, cp);
+  ASSERT_TRUE(s.ok() && t.ok());
+  const auto error_of = [&](const char* strategy) {
+    GicpParams params;
+    params.strategy = *RejectionStrategy::parse(strategy);
+    const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
+    EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
+        << strategy << ": " << r.status.to_string();
+    return (truth.inverse() * r.T_target_source).translation().norm();
+  };
+  const double plain = error_of("none");
+  EXPECT_GT(plain, 0.03) << "the moving block should bias plain GICP";
+  EXPECT_LT(error_of("gnc:tls"), 0.01);
+  EXPECT_LT(error_of("gnc:gm"), 0.01);
 }
 
 // The real Velodyne pair (shared/data/velodyne_pair): target 251370668, source 251371071,
@@ -115,19 +155,21 @@ TEST(Gicp, BadInputGivesAStatusNotACrash) {
   same.points.assign(50, Eigen::Vector3d(1, 2, 3));
   const Result<PreparedCloud> same_prepared = prepare_cloud(same, cp);
   ASSERT_TRUE(same_prepared.ok());
-  const GicpResult degenerate = align(*same_prepared, *same_prepared, Eigen::Isometry3d::Identity(),
-                                      GicpParams{});
+  const GicpResult degenerate =
+      align(*same_prepared, *same_prepared, Eigen::Isometry3d::Identity(), GicpParams{});
   EXPECT_TRUE(degenerate.T_target_source.matrix().allFinite());
   EXPECT_TRUE(degenerate.degenerate);
   // Unknown strategy parts are reported.
   GicpParams bad;
   bad.strategy = *RejectionStrategy::parse("pcm:banana:exact");
-  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad).status.message().find(
-                "unknown invariant 'banana'"),
+  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad)
+                .status.message()
+                .find("unknown invariant 'banana'"),
             std::string::npos);
   bad.strategy = *RejectionStrategy::parse("pcm:euclidean:pmc");
-  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad).status.message().find(
-                "unknown clique solver 'pmc'"),
+  EXPECT_NE(align(*scene, *scene, Eigen::Isometry3d::Identity(), bad)
+                .status.message()
+                .find("unknown clique solver 'pmc'"),
             std::string::npos);
   Eigen::Isometry3d nan_guess = Eigen::Isometry3d::Identity();
   nan_guess(0, 3) = std::numeric_limits<double>::quiet_NaN();

@@ -3,12 +3,15 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "concord/geometry/se3.h"
 #include "concord/radar_gicp/gicp_factor.h"
 #include "concord/solvers/ceres_loss.h"
+#include "concord/solvers/gnc.h"
 #include "concord/solvers/pcm.h"
 
 namespace concord::radar_gicp {
@@ -41,6 +44,70 @@ struct MotionPriorCost {
 
 // Relative eigenvalue below which a Hessian direction counts as unconstrained.
 constexpr double kDegenerateRatio = 1e-6;
+
+// GNC (gnc:tls, gnc:gm) folded into the ICP loop. The paper's outer loop alternates weights and
+// a weighted solve on fixed correspondences, annealing mu between rounds; here the
+// correspondences change every iteration, so each ICP iteration is one round: the new
+// matches' whitened residuals at the current estimate give their weights at the current mu
+// (solvers::gnc_weight), one weighted Ceres solve follows, then mu anneals. mu starts as in
+// the paper from the first iteration's residuals. The factor is the paper's 1.4 or, when that
+// would not finish in time, the one that ends the annealing kSettleIterations before
+// max_iterations, so that the last iterations run on final weights and can converge.
+class GncSchedule {
+ public:
+  // TLS ends at mu = 100: weights are fractional only within 1% of the threshold.
+  static constexpr double kTlsFinalMu = 100.0;
+  static constexpr int kSettleIterations = 5;
+
+  GncSchedule(RobustKernel kernel, double scale, int max_iterations)
+      : kernel_(kernel),
+        c2_(scale * scale),
+        rounds_(std::max(1, max_iterations - kSettleIterations)) {}
+
+  // The weights of the current matches from their squared whitened residuals.
+  void weights(const std::vector<double>& r2, std::vector<double>& w) {
+    if (!started_) start(r2);
+    w.resize(r2.size());
+    for (std::size_t i = 0; i < r2.size(); ++i) {
+      w[i] = solvers::gnc_weight(kernel_, r2[i], std::sqrt(c2_), mu_);
+    }
+  }
+
+  void anneal() {
+    if (kernel_ == RobustKernel::kTruncatedLeastSquares) {
+      mu_ = std::min(kTlsFinalMu, mu_ * factor_);
+    } else {
+      mu_ = std::max(1.0, mu_ / factor_);
+    }
+  }
+
+  bool annealed() const {
+    return started_ &&
+           (kernel_ == RobustKernel::kTruncatedLeastSquares ? mu_ >= kTlsFinalMu : mu_ <= 1.0);
+  }
+
+ private:
+  void start(const std::vector<double>& r2) {
+    started_ = true;
+    const double max_r2 = r2.empty() ? 0.0 : *std::max_element(r2.begin(), r2.end());
+    const double paper_factor = solvers::GncParams{}.mu_factor;
+    if (kernel_ == RobustKernel::kTruncatedLeastSquares) {
+      // All residuals within the convex range already: nothing to anneal.
+      mu_ = 2.0 * max_r2 > c2_ ? std::min(kTlsFinalMu, c2_ / (2.0 * max_r2 - c2_)) : kTlsFinalMu;
+      factor_ = std::max(paper_factor, std::pow(kTlsFinalMu / mu_, 1.0 / rounds_));
+    } else {
+      mu_ = std::max(1.0, 2.0 * max_r2 / c2_);
+      factor_ = std::max(paper_factor, std::pow(mu_, 1.0 / rounds_));
+    }
+  }
+
+  RobustKernel kernel_;
+  double c2_;
+  int rounds_;
+  bool started_ = false;
+  double mu_ = 1.0;
+  double factor_ = 1.4;
+};
 
 // The PCM stage: the matches in the largest mutually consistent subset.
 Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
@@ -142,10 +209,6 @@ Status GicpParams::validate() const {
   if (!(association_sigma_m >= 0.0) || !std::isfinite(association_sigma_m)) {
     return invalid_argument("gicp association_sigma_m must be >= 0");
   }
-  if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc) {
-    return invalid_argument("strategy '" + strategy.to_string() +
-                            "': GNC is not available in radar GICP yet");
-  }
   if (strategy.ransac) {
     return invalid_argument("strategy '" + strategy.to_string() +
                             "': RANSAC needs fixed correspondences; radar GICP re-associates "
@@ -180,6 +243,13 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   const double gate2 = params.max_correspondence_distance_m * params.max_correspondence_distance_m;
   bool converged = false;
   std::vector<Match> kept;
+  const bool gnc = params.strategy.loss && params.strategy.loss->kind == LossStageKind::kGnc;
+  std::optional<GncSchedule> schedule;
+  if (gnc) {
+    schedule.emplace(params.strategy.loss->kernel, params.strategy.loss->loss().scale,
+                     params.max_iterations);
+  }
+  std::vector<double> gnc_weights;  // of `kept`, in the last iteration
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
     result.iterations = iteration + 1;
     // 1. Associate.
@@ -201,6 +271,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     // 2. Reject.
     kept = matches;
+    gnc_weights.clear();
     if (params.strategy.pcm) {
       Result<std::vector<Match>> filtered =
           pcm_filter(matches, source, target, params, result.timings);
@@ -223,15 +294,24 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     double tp[3] = {t.x(), t.y(), t.z()};
     ceres::Problem problem;
     const Eigen::Matrix3d r0 = q.toRotationMatrix();
-    for (const Match& m : kept) {
-      Eigen::Matrix3d l;
-      if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target],
-                                        r0, &l)) {
-        continue;
-      }
+    std::vector<Eigen::Matrix3d> whitening(kept.size());
+    std::vector<unsigned char> usable(kept.size(), 0);
+    std::vector<double> residual_sq(kept.size(), 0.0);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const Match& m = kept[k];
+      usable[k] = GicpFactor::sqrt_information(source.covariances[m.source],
+                                               target.covariances[m.target], r0, &whitening[k]);
+      const Eigen::Vector3d e = target.points[m.target] - (r0 * source.points[m.source] + t);
+      if (usable[k]) residual_sq[k] = (whitening[k] * e).squaredNorm();
+    }
+    if (gnc) schedule->weights(residual_sq, gnc_weights);
+    const bool m_estimator = params.strategy.loss && !gnc;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      if (!usable[k] || (gnc && !(gnc_weights[k] > 0.0))) continue;
+      const Match& m = kept[k];
+      const Eigen::Matrix3d l = gnc ? std::sqrt(gnc_weights[k]) * whitening[k] : whitening[k];
       ceres::LossFunction* loss =
-          params.strategy.loss ? solvers::make_ceres_loss(params.strategy.loss->loss()).release()
-                               : nullptr;
+          m_estimator ? solvers::make_ceres_loss(params.strategy.loss->loss()).release() : nullptr;
       problem.AddResidualBlock(new GicpFactor(source.points[m.source], target.points[m.target], l),
                                loss, qp, tp);
     }
@@ -241,7 +321,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
                                nullptr, qp, tp);
     }
     if (problem.NumResidualBlocks() == 0) {
-      result.status = Status(StatusCode::kDegenerate, "no match has a usable covariance");
+      result.status =
+          gnc ? Status(StatusCode::kTooFewCorrespondences, "GNC gave every match zero weight")
+              : Status(StatusCode::kDegenerate, "no match has a usable covariance");
       break;
     }
     problem.SetManifold(qp, new ceres::EigenQuaternionManifold);
@@ -264,15 +346,24 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     q = q_new;
     t = t_new;
     converged = dt < params.translation_tolerance_m && dr < params.rotation_tolerance_rad;
+    if (gnc) {
+      converged = converged && schedule->annealed();
+      schedule->anneal();
+    }
   }
   result.T_target_source.linear() = q.toRotationMatrix();
   result.T_target_source.translation() = t;
   result.inliers.clear();
-  for (const Match& m : kept) result.inliers.push_back(m.source);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    // GNC's inliers: the matches it trusts at least half in the last round.
+    if (gnc && k < gnc_weights.size() && !(gnc_weights[k] >= 0.5)) continue;
+    result.inliers.push_back(kept[k].source);
+  }
   // Hessian of the whitened residuals w.r.t. the right perturbation [dt; dtheta].
   Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
   const Eigen::Matrix3d r = q.toRotationMatrix();
-  for (const Match& m : kept) {
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const Match& m = kept[k];
     Eigen::Matrix3d l;
     if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target], r,
                                       &l)) {
@@ -281,7 +372,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     Eigen::Matrix<double, 3, 6> a;
     a.leftCols<3>() = -l * r;  // t <- t + R dt
     a.rightCols<3>() = l * r * geometry::skew(source.points[m.source]);
-    if (params.strategy.loss) {
+    if (gnc) {
+      if (k < gnc_weights.size()) a *= std::sqrt(gnc_weights[k]);
+    } else if (params.strategy.loss) {
       const Eigen::Vector3d e = target.points[m.target] - (r * source.points[m.source] + t);
       a *= std::sqrt(params.strategy.loss->loss().weight((l * e).squaredNorm()));
     }
