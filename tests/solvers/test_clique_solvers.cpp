@@ -127,6 +127,19 @@ std::size_t brute_force_independence(const std::vector<std::uint64_t>& h, std::u
   return best;
 }
 
+// omega(g) for n <= 64: the independence number of its complement.
+std::size_t omega_by_complement(const ConsistencyGraph& g) {
+  const std::size_t n = g.num_vertices();
+  std::vector<std::uint64_t> h(n, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    for (std::size_t v = 0; v < n; ++v) {
+      if (u != v && !g.has_edge(u, v)) h[u] |= std::uint64_t{1} << v;
+    }
+  }
+  const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+  return brute_force_independence(h, all, 0, 0);
+}
+
 TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
   int complement_path = 0;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
@@ -134,14 +147,7 @@ TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
     const std::size_t n = 25 + rng.below(40);
     const double density = 0.85 + 0.149 * rng.uniform();
     const ConsistencyGraph g = test::random_graph(n, density, seed + 500000);
-    std::vector<std::uint64_t> h(n, 0);
-    for (std::size_t u = 0; u < n; ++u) {
-      for (std::size_t v = 0; v < n; ++v) {
-        if (u != v && !g.has_edge(u, v)) h[u] |= std::uint64_t{1} << v;
-      }
-    }
-    const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
-    const std::size_t omega = brute_force_independence(h, all, 0, 0);
+    const std::size_t omega = omega_by_complement(g);
     for (const char* name : {"exact", "exact-colour", "exact-mis"}) {
       const CliqueResult r = solve_max_clique(g, name);
       ASSERT_TRUE(r.status.ok());
@@ -165,14 +171,7 @@ TEST(CliqueSolvers, ColouringSearchWithMaxSatPruningMatchesIndependenceOracle) {
     const std::size_t n = 30 + rng.below(35);
     const double density = 0.8 + 0.15 * rng.uniform();
     const ConsistencyGraph g = test::random_graph(n, density, seed + 700000);
-    std::vector<std::uint64_t> h(n, 0);
-    for (std::size_t u = 0; u < n; ++u) {
-      for (std::size_t v = 0; v < n; ++v) {
-        if (u != v && !g.has_edge(u, v)) h[u] |= std::uint64_t{1} << v;
-      }
-    }
-    const std::uint64_t all = n == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
-    const std::size_t omega = brute_force_independence(h, all, 0, 0);
+    const std::size_t omega = omega_by_complement(g);
     const CliqueResult r = solve_max_clique(g, "exact-colour");
     ASSERT_TRUE(r.status.ok());
     ASSERT_TRUE(g.is_clique(r.vertices)) << "seed " << seed;
