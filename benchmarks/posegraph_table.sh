@@ -11,8 +11,10 @@ concord=${CONCORD:-build/bin/concord}
 strategies=${STRATEGIES:-"none mest:huber mest:cauchy gnc:tls pcm:loop:exact pcm:loop:exact+gnc:tls pcm:loop:exact+mest:cauchy"}
 closures=$("$concord" posegraph --g2o "$graph" --strategy none "$@" --json 2>/dev/null |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["loop_closures"])')
-echo "| wrong closures | strategy | kept | precision | recall | RMSE to outlier-free optimum | seconds |"
-echo "|---|---|---|---|---|---|---|"
+# Precision prints with 4 decimals and the wrong closures kept are counted: at 3 decimals a run
+# keeping a few wrong closures among thousands shows as 1.000.
+echo "| wrong closures | strategy | kept | wrong kept | precision | recall | RMSE to outlier-free optimum | seconds |"
+echo "|---|---|---|---|---|---|---|---|"
 for f in $fractions; do
   k=$(python3 -c "print(round($f / (1 - $f) * $closures))")
   for s in $strategies; do
@@ -20,7 +22,8 @@ for f in $fractions; do
       python3 -c "
 import json, sys
 j = json.load(sys.stdin)
-print('| %d%% (%d) | \`%s\` | %d | %.3f | %.3f | %.3f | %.1f |' % (round(100 * $f), j['injected'], j['strategy'],
-      len(j['kept']), j['precision'], j['recall'], j['ate_to_outlier_free_m'], j['seconds']))"
+kept = len(j['kept'])
+print('| %d%% (%d) | \`%s\` | %d | %d | %.4f | %.4f | %.3f | %.1f |' % (round(100 * $f), j['injected'], j['strategy'],
+      kept, round(kept * (1 - j['precision'])), j['precision'], j['recall'], j['ate_to_outlier_free_m'], j['seconds']))"
   done
 done
