@@ -53,9 +53,9 @@ constexpr double kMaxSatMinDensity = 0.8;
 // 10-25% faster (N = 5000 at 99% outliers: 17 ms vs 41 ms), pruning most of the root at once.
 constexpr double kPositionRootMinDensity = 0.7;
 
-// Live count of a class that unit propagation has satisfied (a vertex of it is chosen): it is
-// never decremented, so it never reads as empty or unit.
-constexpr std::size_t kSatisfied = std::numeric_limits<std::size_t>::max();
+// removed_by_ of the vertex unit propagation chose in a unit class: it was not removed, so a
+// conflict's subset does not follow it (any value >= t would do; this one says what it is).
+constexpr std::size_t kChosen = std::numeric_limits<std::size_t>::max();
 
 class BranchAndBound {
  public:
@@ -277,10 +277,10 @@ class BranchAndBound {
       class_size_[i] = class_start_[i + 1] - class_start_[i];
       if (class_size_[i] == 1) singletons_.push_back(i);
     }
-    reason_words_ = (t + 63) / 64;
+    subset_words_ = (t + 63) / 64;
     live_.resize(t);
     consumed_.assign(t, 0);
-    subset_.assign(reason_words_, 0);
+    subset_.assign(subset_words_, 0);
     units_.reserve(t);
   }
 
@@ -315,11 +315,11 @@ class BranchAndBound {
         const std::size_t member = members_[k];
         if ((alive_[member >> 6] >> (member & 63)) & 1) u = member;
       }
-      // u is chosen: it leaves the live set (it is not its own neighbour), and class j, now
-      // satisfied, is never looked at again. Every vertex still live is adjacent to u.
-      live_[j] = kSatisfied;
+      // u is chosen: it leaves the live set (it is not its own neighbour), so class j, now
+      // satisfied, has no live vertex left and no removal reaches it again. Every vertex still
+      // live is adjacent to u.
       alive_[u >> 6] &= ~(std::uint64_t{1} << (u & 63));
-      removed_by_[u] = kSatisfied;
+      removed_by_[u] = kChosen;
       const std::size_t conflict = remove_non_neighbours(u, j, t);
       if (conflict != t) return conflict;
     }
@@ -343,7 +343,6 @@ class BranchAndBound {
       for (; bits != 0; bits &= bits - 1) {
         const std::size_t u = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
         const std::size_t i = class_of[u];
-        if (live[i] == kSatisfied) continue;
         removed_by[u] = cause;
         if (--live[i] == 0) return i;
         if (live[i] == 1) units_.push_back(i);
@@ -357,7 +356,7 @@ class BranchAndBound {
   // propagation itself records one number per removal). Every member of a class on this path
   // that is not live was removed or chosen in this propagation, so removed_by_ is current.
   void consume_conflict_subset(std::size_t conflict, std::size_t t) {
-    std::fill_n(subset_.data(), reason_words_, 0);
+    std::fill_n(subset_.data(), subset_words_, 0);
     subset_[conflict >> 6] |= std::uint64_t{1} << (conflict & 63);
     units_.assign(1, conflict);  // reused as the path stack
     while (!units_.empty()) {
@@ -512,7 +511,7 @@ class BranchAndBound {
   std::vector<std::size_t> class_of_, removed_by_, class_start_, class_size_, singletons_, members_,
       live_, units_;
   std::vector<unsigned char> consumed_;
-  std::size_t reason_words_ = 0;
+  std::size_t subset_words_ = 0;
   bool use_maxsat_ = false;
   std::uint64_t improve_at_ = 0;  // node count at which the local search runs (0 = never)
   std::vector<std::size_t> initial_;
