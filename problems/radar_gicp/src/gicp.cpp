@@ -301,8 +301,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       const Match& m = kept[k];
       usable[k] = GicpFactor::sqrt_information(source.covariances[m.source],
                                                target.covariances[m.target], r0, &whitening[k]);
-      const Eigen::Vector3d e = target.points[m.target] - (r0 * source.points[m.source] + t);
-      if (usable[k]) residual_sq[k] = (whitening[k] * e).squaredNorm();
+      if (gnc && usable[k]) {  // only GNC weighs by the residual before the solve
+        const Eigen::Vector3d e = target.points[m.target] - (r0 * source.points[m.source] + t);
+        residual_sq[k] = (whitening[k] * e).squaredNorm();
+      }
     }
     if (gnc) schedule->weights(residual_sq, gnc_weights);
     const bool m_estimator = params.strategy.loss && !gnc;
