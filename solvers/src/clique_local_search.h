@@ -2,6 +2,7 @@
 // where the first nodes of the exact search show it will be long (internal header).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,16 @@ struct LocalSearchBudget {
   std::uint64_t max_work = 0;
   double deadline_s = 0.0;  // on the solve's clock, in seconds; 0 = none
 };
+
+// The work the exact solver grants the search for a better incumbent on an n-vertex graph:
+// 25 n^2 visits, at most 5e6. gen400_p0.9_75's 75-clique takes about 1e6 visits (2000 moves of
+// ~500), a quarter of this budget there; the cap keeps the search near 20 ms on any graph
+// (about 4 ns a visit), small against the searches that get this far.
+inline std::uint64_t incumbent_search_work(std::uint64_t n) {
+  constexpr std::uint64_t kWorkPerSquaredVertex = 25;
+  constexpr std::uint64_t kMaxWork = 5000000;
+  return n > kMaxWork ? kMaxWork : std::min(kWorkPerSquaredVertex * n * n, kMaxWork);
+}
 
 // Plateau search in the manner of Grosso, Locatelli & Pullan's iterated local search and
 // DLS-MC (without vertex penalties). From `start` (a clique), each move adds a vertex adjacent

@@ -5,13 +5,13 @@
 //    larger clique and are dropped.
 // 2. The rest are renumbered so that the last-removed (densest) vertices come first, and the
 //    search runs on their bitset rows. The root branches on each vertex with its neighbours at
-//    earlier positions (expand_root). Every other node greedily colours its candidate set P
-//    (colour classes are independent sets, so a clique takes at most one vertex per class) and
-//    branches on vertices from the highest colour down, pruning as soon as
-//    |C| + colour <= |best|. In dense graphs the branching vertices are then filtered by MaxSAT
-//    reasoning (Li & Quan's MaxCLQ): unit propagation over the kept classes shows for many of
-//    them that they cannot extend the clique beyond the incumbent, so they need no branch
-//    (prune_by_unit_propagation); in the others Re-NUMBER moves some into kept classes.
+//    earlier positions (expand_root_by_position). Every other node greedily colours its candidate
+//    set P (colour classes are independent sets, so a clique takes at most one vertex per class)
+//    and branches on vertices from the highest colour down, pruning as soon as |C| + colour <=
+//    |best|. In dense graphs the branching vertices are then filtered by MaxSAT reasoning (Li &
+//    Quan's MaxCLQ): unit propagation over the kept classes shows for many of them that they cannot
+//    extend the clique beyond the incumbent, so they need no branch (prune_by_unit_propagation); in
+//    the others Re-NUMBER moves some into kept classes.
 // 3. Anytime: the clock is read every 256 nodes. When the limit hits, the best clique found is
 //    returned with a valid upper bound: every unseen clique ends at a root position not yet
 //    done, and those positions' bounds are known.
@@ -531,12 +531,6 @@ class BranchAndBound {
 // 5000), so the local search never delays them; DIMACS instances that take longer are where a weak
 // incumbent costs most (gen400_p0.9_75: greedy finds 47 of 75).
 constexpr std::uint64_t kProbeNodes = 20000;
-// Local-search work (vertex visits, clique_local_search.h) per squared vertex count, and its
-// cap. gen400_p0.9_75's 75-clique takes about 1e6 visits (2000 moves of ~500), a quarter of
-// this budget there; the cap keeps the search near 20 ms on any graph (about 4 ns a visit),
-// small against the searches that get this far.
-constexpr std::uint64_t kLocalSearchWorkPerSquaredVertex = 25;
-constexpr std::uint64_t kLocalSearchWork = 5000000;
 
 // The status of a search stopped by its time limit or node budget, naming which.
 Status budget_status(const CliqueOptions& options, std::uint64_t nodes) {
@@ -580,7 +574,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     BranchAndBound search(graph, candidates, lower, core_bound, remaining_time, options.node_limit);
     const std::uint64_t n = graph.num_vertices();
     LocalSearchBudget budget;
-    budget.max_work = std::min(kLocalSearchWorkPerSquaredVertex * n * n, kLocalSearchWork);
+    budget.max_work = incumbent_search_work(n);
     budget.deadline_s = options.time_limit_s;
     search.improve_incumbent_after(kProbeNodes, result.vertices, budget, clock);
     search.run();

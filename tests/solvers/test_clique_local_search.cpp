@@ -42,8 +42,7 @@ TEST(CliqueLocalSearch, FindsThePlantedCliqueGreedyMisses) {
   const std::vector<std::size_t> start = solve_max_clique(g->graph, "greedy").vertices;
   ASSERT_LT(start.size(), 75u);
   LocalSearchBudget budget;
-  const std::uint64_t n = g->graph.num_vertices();
-  budget.max_work = 25 * n * n;  // the exact solver's budget
+  budget.max_work = incumbent_search_work(g->graph.num_vertices());  // the exact solver's
   const std::vector<std::size_t> found = local_search_clique(g->graph, start, budget, Stopwatch());
   EXPECT_TRUE(g->graph.is_clique(found));
   EXPECT_EQ(found.size(), 75u);  // omega (OMEGA.tsv)
