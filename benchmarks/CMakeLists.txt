@@ -18,3 +18,7 @@ concord_target_defaults(radar_pairs)
 add_executable(bench_loop_invariant bench_loop_invariant.cpp)
 target_link_libraries(bench_loop_invariant PRIVATE concord_pose_graph benchmark::benchmark)
 concord_target_defaults(bench_loop_invariant)
+
+add_executable(velodyne_gicp velodyne_gicp.cpp)
+target_link_libraries(velodyne_gicp PRIVATE concord_radar_gicp concord_pcl_gicp concord_io)
+concord_target_defaults(velodyne_gicp)

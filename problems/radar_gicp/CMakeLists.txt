@@ -2,6 +2,7 @@
 concord_add_library(radar_gicp ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/point_covariance.cpp
   src/gicp_factor.cpp
+  src/registration_cost.cpp
   src/gicp.cpp
   src/ego_velocity.cpp
   src/odometry.cpp

@@ -1,4 +1,5 @@
 // `concord register --source A --target B [--method gicp|gicp-pcm|pcl-gicp] [--strategy STR]
+//  [--cost gicp|point-to-plane|point-to-point]
 //  [--voxel LEAF_M] [--max-correspondence-distance M] [--neighbors K] [--initial FILE] [--json]`
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -19,7 +20,7 @@ namespace concord::cli {
 namespace {
 
 struct RegisterArgs {
-  std::string source, target, method = "gicp", strategy, initial;
+  std::string source, target, method = "gicp", strategy, initial, cost = "gicp";
   double voxel_m = 0.0;
   double max_distance_m = 1.0;
   int neighbors = 10;
@@ -60,6 +61,12 @@ int run_register(const RegisterArgs& args) {
   Result<RejectionStrategy> strategy = RejectionStrategy::parse(strategy_text);
   if (!strategy.ok()) return report_error(strategy.status());
   params.strategy = *strategy;
+  Result<radar_gicp::RegistrationCost> cost = radar_gicp::parse_registration_cost(args.cost);
+  if (!cost.ok()) return report_error(cost.status());
+  if (args.method == "pcl-gicp" && *cost != radar_gicp::RegistrationCost::kGicp) {
+    return report_error(invalid_argument("--cost applies to concord's registration, not pcl-gicp"));
+  }
+  params.cost = *cost;
   if (Status s = params.validate(); !s.ok()) return report_error(s);
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
   if (!args.initial.empty()) {
@@ -115,6 +122,7 @@ int run_register(const RegisterArgs& args) {
     out["iterations"] = r.iterations;
     out["method"] = args.method;
     out["strategy"] = method_label;
+    out["cost"] = args.method == "pcl-gicp" ? std::string("gicp") : args.cost;
     out["status"] = std::string(to_string(r.status.code()));
     out["degenerate"] = r.degenerate;
     out["source_points"] = source_points;
@@ -124,9 +132,12 @@ int run_register(const RegisterArgs& args) {
     print_json(out);
     return kExitOk;
   }
-  std::cout << "T_target_source (" << method_label << ", " << r.iterations << " iterations, "
-            << r.inliers.size() << "/" << r.correspondences << " matches kept, "
-            << fixed(seconds * 1e3, 1) << " ms):\n";
+  std::cout << "T_target_source (" << method_label
+            << (params.cost == radar_gicp::RegistrationCost::kGicp
+                    ? std::string()
+                    : ", " + std::string(radar_gicp::to_string(params.cost)))
+            << ", " << r.iterations << " iterations, " << r.inliers.size() << "/"
+            << r.correspondences << " matches kept, " << fixed(seconds * 1e3, 1) << " ms):\n";
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 4; ++col) std::cout << (col ? " " : "  ") << fixed(m(row, col), 6);
     std::cout << "\n";
@@ -148,6 +159,8 @@ void add_register_command(CLI::App& app, Action& action) {
   cmd->add_option(
       "--strategy", args->strategy,
       "Rejection strategy (default: none for gicp, pcm:mahalanobis:exact for gicp-pcm)");
+  cmd->add_option("--cost", args->cost, "Per-match cost: gicp | point-to-plane | point-to-point")
+      ->capture_default_str();
   cmd->add_option("--voxel", args->voxel_m, "Voxel leaf size in m (0 = none)")
       ->capture_default_str();
   cmd->add_option("--max-correspondence-distance", args->max_distance_m, "Association gate (m)")

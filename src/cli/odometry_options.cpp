@@ -20,6 +20,8 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
       ->capture_default_str();
   command.add_option("--max-iterations", p.gicp.max_iterations, "ICP iterations per scan")
       ->capture_default_str();
+  command.add_option("--cost", o.cost, "Per-match cost: gicp | point-to-plane | point-to-point")
+      ->capture_default_str();
   command
       .add_option("--epsilon", p.gicp.euclidean_epsilon_m,
                   "Default threshold (m) of the euclidean invariant")
@@ -43,6 +45,9 @@ Result<radar_gicp::OdometryParams> to_odometry_params(const OdometryOptions& o) 
   Result<radar_gicp::OdometryMode> mode = radar_gicp::parse_odometry_mode(o.mode);
   if (!mode.ok()) return mode.status();
   params.mode = *mode;
+  Result<radar_gicp::RegistrationCost> cost = radar_gicp::parse_registration_cost(o.cost);
+  if (!cost.ok()) return cost.status();
+  params.gicp.cost = *cost;
   if (Status s = params.validate(); !s.ok()) return s;
   return params;
 }
@@ -56,6 +61,7 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["keyframe_distance_m"] = p.keyframe_distance_m;
   settings["gate_m"] = p.gicp.max_correspondence_distance_m;
   settings["max_iterations"] = p.gicp.max_iterations;
+  settings["cost"] = std::string(radar_gicp::to_string(p.gicp.cost));
   settings["euclidean_epsilon_m"] = p.gicp.euclidean_epsilon_m;
   settings["mahalanobis_tau"] = p.gicp.mahalanobis_tau;
   settings["association_sigma_m"] = p.gicp.association_sigma_m;

@@ -15,9 +15,10 @@ class App;
 namespace concord::cli {
 
 // The command-line options write straight into `params`, so its defaults are the only ones and
-// `--help` shows them; only the mode passes through text.
+// `--help` shows them; only the mode and the cost pass through text.
 struct OdometryOptions {
   std::string mode = radar_gicp::to_string(radar_gicp::OdometryParams{}.mode);
+  std::string cost{radar_gicp::to_string(radar_gicp::OdometryParams{}.gicp.cost)};
   radar_gicp::OdometryParams params;
 };
 

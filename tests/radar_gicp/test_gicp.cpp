@@ -73,6 +73,49 @@ TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
   }
 }
 
+// Every cost variant (registration_cost.h) recovers the motion on the structured scene, with
+// and without a robust kernel; a single plane leaves point-to-plane (and GICP) three
+// unconstrained directions (in-plane translation, rotation about the normal), which the
+// degeneracy report must show.
+TEST(Gicp, EveryCostRecoversTheMotionAndPointToPlaneSeesAPlaneIsDegenerate) {
+  const PointCloud target = structured_scene(3, 0.01);
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(0.3, -0.2, 0.05) * Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitZ());
+  const PointCloud source = transformed(structured_scene(3, 0.01), truth.inverse());
+  const CovarianceParams cp;
+  const Result<PreparedCloud> s = prepare_cloud(source, cp), t = prepare_cloud(target, cp);
+  ASSERT_TRUE(s.ok() && t.ok());
+  for (RegistrationCost cost : {RegistrationCost::kGicp, RegistrationCost::kPointToPlane,
+                                RegistrationCost::kPointToPoint}) {
+    for (const char* strategy : {"none", "mest:cauchy"}) {
+      GicpParams params;
+      params.cost = cost;
+      params.strategy = *RejectionStrategy::parse(strategy);
+      const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
+      const std::string label = std::string(to_string(cost)) + " " + strategy;
+      EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
+          << label << ": " << r.status.to_string();
+      const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+      EXPECT_LT(error.translation().norm(), 0.01) << label;
+      EXPECT_LT(geometry::rotation_angle(error.linear()), 0.1 * M_PI / 180) << label;
+      EXPECT_FALSE(r.degenerate) << label;
+    }
+  }
+  Rng rng(4);
+  PointCloud plane;
+  for (int i = 0; i < 800; ++i)
+    plane.points.emplace_back(rng.uniform(0, 20), rng.uniform(-10, 10), 0.0);
+  const Result<PreparedCloud> p = prepare_cloud(plane, cp);
+  ASSERT_TRUE(p.ok());
+  GicpParams params;
+  params.cost = RegistrationCost::kPointToPlane;
+  const GicpResult r = align(*p, *p, Eigen::Isometry3d::Identity(), params);
+  EXPECT_TRUE(r.degenerate);
+  // Exactly three directions carry the information: z, roll, pitch.
+  EXPECT_LT(r.hessian_eigenvalues(2), 1e-6 * r.hessian_eigenvalues(5));
+  EXPECT_GT(r.hessian_eigenvalues(3), 1e-4 * r.hessian_eigenvalues(5));
+}
+
 // A moving object: a dense block seen in both clouds but displaced 0.5 m along x between
 // them, inside the association gate. Least squares averages it into the pose; GNC-TLS (and
 // PCM before it) must reject it and land on the static scene's motion.

@@ -1,12 +1,12 @@
-#include <gtest/gtest.h>
-
 #include <ceres/ceres.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 
 #include "concord/core/random.h"
 #include "concord/radar_gicp/gicp_factor.h"
 #include "concord/radar_gicp/point_covariance.h"
+#include "concord/radar_gicp/registration_cost.h"
 #include "support/test_support.h"
 
 namespace concord::radar_gicp {
@@ -83,7 +83,59 @@ TEST(GicpFactor, SqrtInformationWhitens) {
   ASSERT_TRUE(GicpFactor::sqrt_information(cp, cq, r, &l));
   const Eigen::Matrix3d combined = cq + r * cp * r.transpose();
   EXPECT_TRUE((l * combined * l.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
-  EXPECT_FALSE(GicpFactor::sqrt_information(Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), r, &l));
+  EXPECT_FALSE(
+      GicpFactor::sqrt_information(Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), r, &l));
+}
+
+// Each cost's whitening against its definition written out (registration_cost.h), at random
+// covariances, normals and rotations.
+TEST(RegistrationCost, WhiteningMatchesEachDefinition) {
+  Rng rng(5);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Matrix3d cp = test::random_covariance(rng, 0.01, 0.5);
+    const Eigen::Matrix3d cq = test::random_covariance(rng, 0.01, 0.5);
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(rng.uniform(-3, 3),
+                          Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized())
+            .toRotationMatrix();
+    const Eigen::Vector3d normal = 3.0 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Vector3d e(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Matrix3d c = cq + r * cp * r.transpose();
+    Eigen::Matrix3d l;
+    // GICP: the Mahalanobis norm of e under C.
+    ASSERT_TRUE(match_whitening(RegistrationCost::kGicp, cp, cq, normal, r, &l));
+    EXPECT_NEAR((l * e).squaredNorm(), e.dot(c.inverse() * e), 1e-9 * e.dot(c.inverse() * e));
+    // Point-to-plane: one residual, the distance along the unit normal in its own sigmas.
+    ASSERT_TRUE(match_whitening(RegistrationCost::kPointToPlane, cp, cq, normal, r, &l));
+    const Eigen::Vector3d n = normal.normalized();
+    const Eigen::Vector3d residual = l * e;
+    EXPECT_NEAR(residual(0) * residual(0), std::pow(n.dot(e), 2) / n.dot(c * n), 1e-9);
+    EXPECT_EQ(residual(1), 0.0);
+    EXPECT_EQ(residual(2), 0.0);
+    // Point-to-point: the Euclidean distance over the mean standard deviation.
+    ASSERT_TRUE(match_whitening(RegistrationCost::kPointToPoint, cp, cq, normal, r, &l));
+    EXPECT_NEAR((l * e).squaredNorm(), e.squaredNorm() / (c.trace() / 3.0), 1e-9);
+  }
+  Eigen::Matrix3d l;
+  const Eigen::Matrix3d cov = 0.1 * Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(match_whitening(RegistrationCost::kPointToPlane, cov, cov, Eigen::Vector3d::Zero(),
+                               Eigen::Matrix3d::Identity(), &l))
+      << "no normal, no point-to-plane residual";
+  EXPECT_FALSE(match_whitening(RegistrationCost::kPointToPoint, Eigen::Matrix3d::Zero(),
+                               Eigen::Matrix3d::Zero(), Eigen::Vector3d::UnitZ(),
+                               Eigen::Matrix3d::Identity(), &l));
+}
+
+TEST(RegistrationCost, NamesRoundTripAndUnknownNamesListTheValidOnes) {
+  for (RegistrationCost cost : {RegistrationCost::kGicp, RegistrationCost::kPointToPlane,
+                                RegistrationCost::kPointToPoint}) {
+    const Result<RegistrationCost> parsed = parse_registration_cost(to_string(cost));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, cost);
+  }
+  const Result<RegistrationCost> bad = parse_registration_cost("plane");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("point-to-plane"), std::string::npos);
 }
 
 TEST(PointCovariance, PlaneRegularisedOnAPlane) {
@@ -93,7 +145,10 @@ TEST(PointCovariance, PlaneRegularisedOnAPlane) {
   }
   const geometry::KdTree tree(points);
   CovarianceParams params;
-  const std::vector<Eigen::Matrix3d> covs = estimate_covariances(points, tree, params);
+  std::vector<Eigen::Vector3d> normals;
+  const std::vector<Eigen::Matrix3d> covs = estimate_covariances(points, tree, params, &normals);
+  ASSERT_EQ(normals.size(), points.size());
+  for (const Eigen::Vector3d& n : normals) EXPECT_NEAR(std::abs(n.z()), 1.0, 1e-9);
   for (const Eigen::Matrix3d& c : covs) {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
     // Normal along z with relative variance plane_epsilon.

@@ -170,7 +170,7 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
   out.tree = geometry::KdTree(out.points);
   CovarianceParams surface = params;
   surface.add_measurement = false;
-  out.covariances = estimate_covariances(out.points, out.tree, surface);
+  out.covariances = estimate_covariances(out.points, out.tree, surface, &out.normals);
   if (params.add_measurement && !measurement_covariances.empty()) {
     for (std::size_t i = 0; i < out.points.size(); ++i) {
       out.covariances[i] += measurement_covariances[i];
@@ -299,8 +299,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     std::vector<double> residual_sq(kept.size(), 0.0);
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const Match& m = kept[k];
-      usable[k] = GicpFactor::sqrt_information(source.covariances[m.source],
-                                               target.covariances[m.target], r0, &whitening[k]);
+      usable[k] =
+          match_whitening(params.cost, source.covariances[m.source], target.covariances[m.target],
+                          target.normals[m.target], r0, &whitening[k]);
       if (gnc && usable[k]) {  // only GNC weighs by the residual before the solve
         const Eigen::Vector3d e = target.points[m.target] - (r0 * source.points[m.source] + t);
         residual_sq[k] = (whitening[k] * e).squaredNorm();
@@ -325,7 +326,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     if (problem.NumResidualBlocks() == 0) {
       result.status =
           gnc ? Status(StatusCode::kTooFewCorrespondences, "GNC gave every match zero weight")
-              : Status(StatusCode::kDegenerate, "no match has a usable covariance");
+              : Status(StatusCode::kDegenerate, std::string("no match has a usable ") +
+                                                    (params.cost == RegistrationCost::kPointToPlane
+                                                         ? "target normal and covariance"
+                                                         : "covariance"));
       break;
     }
     problem.SetManifold(qp, new ceres::EigenQuaternionManifold);
@@ -367,8 +371,8 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const Match& m = kept[k];
     Eigen::Matrix3d l;
-    if (!GicpFactor::sqrt_information(source.covariances[m.source], target.covariances[m.target], r,
-                                      &l)) {
+    if (!match_whitening(params.cost, source.covariances[m.source], target.covariances[m.target],
+                         target.normals[m.target], r, &l)) {
       continue;
     }
     Eigen::Matrix<double, 3, 6> a;

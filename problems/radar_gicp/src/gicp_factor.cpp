@@ -13,9 +13,9 @@ Eigen::Matrix<double, 3, 4> rotate_point_jacobian(const Eigen::Quaterniond& q,
   const double w = q.w();
   const Eigen::Vector3d v = q.vec();
   Eigen::Matrix<double, 3, 4> j;
-  j.leftCols<3>() = -2.0 * w * geometry::skew(p) +
-                    2.0 * (v.dot(p) * Eigen::Matrix3d::Identity() + v * p.transpose() -
-                           2.0 * p * v.transpose());
+  j.leftCols<3>() =
+      -2.0 * w * geometry::skew(p) +
+      2.0 * (v.dot(p) * Eigen::Matrix3d::Identity() + v * p.transpose() - 2.0 * p * v.transpose());
   j.col(3) = 2.0 * v.cross(p);
   return j;
 }

@@ -18,8 +18,10 @@ Status CovarianceParams::validate() const {
 
 std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
                                                   const geometry::KdTree& tree,
-                                                  const CovarianceParams& params) {
+                                                  const CovarianceParams& params,
+                                                  std::vector<Eigen::Vector3d>* normals) {
   std::vector<Eigen::Matrix3d> out(points.size());
+  if (normals != nullptr) normals->assign(points.size(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::vector<geometry::Neighbor> nn =
         tree.knn(points[i], static_cast<std::size_t>(params.k_neighbors));
@@ -45,6 +47,7 @@ std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vecto
     } else {
       const Eigen::Vector3d values(params.plane_epsilon * in_plane, in_plane, in_plane);
       cov = eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
+      if (normals != nullptr) (*normals)[i] = eig.eigenvectors().col(0);
     }
     if (params.add_measurement) cov += radar::measurement_covariance(points[i], params.noise);
     out[i] = cov;

@@ -15,6 +15,7 @@
 #include "concord/geometry/kdtree.h"
 #include "concord/geometry/point_cloud.h"
 #include "concord/radar_gicp/point_covariance.h"
+#include "concord/radar_gicp/registration_cost.h"
 
 namespace concord::radar_gicp {
 
@@ -28,6 +29,8 @@ struct PreparedCloud {
   // what the uncertainty-aware PCM invariant uses, since the surface covariance describes where
   // on a plane a point might be, not how far a detection is from where it was measured.
   std::vector<Eigen::Matrix3d> measurement_covariances;
+  // Surface normals (zero where a point has no plane), for the point-to-plane cost.
+  std::vector<Eigen::Vector3d> normals;
   geometry::KdTree tree;
   std::size_t size() const { return points.size(); }
 };
@@ -59,17 +62,20 @@ struct GicpParams {
   double translation_tolerance_m = 1e-4;       // converged when the update is below both
   double rotation_tolerance_rad = 1e-5;
   int min_correspondences = 6;
+  // The per-match cost (registration_cost.h): GICP by default; point-to-plane and
+  // point-to-point for comparison.
+  RegistrationCost cost = RegistrationCost::kGicp;
   RejectionStrategy strategy;  // default: none (plain GICP)
   // PCM settings used when the strategy has a pcm stage.
   double euclidean_epsilon_m = 0.5;  // default threshold of the euclidean invariant
-  double mahalanobis_tau = 6.63;     // default threshold of the mahalanobis invariant (chi2(1) 0.99)
+  double mahalanobis_tau = 6.63;  // default threshold of the mahalanobis invariant (chi2(1) 0.99)
   // The mahalanobis invariant's per-point covariance is the measurement covariance plus
   // association_sigma_m^2 I: a nearest neighbour is another detection of the same surface, off
   // from the true point by up to half the target's point spacing. 0.25 m is half the spacing of
   // a radar submap at 30-50 m (1 deg rays, several keyframes); lower it for dense lidar targets.
   double association_sigma_m = 0.25;
-  std::size_t max_graph_size = 600;  // matches tested pairwise at most (deterministic stride)
-  double clique_time_limit_s = 0.05; // per iteration; the best clique so far is used
+  std::size_t max_graph_size = 600;   // matches tested pairwise at most (deterministic stride)
+  double clique_time_limit_s = 0.05;  // per iteration; the best clique so far is used
   std::optional<MotionPrior> motion_prior;  // unset: geometry only (the paper configuration)
   Status validate() const;
 };

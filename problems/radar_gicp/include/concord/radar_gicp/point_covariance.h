@@ -14,19 +14,23 @@
 namespace concord::radar_gicp {
 
 struct CovarianceParams {
-  int k_neighbors = 10;              // neighbours for the surface covariance (incl. the point)
-  double plane_epsilon = 1e-3;       // the flat axis' variance relative to the in-plane ones
-  double surface_scale_m2 = 0.0;     // 0: keep the in-plane variance of the neighbourhood; >0:
-                                     // set it to this (m^2)
-  bool add_measurement = false;      // add the radar measurement covariance of each point
-  radar::RadarNoise noise;           // used when add_measurement
+  int k_neighbors = 10;           // neighbours for the surface covariance (incl. the point)
+  double plane_epsilon = 1e-3;    // the flat axis' variance relative to the in-plane ones
+  double surface_scale_m2 = 0.0;  // 0: keep the in-plane variance of the neighbourhood; >0:
+                                  // set it to this (m^2)
+  bool add_measurement = false;   // add the radar measurement covariance of each point
+  radar::RadarNoise noise;        // used when add_measurement
   Status validate() const;
 };
 
 // One 3x3 covariance per point (sensor frame of the points). Points with fewer than 3
-// neighbours get an isotropic covariance of the neighbourhood scale.
+// neighbours get an isotropic covariance of the neighbourhood scale. When `normals` is given it
+// receives each point's surface normal (the neighbourhood's axis of least spread, unit length,
+// sign arbitrary; zero where there is no plane: fewer than 3 neighbours), which the
+// point-to-plane cost uses.
 std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
                                                   const geometry::KdTree& tree,
-                                                  const CovarianceParams& params);
+                                                  const CovarianceParams& params,
+                                                  std::vector<Eigen::Vector3d>* normals = nullptr);
 
 }  // namespace concord::radar_gicp
