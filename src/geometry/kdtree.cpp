@@ -8,98 +8,165 @@ namespace {
 constexpr std::uint32_t kLeafSize = 8;
 
 // Orders neighbours by distance, then index: the deterministic tie-break.
-bool closer(const Neighbor& a, const Neighbor& b) {
+inline bool closer(const Neighbor& a, const Neighbor& b) {
   return a.squared_distance < b.squared_distance ||
          (a.squared_distance == b.squared_distance && a.index < b.index);
 }
 
+// The cell distance is summed in a different order from a point's squared norm, so it may round
+// up by a few ulps; a cell exactly at the bound (a tie) must still be visited.
+constexpr double kCellSlack = 1.0 + 1e-12;
+
 }  // namespace
 
-KdTree::KdTree(const std::vector<Eigen::Vector3d>& points) : points_(points) {
-  order_.resize(points_.size());
-  for (std::uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
-  nodes_.reserve(2 * points_.size() / kLeafSize + 2);
-  if (!points_.empty()) build(0, static_cast<std::uint32_t>(points_.size()));
+KdTree::KdTree(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<std::uint32_t> order(points.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  nodes_.reserve(2 * points.size() / kLeafSize + 2);
+  if (!points.empty()) build(points, order, 0, static_cast<std::uint32_t>(points.size()));
+  leaf_points_.reserve(points.size());
+  for (const std::uint32_t i : order) leaf_points_.push_back(points[i]);
+  leaf_index_ = std::move(order);
+  leaf_position_.resize(leaf_index_.size());
+  for (std::uint32_t i = 0; i < leaf_index_.size(); ++i) leaf_position_[leaf_index_[i]] = i;
 }
 
-std::int32_t KdTree::build(std::uint32_t begin, std::uint32_t end) {
+std::int32_t KdTree::build(const std::vector<Eigen::Vector3d>& points,
+                           std::vector<std::uint32_t>& order, std::uint32_t begin,
+                           std::uint32_t end) {
   const auto id = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back({begin, end});
   if (end - begin <= kLeafSize) return id;
-  Eigen::Vector3d lo = points_[order_[begin]], hi = lo;
+  Eigen::Vector3d lo = points[order[begin]], hi = lo;
   for (std::uint32_t i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(points_[order_[i]]);
-    hi = hi.cwiseMax(points_[order_[i]]);
+    lo = lo.cwiseMin(points[order[i]]);
+    hi = hi.cwiseMax(points[order[i]]);
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   if (hi[axis] == lo[axis]) return id;  // all points equal: keep as one leaf
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                    [&](std::uint32_t a, std::uint32_t b) {
-                     return points_[a][axis] < points_[b][axis] ||
-                            (points_[a][axis] == points_[b][axis] && a < b);
+                     return points[a][axis] < points[b][axis] ||
+                            (points[a][axis] == points[b][axis] && a < b);
                    });
-  const double split = points_[order_[mid]][axis];
-  const std::int32_t left = build(begin, mid);
-  const std::int32_t right = build(mid, end);
-  nodes_[static_cast<std::size_t>(id)].axis = axis;
-  nodes_[static_cast<std::size_t>(id)].split = split;
-  nodes_[static_cast<std::size_t>(id)].left = left;
-  nodes_[static_cast<std::size_t>(id)].right = right;
+  const double split = points[order[mid]][axis];
+  const std::int32_t left = build(points, order, begin, mid);
+  const std::int32_t right = build(points, order, mid, end);
+  Node& node = nodes_[static_cast<std::size_t>(id)];
+  node.axis = axis;
+  node.split = split;
+  node.left = left;
+  node.right = right;
   return id;
 }
 
 template <class Visitor>
-void KdTree::search(std::int32_t id, const Eigen::Vector3d& q, Visitor& visit,
-                    double& bound) const {
+void KdTree::search(std::int32_t id, const Eigen::Vector3d& q, Visitor& visit, double& bound,
+                    double offset[3]) const {
   const Node& node = nodes_[static_cast<std::size_t>(id)];
   if (node.axis < 0) {
     for (std::uint32_t i = node.begin; i < node.end; ++i) {
-      const std::uint32_t index = order_[i];
-      visit(Neighbor{index, (points_[index] - q).squaredNorm()}, bound);
+      const double d2 = (leaf_points_[i] - q).squaredNorm();
+      if (d2 <= bound) visit(Neighbor{leaf_index_[i], d2}, bound);
     }
     return;
   }
   const double delta = q[node.axis] - node.split;
   const std::int32_t near = delta < 0.0 ? node.left : node.right;
   const std::int32_t far = delta < 0.0 ? node.right : node.left;
-  search(near, q, visit, bound);
-  // Points equal to the split value sit on either side, so the far side is visited on a tie.
-  if (delta * delta <= bound) search(far, q, visit, bound);
+  search(near, q, visit, bound, offset);
+  // The far cell lies beyond the split plane: its distance along this axis is |delta| (at least
+  // the parent cell's, since the split lies inside the parent). Points equal to the split value
+  // sit on either side, so the far side is visited on a tie.
+  const double saved = offset[node.axis];
+  offset[node.axis] = delta;
+  const double cell2 = offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2];
+  if (cell2 <= bound * kCellSlack) search(far, q, visit, bound, offset);
+  offset[node.axis] = saved;
 }
 
 std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, std::size_t k) const {
-  std::vector<Neighbor> heap;  // max-heap by `closer`: the worst kept neighbour on top
-  if (k == 0 || points_.empty()) return heap;
-  heap.reserve(k + 1);
-  double bound = std::numeric_limits<double>::infinity();
-  auto visit = [&](const Neighbor& n, double& b) {
-    if (heap.size() == k && !closer(n, heap.front())) return;
-    heap.push_back(n);
-    std::push_heap(heap.begin(), heap.end(), closer);
-    if (heap.size() > k) {
-      std::pop_heap(heap.begin(), heap.end(), closer);
-      heap.pop_back();
-    }
-    if (heap.size() == k) b = heap.front().squared_distance;
-  };
-  search(0, query, visit, bound);
-  std::sort_heap(heap.begin(), heap.end(), closer);
-  return heap;
+  std::vector<Neighbor> out;
+  knn(query, k, out);
+  return out;
 }
 
-Neighbor KdTree::nearest(const Eigen::Vector3d& query, double max_distance) const {
+void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const {
+  out.clear();
+  k = std::min(k, leaf_points_.size());
+  if (k == 0) return;
+  out.reserve(k);
+  double bound = std::numeric_limits<double>::infinity();  // the k-th distance once k are found
+  // Depth first without recursion: each pending far cell carries its own axis offsets and is
+  // re-checked against the bound when popped (the bound only shrinks meanwhile).
+  struct Pending {
+    std::int32_t node;
+    double offset[3];
+    double cell2;
+  };
+  Pending stack[64];  // depth <= log2(n / kLeafSize) + 1 < 64 for any 32-bit index
+  int top = 0;
+  stack[top++] = {0, {0.0, 0.0, 0.0}, 0.0};
+  while (top > 0) {
+    Pending cell = stack[--top];
+    if (cell.cell2 > bound * kCellSlack) continue;
+    std::int32_t id = cell.node;
+    // Walk down to the leaf on the query's side, leaving the far sides on the stack.
+    while (nodes_[static_cast<std::size_t>(id)].axis >= 0) {
+      const Node& node = nodes_[static_cast<std::size_t>(id)];
+      const double delta = query[node.axis] - node.split;
+      Pending far{delta < 0.0 ? node.right : node.left,
+                  {cell.offset[0], cell.offset[1], cell.offset[2]},
+                  0.0};
+      far.offset[node.axis] = delta;
+      far.cell2 = far.offset[0] * far.offset[0] + far.offset[1] * far.offset[1] +
+                  far.offset[2] * far.offset[2];
+      if (far.cell2 <= bound * kCellSlack) stack[top++] = far;
+      id = delta < 0.0 ? node.left : node.right;
+    }
+    const Node& leaf = nodes_[static_cast<std::size_t>(id)];
+    for (std::uint32_t i = leaf.begin; i < leaf.end; ++i) {
+      const double d2 = (leaf_points_[i] - query).squaredNorm();
+      if (d2 > bound) continue;
+      const Neighbor n{leaf_index_[i], d2};
+      std::size_t j = out.size();
+      if (j == k) {
+        if (!closer(n, out.back())) continue;
+        --j;  // the worst is dropped
+      } else {
+        out.push_back(n);
+      }
+      // Shift the farther ones back: by distance first, then, among equal distances, by index.
+      for (; j > 0 && out[j - 1].squared_distance > d2; --j) out[j] = out[j - 1];
+      for (; j > 0 && out[j - 1].squared_distance == d2 && out[j - 1].index > n.index; --j) {
+        out[j] = out[j - 1];
+      }
+      out[j] = n;
+      if (out.size() == k) bound = out.back().squared_distance;
+    }
+  }
+}
+
+Neighbor KdTree::nearest(const Eigen::Vector3d& query, double max_distance,
+                         std::uint32_t hint) const {
   Neighbor best{UINT32_MAX, max_distance * max_distance};
-  if (points_.empty()) return best;
+  if (leaf_points_.empty()) return best;
+  if (hint < leaf_position_.size()) {
+    const Neighbor guess{hint, (leaf_points_[leaf_position_[hint]] - query).squaredNorm()};
+    if (guess.squared_distance <= best.squared_distance) best = guess;
+  }
   double bound = best.squared_distance;
   auto visit = [&](const Neighbor& n, double& b) {
-    if (closer(n, best)) {  // the sentinel's index UINT32_MAX loses every tie: the gate is inclusive
+    if (closer(n,
+               best)) {  // the sentinel's index UINT32_MAX loses every tie: the gate is inclusive
       best = n;
       b = n.squared_distance;
     }
   };
-  search(0, query, visit, bound);
+  double offset[3] = {0.0, 0.0, 0.0};
+  search(0, query, visit, bound, offset);
   return best;
 }
 

@@ -11,7 +11,8 @@ namespace {
 std::vector<Neighbor> brute_force_knn(const std::vector<Eigen::Vector3d>& points,
                                       const Eigen::Vector3d& q, std::size_t k) {
   std::vector<Neighbor> all;
-  for (std::uint32_t i = 0; i < points.size(); ++i) all.push_back({i, (points[i] - q).squaredNorm()});
+  for (std::uint32_t i = 0; i < points.size(); ++i)
+    all.push_back({i, (points[i] - q).squaredNorm()});
   std::sort(all.begin(), all.end(), [](const Neighbor& a, const Neighbor& b) {
     return a.squared_distance < b.squared_distance ||
            (a.squared_distance == b.squared_distance && a.index < b.index);
@@ -46,6 +47,13 @@ TEST(KdTree, KnnEqualsBruteForce) {
       }
       const Neighbor nn = tree.nearest(query);
       EXPECT_EQ(nn.index, brute_force_knn(points, query, 1)[0].index);
+      // A hint (any index, near or not, or out of range) never changes the answer, gated or not.
+      const auto hint = static_cast<std::uint32_t>(rng.uniform(0, static_cast<double>(n) + 2));
+      EXPECT_EQ(tree.nearest(query, std::numeric_limits<double>::infinity(), hint).index, nn.index);
+      EXPECT_EQ(tree.nearest(query, std::numeric_limits<double>::infinity(), nn.index).index,
+                nn.index);
+      const Neighbor gated = tree.nearest(query, 3.0);
+      EXPECT_EQ(tree.nearest(query, 3.0, hint).index, gated.index);
     }
   }
 }

@@ -1,7 +1,9 @@
 // KdTree: a static 3D k-d tree for nearest-neighbour association and k-NN covariance
 // estimation in registration. Built once over a point set (median splits on the widest axis,
-// leaves of up to 8 points), queried many times; the results are deterministic (ties broken by
-// the smaller index) and equal a brute-force search.
+// leaves of up to 8 points stored contiguously), queried many times; a subtree is skipped when
+// the distance from the query to its cell (all axes, as in Arya and Mount's incremental
+// distance) exceeds the current bound. The results are deterministic (ties broken by the
+// smaller index) and equal a brute-force search.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,26 +23,35 @@ class KdTree {
   KdTree() = default;
   explicit KdTree(const std::vector<Eigen::Vector3d>& points);
 
-  std::size_t size() const { return points_.size(); }
+  std::size_t size() const { return leaf_points_.size(); }
   // The k nearest points to `query`, closest first (fewer when the tree has fewer points).
   std::vector<Neighbor> knn(const Eigen::Vector3d& query, std::size_t k) const;
+  // The same into `out` (cleared first), so a loop of queries reuses one buffer.
+  void knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const;
   // The nearest point at distance <= max_distance, or index UINT32_MAX when there is none.
+  // `hint`, a point index likely near the answer (the previous ICP iteration's match), only
+  // tightens the search's bound from the start: the result is the same with or without it.
   Neighbor nearest(const Eigen::Vector3d& query,
-                   double max_distance = std::numeric_limits<double>::infinity()) const;
+                   double max_distance = std::numeric_limits<double>::infinity(),
+                   std::uint32_t hint = UINT32_MAX) const;
 
  private:
   struct Node {
-    std::uint32_t begin, end;  // range of order_ for leaves
+    std::uint32_t begin, end;  // range of leaf_points_ for leaves
     std::int32_t left = -1, right = -1;
-    int axis = -1;             // -1 for a leaf
+    int axis = -1;  // -1 for a leaf
     double split = 0.0;
   };
-  std::int32_t build(std::uint32_t begin, std::uint32_t end);
+  std::int32_t build(const std::vector<Eigen::Vector3d>& points, std::vector<std::uint32_t>& order,
+                     std::uint32_t begin, std::uint32_t end);
+  // `offset` holds, per axis, the query's distance to the current cell along that axis.
   template <class Visitor>
-  void search(std::int32_t node, const Eigen::Vector3d& q, Visitor& visit, double& bound) const;
+  void search(std::int32_t node, const Eigen::Vector3d& q, Visitor& visit, double& bound,
+              double offset[3]) const;
 
-  std::vector<Eigen::Vector3d> points_;
-  std::vector<std::uint32_t> order_;
+  std::vector<Eigen::Vector3d> leaf_points_;  // the points in leaf order
+  std::vector<std::uint32_t> leaf_index_;     // their indices in the input
+  std::vector<std::uint32_t> leaf_position_;  // inverse of leaf_index_
   std::vector<Node> nodes_;
 };
 

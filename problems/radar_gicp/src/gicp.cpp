@@ -250,14 +250,17 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
                      params.max_iterations);
   }
   std::vector<double> gnc_weights;  // of `kept`, in the last iteration
+  // Each source point's match in the previous iteration: the k-d tree's starting bound.
+  std::vector<std::uint32_t> previous_match(source.size(), UINT32_MAX);
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
     result.iterations = iteration + 1;
     // 1. Associate.
     const auto association_start = Clock::now();
     std::vector<Match> matches;
     for (std::size_t i = 0; i < source.size(); ++i) {
-      const geometry::Neighbor nn =
-          target.tree.nearest(q * source.points[i] + t, params.max_correspondence_distance_m);
+      const geometry::Neighbor nn = target.tree.nearest(
+          q * source.points[i] + t, params.max_correspondence_distance_m, previous_match[i]);
+      previous_match[i] = nn.index;
       if (nn.index != UINT32_MAX && nn.squared_distance <= gate2) matches.push_back({i, nn.index});
     }
     result.timings.association_s += since(association_start);
@@ -308,15 +311,24 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       }
     }
     if (gnc) schedule->weights(residual_sq, gnc_weights);
+    // An M-estimator's kernel is applied by Ceres per residual block: one block per match.
+    // Otherwise (plain, PCM's clique, GNC's weights folded into L) all matches share one block.
     const bool m_estimator = params.strategy.loss && !gnc;
+    std::vector<GicpBatchFactor::Match> batch;
     for (std::size_t k = 0; k < kept.size(); ++k) {
       if (!usable[k] || (gnc && !(gnc_weights[k] > 0.0))) continue;
       const Match& m = kept[k];
       const Eigen::Matrix3d l = gnc ? std::sqrt(gnc_weights[k]) * whitening[k] : whitening[k];
-      ceres::LossFunction* loss =
-          m_estimator ? solvers::make_ceres_loss(params.strategy.loss->loss()).release() : nullptr;
-      problem.AddResidualBlock(new GicpFactor(source.points[m.source], target.points[m.target], l),
-                               loss, qp, tp);
+      if (m_estimator) {
+        problem.AddResidualBlock(
+            new GicpFactor(source.points[m.source], target.points[m.target], l),
+            solvers::make_ceres_loss(params.strategy.loss->loss()).release(), qp, tp);
+      } else {
+        batch.push_back({source.points[m.source], target.points[m.target], l});
+      }
+    }
+    if (!batch.empty()) {
+      problem.AddResidualBlock(new GicpBatchFactor(std::move(batch)), nullptr, qp, tp);
     }
     if (params.motion_prior) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionPriorCost, 3, 4, 3>(
@@ -334,12 +346,13 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     problem.SetManifold(qp, new ceres::EigenQuaternionManifold);
     ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
+    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     options.max_num_iterations = 10;
     options.num_threads = 1;
     options.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
+
     result.timings.solve_s += since(solve_start);
     const Eigen::Quaterniond q_new = Eigen::Quaterniond(qp[3], qp[0], qp[1], qp[2]).normalized();
     const Eigen::Vector3d t_new(tp[0], tp[1], tp[2]);

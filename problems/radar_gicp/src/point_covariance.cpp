@@ -22,9 +22,10 @@ std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vecto
                                                   std::vector<Eigen::Vector3d>* normals) {
   std::vector<Eigen::Matrix3d> out(points.size());
   if (normals != nullptr) normals->assign(points.size(), Eigen::Vector3d::Zero());
+  std::vector<geometry::Neighbor> nn;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::vector<geometry::Neighbor> nn =
-        tree.knn(points[i], static_cast<std::size_t>(params.k_neighbors));
+    tree.knn(points[i], static_cast<std::size_t>(params.k_neighbors), nn);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const geometry::Neighbor& n : nn) mean += points[n.index];
     mean /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
@@ -34,8 +35,11 @@ std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vecto
       scatter += d * d.transpose();
     }
     scatter /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
+    // The closed-form 3x3 solver: a few times faster than the iterative one, and its loss of
+    // accuracy is confined to nearly equal eigenvalues, where the normal is undefined anyway
+    // and the regularised covariance barely depends on it.
+    eig.computeDirect(scatter);
     Eigen::Matrix3d cov;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
     // In-plane variance: the neighbourhood's own (mean of the two largest eigenvalues), a floor
     // of 1 mm^2 for degenerate neighbourhoods, or the user's fixed scale.
     const double in_plane =

@@ -7,10 +7,12 @@
 // differentiation.
 #pragma once
 
+#include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace concord::radar_gicp {
 
@@ -30,6 +32,26 @@ class GicpFactor final : public ceres::SizedCostFunction<3, 4, 3> {
  private:
   Eigen::Vector3d source_, target_;
   Eigen::Matrix3d sqrt_information_;
+};
+
+// The same residual for many matches stacked in one residual block (3 rows per match), for the
+// matches that carry no robust kernel (plain GICP, PCM's clique, GNC's weights folded into L).
+// Ceres' cost per residual block (bookkeeping, a virtual call, a Jacobian block) is most of an
+// ICP solve over thousands of matches; one block leaves only the arithmetic. A robust kernel is
+// applied by Ceres per residual block, so M-estimator strategies keep one GicpFactor per match.
+class GicpBatchFactor final : public ceres::CostFunction {
+ public:
+  struct Match {
+    Eigen::Vector3d source, target;
+    Eigen::Matrix3d sqrt_information;
+  };
+  explicit GicpBatchFactor(std::vector<Match> matches);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  std::vector<Match> matches_;
 };
 
 // d(R(q) p) / d(qx, qy, qz, qw) for a unit quaternion q (the ambient Jacobian Ceres' quaternion
