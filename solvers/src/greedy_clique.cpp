@@ -13,8 +13,8 @@ std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
   const std::size_t words = graph.words_per_row();
   const std::vector<std::size_t>& core = degeneracy.core_number;
 
-  // rank[v]: position of v when sorted by (core desc, degree desc, index asc).
-  std::vector<std::size_t> by_rank(n), degree(n), rank(n);
+  // by_rank: the vertices sorted by (core desc, degree desc, index asc).
+  std::vector<std::size_t> by_rank(n), degree(n);
   for (std::size_t v = 0; v < n; ++v) degree[v] = graph.degree(v);
   std::iota(by_rank.begin(), by_rank.end(), std::size_t{0});
   std::sort(by_rank.begin(), by_rank.end(), [&](std::size_t a, std::size_t b) {
@@ -22,7 +22,6 @@ std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
     if (degree[a] != degree[b]) return degree[a] > degree[b];
     return a < b;
   });
-  for (std::size_t r = 0; r < n; ++r) rank[by_rank[r]] = r;
 
   std::vector<std::size_t> best(degeneracy.removal_order.begin() +
                                     static_cast<std::ptrdiff_t>(degeneracy.clique_tail_start),
@@ -39,15 +38,12 @@ std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
     clique.assign(1, seed);
     const std::uint64_t* seed_row = graph.row(seed);
     std::copy(seed_row, seed_row + words, candidates.begin());
-    while (true) {
-      std::size_t pick = n;
-      for (std::size_t k = 0; k < words; ++k) {
-        for (std::uint64_t w = candidates[k]; w != 0; w &= w - 1) {
-          const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(w));
-          if (pick == n || rank[u] < rank[pick]) pick = u;
-        }
-      }
-      if (pick == n) break;
+    // Each step adds the best-ranked candidate. Candidates only ever leave the set, so one pass
+    // down the rank order meets them in that order: O(n + |clique| words) per restart instead of
+    // a scan of all candidates per added vertex (dense graphs: clique ~ n).
+    for (std::size_t at = 0; at < n; ++at) {
+      const std::size_t pick = by_rank[at];
+      if ((candidates[pick >> 6] >> (pick & 63) & 1U) == 0) continue;
       clique.push_back(pick);
       const std::uint64_t* row = graph.row(pick);
       for (std::size_t k = 0; k < words; ++k) candidates[k] &= row[k];
