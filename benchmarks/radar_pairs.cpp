@@ -10,6 +10,10 @@
 // with trucks add their moving detections on top. Pairs (k, k + K) every 10 frames of a 60-frame
 // drive per seed; initial guess = ground-truth relative pose perturbed by 0.5 m and 1 deg (an
 // odometry prediction); clouds get k-NN plane covariances plus the radar measurement covariance.
+// `ms median`: preparing both clouds (k-d trees, covariances) plus the registration, one thread
+// (issue #5's speed target: GICP + PCM on one radar scan pair under 5 ms).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,7 +32,7 @@ using namespace concord;
 namespace {
 
 struct Errors {
-  std::vector<double> trans, rot;
+  std::vector<double> trans, rot, ms;  // ms: both clouds' preparation + the registration
   int failures = 0;
 };
 
@@ -53,18 +57,24 @@ int main(int argc, char** argv) {
     if (a == "--seeds") seeds = std::atoi(argv[i + 1]);
     if (a == "--frames-apart") apart = std::atoi(argv[i + 1]);
   }
-  const std::vector<std::string> strategies{
-      "none", "mest:huber", "mest:cauchy", "mest:gm", "mest:tukey",
-      "pcm:euclidean:exact", "pcm:mahalanobis:exact", "pcm:mahalanobis:exact+mest:cauchy"};
+  const std::vector<std::string> strategies{"none",
+                                            "mest:huber",
+                                            "mest:cauchy",
+                                            "mest:gm",
+                                            "mest:tukey",
+                                            "pcm:euclidean:exact",
+                                            "pcm:mahalanobis:exact",
+                                            "pcm:mahalanobis:exact+mest:cauchy"};
   struct Level {
     const char* name;
     double fraction;
     int trucks;
   };
-  const std::vector<Level> levels{{"0%", 0.0, 0}, {"30%", 0.3, 0}, {"60%", 0.6, 0},
-                                  {"30%+trucks", 0.3, 6}};
-  std::printf("| outliers | measured | strategy | pairs | failed | trans mean m | trans median m | "
-              "rot mean deg |\n|---|---|---|---|---|---|---|---|\n");
+  const std::vector<Level> levels{
+      {"0%", 0.0, 0}, {"30%", 0.3, 0}, {"60%", 0.6, 0}, {"30%+trucks", 0.3, 6}};
+  std::printf(
+      "| outliers | measured | strategy | pairs | failed | trans mean m | trans median m | "
+      "rot mean deg | ms median |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Level& level : levels) {
     std::map<std::string, Errors> errors;
     double outlier_sum = 0.0;
@@ -89,14 +99,21 @@ int main(int argc, char** argv) {
                                                  p.radar.sigma_elevation_deg);
       Rng rng(static_cast<std::uint64_t>(seed) * 7919);
       for (int k = 0; k + apart < p.frames; k += 10) {
-        const auto source = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
+        const auto prepare_start = std::chrono::steady_clock::now();
+        const auto source =
+            radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
         const auto target = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp);
+        const double prepare_ms = std::chrono::duration<double, std::milli>(
+                                      std::chrono::steady_clock::now() - prepare_start)
+                                      .count();
         if (!source.ok() || !target.ok()) continue;
-        const Eigen::Isometry3d truth = seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
-                                        seq->groundtruth[static_cast<std::size_t>(k + apart)].T_world_sensor;
+        const Eigen::Isometry3d truth =
+            seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
+            seq->groundtruth[static_cast<std::size_t>(k + apart)].T_world_sensor;
         geometry::Vector6d noise;
         for (int d = 0; d < 3; ++d) noise[d] = 0.5 / std::sqrt(3.0) * rng.normal();
-        for (int d = 3; d < 6; ++d) noise[d] = (1.0 * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
+        for (int d = 3; d < 6; ++d)
+          noise[d] = (1.0 * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
         const Eigen::Isometry3d guess = truth * geometry::se3_from_vector(noise);
         for (const std::string& s : strategies) {
           radar_gicp::GicpParams gp;
@@ -110,15 +127,16 @@ int main(int argc, char** argv) {
           }
           const Eigen::Isometry3d err = truth.inverse() * res.T_target_source;
           e.trans.push_back(err.translation().norm());
+          e.ms.push_back(prepare_ms + 1e3 * res.timings.total_s);
           e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
         }
       }
     }
     for (const std::string& s : strategies) {
       const Errors& e = errors[s];
-      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f | %.3f | %.3f |\n", level.name,
+      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f | %.3f | %.3f | %.2f |\n", level.name,
                   100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures, e.failures,
-                  mean(e.trans), median(e.trans), mean(e.rot));
+                  mean(e.trans), median(e.trans), mean(e.rot), median(e.ms));
     }
   }
   return 0;

@@ -7,7 +7,7 @@ CliqueSolverRegistry& clique_solvers() {
     CliqueSolverRegistry r;
     r.add("exact",
           "proven maximum, anytime: exact-colour, or exact-mis on near-complete graphs "
-          "(complement average degree <= 8)",
+          "(complement average degree <= 8; up to 32 a short exact-mis probe first)",
           [] { return make_exact_clique_solver(ExactMethod::kAuto); });
     r.add("exact-colour", "bitset branch and bound with a colouring bound (MCS/BBMC family)",
           [] { return make_exact_clique_solver(ExactMethod::kColouring); });

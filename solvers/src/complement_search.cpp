@@ -326,11 +326,19 @@ std::size_t complement_edges(const ConsistencyGraph& graph) {
 
 }  // namespace
 
-bool prefers_complement_search(const ConsistencyGraph& graph) {
+ComplementPlan plan_complement_search(const ConsistencyGraph& graph) {
+  const std::size_t n = graph.num_vertices();
+  if (n < 2) return ComplementPlan::kSkip;
+  const std::size_t twice_edges = 2 * complement_edges(graph);
   // Average complement degree at most 8 (measured in docs/benchmarks.md: below it the reductions
   // and the matching bound settle graphs on which colouring explores millions of nodes).
-  const std::size_t n = graph.num_vertices();
-  return n >= 2 && 2 * complement_edges(graph) <= 8 * n;
+  if (twice_edges <= 8 * n) return ComplementPlan::kSearch;
+  // Up to 32, a short probe: a registration graph (a planted clique of inliers, outliers
+  // consistent with few others) at complement degree 12-18 is settled by the reductions in
+  // 1-11 nodes, 3-5x faster than colouring's few hundred; a random graph there is not, and the
+  // probe's kComplementProbeNodes nodes cost well under a millisecond at n = 200.
+  if (twice_edges <= 32 * n) return ComplementPlan::kProbe;
+  return ComplementPlan::kSkip;
 }
 
 ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,

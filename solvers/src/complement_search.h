@@ -36,8 +36,12 @@ struct ComplementSearchResult {
   std::uint64_t nodes = 0;
 };
 
-// True when the complement is sparse enough for this search to be the better one.
-bool prefers_complement_search(const ConsistencyGraph& graph);
+// How `exact` uses this search on a graph, by the complement's average degree: skip it (dense
+// complement: colouring), probe it with a node budget of kComplementProbeNodes and fall back to
+// colouring if the probe does not settle the graph, or search with it alone (sparse complement).
+enum class ComplementPlan { kSkip, kProbe, kSearch };
+ComplementPlan plan_complement_search(const ConsistencyGraph& graph);
+inline constexpr std::uint64_t kComplementProbeNodes = 32;
 
 // Searches for a clique larger than lower_bound until `clock` reaches options.time_limit_s or
 // options.node_limit nodes are explored (0: no limit).

@@ -599,20 +599,47 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     result.vertices = greedy_max_clique(graph, degeneracy, kGreedyRestarts);
     const std::size_t core_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.upper_bound = core_bound;
-    const bool complement = method_ == ExactMethod::kComplement ||
-                            (method_ == ExactMethod::kAuto && prefers_complement_search(graph));
-    if (result.vertices.size() < core_bound && complement) {
+    if (result.vertices.size() >= core_bound) {
+      result.upper_bound = result.vertices.size();
+      result.proven_optimal = true;
+      return;
+    }
+    const ComplementPlan plan = method_ == ExactMethod::kComplement ? ComplementPlan::kSearch
+                                : method_ == ExactMethod::kColouring
+                                    ? ComplementPlan::kSkip
+                                    : plan_complement_search(graph);
+    if (plan != ComplementPlan::kSkip) {
+      CliqueOptions probe = options;
+      if (plan == ComplementPlan::kProbe) {
+        probe.node_limit = options.node_limit > 0
+                               ? std::min(options.node_limit, kComplementProbeNodes)
+                               : kComplementProbeNodes;
+      }
       const ComplementSearchResult search =
-          max_clique_by_complement(graph, result.vertices.size(), options, clock);
+          max_clique_by_complement(graph, result.vertices.size(), probe, clock);
       if (!search.clique.empty()) result.vertices = search.clique;
       result.nodes_explored = search.nodes;
       result.upper_bound = std::min(core_bound, search.upper_bound);
-      if (search.timed_out) result.status = budget_status(options, search.nodes);
-    } else if (result.vertices.size() < core_bound) {
-      search_by_colouring(graph, degeneracy, options, clock, result);
-    } else {
-      result.upper_bound = result.vertices.size();
+      // A probe stopped by its own budget hands over to colouring (with its clique as the
+      // incumbent); stopped by the caller's limits, or finished, it is the answer.
+      const bool caller_limit =
+          (options.node_limit > 0 && search.nodes >= options.node_limit) ||
+          (options.time_limit_s > 0.0 && clock.seconds() >= options.time_limit_s);
+      if (!search.timed_out || plan == ComplementPlan::kSearch || caller_limit) {
+        if (search.timed_out) result.status = budget_status(options, search.nodes);
+        result.proven_optimal = result.upper_bound == result.vertices.size();
+        return;
+      }
     }
+    // After a probe: its nodes count against the caller's budget, its bound stays valid.
+    const std::uint64_t probe_nodes = result.nodes_explored;
+    const std::size_t probe_bound = result.upper_bound;
+    CliqueOptions rest = options;
+    if (rest.node_limit > 0) rest.node_limit -= probe_nodes;
+    search_by_colouring(graph, degeneracy, rest, clock, result);
+    result.nodes_explored += probe_nodes;
+    result.upper_bound =
+        std::max(result.vertices.size(), std::min(result.upper_bound, probe_bound));
     result.proven_optimal = result.upper_bound == result.vertices.size();
   }
 

@@ -1,6 +1,6 @@
 #include "concord/core/correspondence.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <string>
 
@@ -14,8 +14,12 @@ bool is_psd_covariance(const Eigen::Matrix3d& c) {
   if (!c.allFinite()) return false;
   const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
   if ((c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return false;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c, Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().minCoeff() >= -1e-9 * scale;
+  // No eigenvalue below -tolerance  <=>  C + tolerance I positive definite: one 3x3 Cholesky
+  // (backward stable) instead of an eigensolver, on every correspondence of every PCM stage.
+  // (The closed-form eigenvalues are no substitute: near repeated eigenvalues, as in a
+  // rank-one needle, their error is ~1e-8 of the scale.)
+  const Eigen::Matrix3d shifted = c + 1e-9 * scale * Eigen::Matrix3d::Identity();
+  return Eigen::LLT<Eigen::Matrix3d>(shifted).info() == Eigen::Success;
 }
 
 }  // namespace
@@ -27,8 +31,8 @@ void CorrespondenceSet::add(const Eigen::Vector3d& source_point,
 }
 
 void CorrespondenceSet::add(const Eigen::Vector3d& source_point,
-                            const Eigen::Vector3d& target_point,
-                            const Eigen::Matrix3d& source_cov, const Eigen::Matrix3d& target_cov) {
+                            const Eigen::Vector3d& target_point, const Eigen::Matrix3d& source_cov,
+                            const Eigen::Matrix3d& target_cov) {
   add(source_point, target_point);
   source_covariance.push_back(source_cov);
   target_covariance.push_back(target_cov);
@@ -74,8 +78,8 @@ Status CorrespondenceSet::validate() const {
                          std::to_string(target_covariance.size()) + " target covariances)");
   }
   if (!weight.empty() && weight.size() != n) {
-    return invalid_input("correspondence set: " + std::to_string(weight.size()) +
-                         " weights for " + std::to_string(n) + " correspondences");
+    return invalid_input("correspondence set: " + std::to_string(weight.size()) + " weights for " +
+                         std::to_string(n) + " correspondences");
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_finite(source[i]) || !is_finite(target[i])) {

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 
 #include "concord/core/correspondence.h"
+#include "concord/core/random.h"
 
 namespace concord {
 namespace {
@@ -49,6 +52,29 @@ TEST(CorrespondenceSet, RejectsIndefiniteOrAsymmetricCovariance) {
   set = three_points();
   set.target_covariance[2](0, 1) = 0.5;  // (1, 0) stays 0
   EXPECT_FALSE(set.validate().ok());
+}
+
+// Covariances with known eigenvalues: rank-deficient ones (a flat disc, a needle) are
+// accepted, one eigenvalue below zero by 1e-6 of the scale is rejected, at any orientation.
+TEST(CorrespondenceSet, PsdCheckFollowsTheEigenvalues) {
+  Rng rng(11);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Matrix3d v =
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+            .normalized()
+            .toRotationMatrix();
+    const double scale = std::pow(10.0, rng.uniform(-6, 3));
+    Eigen::Vector3d values(scale, scale * rng.uniform(0, 1), 0.0);
+    if (trial % 3 == 1) values(1) = 0.0;
+    const bool negative = trial % 2 == 1;
+    if (negative) values(2) = -1e-6 * scale;
+    CorrespondenceSet set = three_points();
+    set.target_covariance[1] = v * values.asDiagonal() * v.transpose();
+    set.target_covariance[1] =
+        0.5 * (set.target_covariance[1] + set.target_covariance[1].transpose()).eval();
+    EXPECT_EQ(set.validate().ok(), !negative)
+        << "trial " << trial << " eigenvalues " << values.transpose();
+  }
 }
 
 TEST(CorrespondenceSet, RejectsBadWeights) {

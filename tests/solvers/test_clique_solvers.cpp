@@ -3,6 +3,7 @@
 #include <bit>
 #include <chrono>
 
+#include "complement_search.h"
 #include "concord/solvers/clique_solvers.h"
 #include "support/test_support.h"
 
@@ -159,6 +160,56 @@ TEST(CliqueSolvers, ExactMatchesIndependenceOracleOnNearCompleteGraphs) {
     complement_path += 2 * missing <= 8 * n;
   }
   EXPECT_GT(complement_path, 200);  // most of these take the complement search
+}
+
+// A registration-like graph: a planted clique of `inliers` vertices among outliers that are
+// each consistent with a random fraction `outlier_density` of the others.
+ConsistencyGraph planted_clique(std::size_t n, std::size_t inliers, double outlier_density,
+                                std::uint64_t seed) {
+  Rng rng(seed);
+  ConsistencyGraph g(n);
+  for (std::size_t u = 0; u < n; ++u) {
+    for (std::size_t v = u + 1; v < n; ++v) {
+      if (v < inliers || rng.uniform() < outlier_density) g.add_edge(u, v);
+    }
+  }
+  return g;
+}
+
+// Complement average degree between 8 and 32: `exact` first probes the complement search with a
+// node budget and hands over to colouring when the probe does not settle the graph. Both
+// outcomes against the independence oracle, on planted and on random graphs.
+TEST(CliqueSolvers, ExactWithAComplementProbeMatchesIndependenceOracle) {
+  int probed = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    Rng rng(seed + 31000);
+    const std::size_t n = 40 + rng.below(25);
+    const bool planted = seed % 2 == 0;
+    const ConsistencyGraph g =
+        planted ? planted_clique(n, n / 2 + rng.below(n / 4), 0.55 + 0.3 * rng.uniform(), seed)
+                : test::random_graph(n, 0.5 + 0.35 * rng.uniform(), seed + 800000);
+    probed += plan_complement_search(g) == ComplementPlan::kProbe;
+    const CliqueResult r = solve_max_clique(g, "exact");
+    ASSERT_TRUE(r.status.ok());
+    ASSERT_TRUE(g.is_clique(r.vertices)) << "seed " << seed;
+    ASSERT_EQ(r.vertices.size(), omega_by_complement(g)) << "seed " << seed << " n " << n;
+    ASSERT_TRUE(r.proven_optimal);
+  }
+  EXPECT_GT(probed, 150);  // the band this test is about
+}
+
+// The reason for the probe: at PCM-graph sizes the reductions settle a planted clique in the
+// probe's budget, where colouring explores hundreds of nodes.
+TEST(CliqueSolvers, ComplementProbeSettlesPlantedCliques) {
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const ConsistencyGraph g = planted_clique(220, 140, 0.86, seed);
+    ASSERT_EQ(plan_complement_search(g), ComplementPlan::kProbe) << "seed " << seed;
+    const CliqueResult r = solve_max_clique(g, "exact");
+    const CliqueResult colour = solve_max_clique(g, "exact-colour");
+    ASSERT_TRUE(r.proven_optimal && colour.proven_optimal);
+    EXPECT_EQ(r.vertices.size(), colour.vertices.size()) << "seed " << seed;
+    EXPECT_LE(r.nodes_explored, kComplementProbeNodes) << "seed " << seed;
+  }
 }
 
 // Dense graphs (density 0.8-0.95) are where exact-colour prunes branches by MaxSAT reasoning
