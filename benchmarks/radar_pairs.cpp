@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
                                             "mest:tukey",
                                             "pcm:euclidean:exact",
                                             "pcm:mahalanobis:exact",
+                                            "pcm:mahalanobis:greedy",
                                             "pcm:mahalanobis:exact+mest:cauchy"};
   struct Level {
     const char* name;

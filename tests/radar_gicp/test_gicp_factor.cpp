@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <memory>
 
 #include "concord/core/random.h"
 #include "concord/radar_gicp/gicp_factor.h"
@@ -60,6 +61,92 @@ TEST(GicpFactor, AnalyticJacobiansMatchNumericDifferentiation) {
       dq -= qv * qv.dot(dq);
       const double scale = std::max(1.0, (b * dq).norm());
       EXPECT_LT(((a - b) * dq).norm() / scale, 1e-6) << "trial " << trial;
+    }
+  }
+}
+
+// The condensed block against the per-match factors it replaces, on random matches (full GICP
+// whitening, and rank-one point-to-plane rows so that A is singular) at random poses far from
+// the optimum: the same cost, gradient and Gauss-Newton Hessian; and its own Jacobian against
+// numeric differentiation of its residual.
+TEST(CondensedGicpFactor, EqualsTheSumOfPerMatchFactors) {
+  Rng rng(8);
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool planar = trial % 2 == 1;
+    std::vector<CondensedGicpFactor::Match> matches;
+    std::vector<std::unique_ptr<GicpFactor>> singles;
+    const std::size_t n = 3 + rng.below(60);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3d p(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-5, 5));
+      const Eigen::Vector3d q(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-5, 5));
+      Eigen::Matrix3d l;
+      ASSERT_TRUE(match_whitening(
+          planar ? RegistrationCost::kPointToPlane : RegistrationCost::kGicp,
+          test::random_covariance(rng, 0.02, 1.0), test::random_covariance(rng, 0.02, 1.0),
+          Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()), Eigen::Matrix3d::Identity(),
+          &l));
+      matches.push_back({p, q, l});
+      singles.push_back(std::make_unique<GicpFactor>(p, q, l));
+    }
+    const CondensedGicpFactor condensed(matches);
+    for (int pose = 0; pose < 5; ++pose) {
+      const Eigen::Quaterniond rot =
+          Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+      double quat[4] = {rot.x(), rot.y(), rot.z(), rot.w()};
+      double trans[3] = {rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)};
+      const double* params[2] = {quat, trans};
+      double cost = 0.0;
+      Eigen::Matrix<double, 7, 1> gradient = Eigen::Matrix<double, 7, 1>::Zero();
+      Eigen::Matrix<double, 7, 7> hessian = Eigen::Matrix<double, 7, 7>::Zero();
+      for (const std::unique_ptr<GicpFactor>& f : singles) {
+        double r[3], jq[12], jt[9];
+        double* j[2] = {jq, jt};
+        ASSERT_TRUE(f->Evaluate(params, r, j));
+        Eigen::Matrix<double, 3, 7> jac;
+        jac.leftCols<4>() = Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(jq);
+        jac.rightCols<3>() = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jt);
+        const Eigen::Map<Eigen::Vector3d> res(r);
+        cost += res.squaredNorm();
+        gradient += jac.transpose() * res;
+        hessian += jac.transpose() * jac;
+      }
+      double r[13], jq[52], jt[39];
+      double* j[2] = {jq, jt};
+      ASSERT_TRUE(condensed.Evaluate(params, r, j));
+      Eigen::Matrix<double, 13, 7> jac;
+      jac.leftCols<4>() = Eigen::Map<Eigen::Matrix<double, 13, 4, Eigen::RowMajor>>(jq);
+      jac.rightCols<3>() = Eigen::Map<Eigen::Matrix<double, 13, 3, Eigen::RowMajor>>(jt);
+      const Eigen::Map<Eigen::Matrix<double, 13, 1>> res(r);
+      EXPECT_NEAR(res.squaredNorm(), cost, 1e-8 * cost) << "trial " << trial;
+      EXPECT_LT((jac.transpose() * res - gradient).norm(), 1e-7 * gradient.norm()) << trial;
+      EXPECT_LT((jac.transpose() * jac - hessian).norm(), 1e-8 * hessian.norm()) << trial;
+
+      // Numeric differentiation of the condensed residual itself, along tangent directions.
+      struct Residual {
+        const CondensedGicpFactor* f;
+        bool operator()(const double* qv, const double* tv, double* out) const {
+          const double* p[2] = {qv, tv};
+          return f->Evaluate(p, out, nullptr);
+        }
+      };
+      ceres::NumericDiffOptions options;
+      const ceres::NumericDiffCostFunction<Residual, ceres::RIDDERS, 13, 4, 3> numeric(
+          new Residual{&condensed}, ceres::TAKE_OWNERSHIP, 13, options);
+      double r2[13], jq2[52], jt2[39];
+      double* j2[2] = {jq2, jt2};
+      ASSERT_TRUE(numeric.Evaluate(params, r2, j2));
+      const Eigen::Map<Eigen::Matrix<double, 13, 3, Eigen::RowMajor>> jt_num(jt2);
+      EXPECT_LT((jac.rightCols<3>() - jt_num).norm(), 1e-6 * std::max(1.0, jt_num.norm()));
+      const Eigen::Map<Eigen::Matrix<double, 13, 4, Eigen::RowMajor>> jq_num(jq2);
+      const Eigen::Vector4d qv(quat[0], quat[1], quat[2], quat[3]);
+      for (int d = 0; d < 4; ++d) {
+        Eigen::Vector4d dq = Eigen::Vector4d::Unit(d);
+        dq -= qv * qv.dot(dq);
+        // The condensed residual uses toRotationMatrix (not normalised): compare on the
+        // tangent space only, where both agree to first order.
+        const double scale = std::max(1.0, (jq_num * dq).norm());
+        EXPECT_LT(((jac.leftCols<4>() - jq_num) * dq).norm() / scale, 1e-5) << trial;
+      }
     }
   }
 }

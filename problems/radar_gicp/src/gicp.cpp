@@ -312,9 +312,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     if (gnc) schedule->weights(residual_sq, gnc_weights);
     // An M-estimator's kernel is applied by Ceres per residual block: one block per match.
-    // Otherwise (plain, PCM's clique, GNC's weights folded into L) all matches share one block.
+    // Otherwise (plain, PCM's clique, GNC's weights folded into L) one condensed block holds
+    // the exact sum of all their costs.
     const bool m_estimator = params.strategy.loss && !gnc;
-    std::vector<GicpBatchFactor::Match> batch;
+    std::vector<CondensedGicpFactor::Match> batch;
     for (std::size_t k = 0; k < kept.size(); ++k) {
       if (!usable[k] || (gnc && !(gnc_weights[k] > 0.0))) continue;
       const Match& m = kept[k];
@@ -328,7 +329,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       }
     }
     if (!batch.empty()) {
-      problem.AddResidualBlock(new GicpBatchFactor(std::move(batch)), nullptr, qp, tp);
+      problem.AddResidualBlock(new CondensedGicpFactor(batch), nullptr, qp, tp);
     }
     if (params.motion_prior) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionPriorCost, 3, 4, 3>(

@@ -1,8 +1,9 @@
 #include "concord/radar_gicp/gicp_factor.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include "concord/geometry/se3.h"
 
@@ -21,56 +22,84 @@ Eigen::Matrix<double, 3, 4> rotate_point_jacobian(const Eigen::Quaterniond& q,
   return j;
 }
 
-namespace {
-
-// One match's three residual rows and, when asked, its rows of the row-major Jacobians (3 x 4
-// for the quaternion, 3 x 3 for the translation). A block's Jacobian is row-major over all its
-// residuals, so in the stacked block match k's rows are contiguous too, at offsets 12k and 9k.
-void evaluate_match(const Eigen::Quaterniond& q, const Eigen::Vector3d& t,
-                    const Eigen::Vector3d& source, const Eigen::Vector3d& target,
-                    const Eigen::Matrix3d& l, double* residual, double* jacobian_q,
-                    double* jacobian_t) {
-  Eigen::Map<Eigen::Vector3d> r(residual);
-  r = l * (target - (q * source + t));
-  if (jacobian_q != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> jq(jacobian_q);
-    jq = -l * rotate_point_jacobian(q, source);
-  }
-  if (jacobian_t != nullptr) {
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jt(jacobian_t);
-    jt = -l;
-  }
-}
-
-}  // namespace
-
 bool GicpFactor::Evaluate(double const* const* parameters, double* residuals,
                           double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
   const Eigen::Map<const Eigen::Vector3d> t(parameters[1]);
-  evaluate_match(q, t, source_, target_, sqrt_information_, residuals,
-                 jacobians != nullptr ? jacobians[0] : nullptr,
-                 jacobians != nullptr ? jacobians[1] : nullptr);
+  Eigen::Map<Eigen::Vector3d> r(residuals);
+  r = sqrt_information_ * (target_ - (q * source_ + t));
+  if (jacobians == nullptr) return true;
+  if (jacobians[0] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> jq(jacobians[0]);
+    jq = -sqrt_information_ * rotate_point_jacobian(q, source_);
+  }
+  if (jacobians[1] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jt(jacobians[1]);
+    jt = -sqrt_information_;
+  }
   return true;
 }
 
-GicpBatchFactor::GicpBatchFactor(std::vector<Match> matches) : matches_(std::move(matches)) {
-  set_num_residuals(static_cast<int>(3 * matches_.size()));
-  mutable_parameter_block_sizes()->push_back(4);
-  mutable_parameter_block_sizes()->push_back(3);
+CondensedGicpFactor::CondensedGicpFactor(const std::vector<Match>& matches) {
+  Eigen::Matrix<double, 12, 12> a = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 1> g = Eigen::Matrix<double, 12, 1>::Zero();
+  double c = 0.0;
+  for (const Match& m : matches) {
+    const Eigen::Matrix3d w = m.sqrt_information.transpose() * m.sqrt_information;
+    const Eigen::Vector3d wq = w * m.target;
+    const Eigen::Vector4d p(m.source.x(), m.source.y(), m.source.z(), 1.0);
+    for (int i = 0; i < 4; ++i) {
+      g.segment<3>(3 * i) += p(i) * wq;
+      for (int j = i; j < 4; ++j) a.block<3, 3>(3 * i, 3 * j) += (p(i) * p(j)) * w;
+    }
+    c += m.target.dot(wq);
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < i; ++j)
+      a.block<3, 3>(3 * i, 3 * j) = a.block<3, 3>(3 * j, 3 * i).transpose();
+  }
+  // A = V D V^T, U = D^1/2 V^T. Directions with no information (D ~ 0) get zero rows; g has no
+  // component there (it lies in the range of A), so dropping them loses nothing.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(a);
+  const double largest = std::max(0.0, eig.eigenvalues()(11));
+  const Eigen::Matrix<double, 12, 1> vg = eig.eigenvectors().transpose() * g;
+  u_.setZero();
+  w_.setZero();
+  for (int i = 0; i < 12; ++i) {
+    const double d = eig.eigenvalues()(i);
+    if (!(d > 1e-14 * largest)) continue;
+    const double root = std::sqrt(d);
+    u_.row(i) = root * eig.eigenvectors().col(i).transpose();
+    w_(i) = vg(i) / root;
+  }
+  offset_ = std::sqrt(std::max(0.0, c - w_.squaredNorm()));
 }
 
-bool GicpBatchFactor::Evaluate(double const* const* parameters, double* residuals,
-                               double** jacobians) const {
-  const Eigen::Quaterniond q = Eigen::Map<const Eigen::Quaterniond>(parameters[0]);
-  const Eigen::Vector3d t = Eigen::Map<const Eigen::Vector3d>(parameters[1]);
-  double* jq = jacobians != nullptr ? jacobians[0] : nullptr;
-  double* jt = jacobians != nullptr ? jacobians[1] : nullptr;
-  // Row-major Jacobians: match k's three rows are contiguous (3 x 4 and 3 x 3 blocks).
-  for (std::size_t k = 0; k < matches_.size(); ++k) {
-    const Match& m = matches_[k];
-    evaluate_match(q, t, m.source, m.target, m.sqrt_information, residuals + 3 * k,
-                   jq != nullptr ? jq + 12 * k : nullptr, jt != nullptr ? jt + 9 * k : nullptr);
+bool CondensedGicpFactor::Evaluate(double const* const* parameters, double* residuals,
+                                   double** jacobians) const {
+  const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
+  const Eigen::Map<const Eigen::Vector3d> t(parameters[1]);
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  Eigen::Matrix<double, 12, 1> v;
+  v << r.col(0), r.col(1), r.col(2), t;
+  Eigen::Map<Eigen::Matrix<double, 13, 1>> out(residuals);
+  out.head<12>() = u_ * v - w_;
+  out(12) = offset_;
+  if (jacobians == nullptr) return true;
+  if (jacobians[0] != nullptr) {
+    // d v / d q: the columns of R are R e_a.
+    Eigen::Matrix<double, 9, 4> dv;
+    for (int a = 0; a < 3; ++a) {
+      dv.block<3, 4>(3 * a, 0) = rotate_point_jacobian(q, Eigen::Vector3d::Unit(a));
+    }
+    Eigen::Map<Eigen::Matrix<double, 13, 4, Eigen::RowMajor>> jq(jacobians[0]);
+    jq.topRows<12>() = u_.leftCols<9>() * dv;
+    jq.row(12).setZero();
+  }
+  if (jacobians[1] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, 13, 3, Eigen::RowMajor>> jt(jacobians[1]);
+    jt.topRows<12>() = u_.rightCols<3>();
+    jt.row(12).setZero();
   }
   return true;
 }

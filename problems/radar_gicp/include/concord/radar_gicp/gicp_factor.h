@@ -7,7 +7,6 @@
 // differentiation.
 #pragma once
 
-#include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
@@ -34,24 +33,32 @@ class GicpFactor final : public ceres::SizedCostFunction<3, 4, 3> {
   Eigen::Matrix3d sqrt_information_;
 };
 
-// The same residual for many matches stacked in one residual block (3 rows per match), for the
-// matches that carry no robust kernel (plain GICP, PCM's clique, GNC's weights folded into L).
-// Ceres' cost per residual block (bookkeeping, a virtual call, a Jacobian block) is most of an
-// ICP solve over thousands of matches; one block leaves only the arithmetic. A robust kernel is
-// applied by Ceres per residual block, so M-estimator strategies keep one GicpFactor per match.
-class GicpBatchFactor final : public ceres::CostFunction {
+// The sum of many matches' GICP costs as one residual block of 13 rows, exactly. With
+// v = [R.col(0); R.col(1); R.col(2); t] (12) and p~ = (p, 1), R p + t = (p~^T (x) I3) v, so
+//   sum_k |L_k (q_k - R p_k - t)|^2 = v^T A v - 2 g^T v + c,
+//   A = sum_k (p~ p~^T) (x) W_k,  g = sum_k p~ (x) W_k q_k,  c = sum_k q_k^T W_k q_k,  W = L^T L,
+// a quadratic in v whatever the number of matches. With A = U^T U (its eigen-decomposition, so a
+// rank-deficient A, e.g. point-to-plane on one plane, is exact too) the block's residual is
+// [U v - w; sqrt(c - |w|^2)], w = U^+T g: the same cost at every (q, t), the same minimiser,
+// and Ceres' work per iteration is independent of the number of matches (the sums are formed
+// once per ICP iteration, 60 multiply-adds per match). For the matches that carry no robust
+// kernel (plain GICP, PCM's clique, GNC's weights folded into L); a kernel is applied per
+// residual block, so M-estimator strategies keep one GicpFactor per match.
+class CondensedGicpFactor final : public ceres::SizedCostFunction<13, 4, 3> {
  public:
   struct Match {
     Eigen::Vector3d source, target;
     Eigen::Matrix3d sqrt_information;
   };
-  explicit GicpBatchFactor(std::vector<Match> matches);
+  explicit CondensedGicpFactor(const std::vector<Match>& matches);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  std::vector<Match> matches_;
+  Eigen::Matrix<double, 12, 12> u_;
+  Eigen::Matrix<double, 12, 1> w_;
+  double offset_ = 0.0;  // sqrt(c - |w|^2): keeps the block's cost equal to the sum
 };
 
 // d(R(q) p) / d(qx, qy, qz, qw) for a unit quaternion q (the ambient Jacobian Ceres' quaternion
