@@ -116,6 +116,32 @@ TEST(Gicp, EveryCostRecoversTheMotionAndPointToPlaneSeesAPlaneIsDegenerate) {
   EXPECT_GT(r.hessian_eigenvalues(3), 1e-4 * r.hessian_eigenvalues(5));
 }
 
+// Association through the hint's neighbour row must give exactly the k-d tree's answer (index
+// and distance, ties by index, the gate inclusive), for hints near and far from the query and
+// clouds smaller than k (every row the whole cloud).
+TEST(Gicp, HintedNearestEqualsTheTreeSearch) {
+  Rng rng(21);
+  for (const std::size_t n : {5u, 40u, 1500u}) {
+    PointCloud cloud = structured_scene(5, 0.01);
+    cloud.points.resize(n);
+    for (std::size_t i = 0; i + 1 < n; i += 7) cloud.points[i + 1] = cloud.points[i];  // ties
+    const Result<PreparedCloud> prepared = prepare_cloud(cloud, CovarianceParams{});
+    ASSERT_TRUE(prepared.ok());
+    for (int trial = 0; trial < 3000; ++trial) {
+      const auto base = static_cast<std::uint32_t>(rng.below(n));
+      const Eigen::Vector3d query =
+          prepared->points[base] + rng.uniform(0, trial % 3 == 0 ? 2.0 : 0.05) *
+                                       Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+      const auto hint = trial % 5 == 0 ? static_cast<std::uint32_t>(rng.below(n)) : base;
+      const double gate = trial % 4 == 0 ? 0.02 : 1.0;
+      const geometry::Neighbor want = prepared->tree.nearest(query, gate);
+      const geometry::Neighbor got = prepared->nearest(query, gate, hint);
+      ASSERT_EQ(got.index, want.index) << "n " << n << " trial " << trial;
+      ASSERT_EQ(got.squared_distance, want.squared_distance) << "n " << n << " trial " << trial;
+    }
+  }
+}
+
 // A moving object: a dense block seen in both clouds but displaced 0.5 m along x between
 // them, inside the association gate. Least squares averages it into the pose; GNC-TLS (and
 // PCM before it) must reject it and land on the static scene's motion.

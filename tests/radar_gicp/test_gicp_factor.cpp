@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <memory>
 
 #include "concord/core/random.h"
@@ -232,10 +233,22 @@ TEST(PointCovariance, PlaneRegularisedOnAPlane) {
   }
   const geometry::KdTree tree(points);
   CovarianceParams params;
-  std::vector<Eigen::Vector3d> normals;
-  const std::vector<Eigen::Matrix3d> covs = estimate_covariances(points, tree, params, &normals);
-  ASSERT_EQ(normals.size(), points.size());
-  for (const Eigen::Vector3d& n : normals) EXPECT_NEAR(std::abs(n.z()), 1.0, 1e-9);
+  const SurfaceEstimate surface = estimate_surface(points, tree, params);
+  const std::vector<Eigen::Matrix3d>& covs = surface.covariances;
+  ASSERT_EQ(surface.normals.size(), points.size());
+  for (const Eigen::Vector3d& n : surface.normals) EXPECT_NEAR(std::abs(n.z()), 1.0, 1e-9);
+  // The neighbour rows and radii: every point outside a row is at least the radius away.
+  ASSERT_EQ(surface.k, 10u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::uint32_t* row = surface.neighbors.data() + i * surface.k;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (std::find(row, row + surface.k, j) != row + surface.k) {
+        EXPECT_LE((points[j] - points[i]).norm(), surface.neighbor_radius[i] + 1e-12);
+      } else {
+        EXPECT_GE((points[j] - points[i]).norm(), surface.neighbor_radius[i] - 1e-12);
+      }
+    }
+  }
   for (const Eigen::Matrix3d& c : covs) {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
     // Normal along z with relative variance plane_epsilon.

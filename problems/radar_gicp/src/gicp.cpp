@@ -170,7 +170,12 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
   out.tree = geometry::KdTree(out.points);
   CovarianceParams surface = params;
   surface.add_measurement = false;
-  out.covariances = estimate_covariances(out.points, out.tree, surface, &out.normals);
+  SurfaceEstimate estimate = estimate_surface(out.points, out.tree, surface);
+  out.covariances = std::move(estimate.covariances);
+  out.normals = std::move(estimate.normals);
+  out.k = estimate.k;
+  out.neighbors = std::move(estimate.neighbors);
+  out.neighbor_radius = std::move(estimate.neighbor_radius);
   if (params.add_measurement && !measurement_covariances.empty()) {
     for (std::size_t i = 0; i < out.points.size(); ++i) {
       out.covariances[i] += measurement_covariances[i];
@@ -178,6 +183,31 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
     out.measurement_covariances = std::move(measurement_covariances);
   }
   return out;
+}
+
+geometry::Neighbor PreparedCloud::nearest(const Eigen::Vector3d& query, double max_distance,
+                                          std::uint32_t hint) const {
+  if (hint < points.size() && k > 0) {
+    const double to_hint = (points[hint] - query).norm();
+    geometry::Neighbor best{hint, (points[hint] - query).squaredNorm()};
+    const std::uint32_t* row = neighbors.data() + static_cast<std::size_t>(hint) * k;
+    for (std::size_t j = 0; j < k; ++j) {
+      const geometry::Neighbor n{row[j], (points[row[j]] - query).squaredNorm()};
+      if (n.squared_distance < best.squared_distance ||
+          (n.squared_distance == best.squared_distance && n.index < best.index)) {
+        best = n;
+      }
+    }
+    // Strictly inside the certified radius, with a margin for rounding: no outside point can
+    // be closer or tie.
+    const double certified = neighbor_radius[hint] - to_hint;
+    const double margin = 1e-9 * (neighbor_radius[hint] + to_hint) + 1e-12;
+    if (std::sqrt(best.squared_distance) < certified - margin) {
+      if (best.squared_distance <= max_distance * max_distance) return best;
+      return geometry::Neighbor{UINT32_MAX, max_distance * max_distance};
+    }
+  }
+  return tree.nearest(query, max_distance, hint);
 }
 
 Result<PreparedCloud> prepare_cloud(const PointCloud& cloud, const CovarianceParams& params) {
@@ -258,7 +288,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     const auto association_start = Clock::now();
     std::vector<Match> matches;
     for (std::size_t i = 0; i < source.size(); ++i) {
-      const geometry::Neighbor nn = target.tree.nearest(
+      const geometry::Neighbor nn = target.nearest(
           q * source.points[i] + t, params.max_correspondence_distance_m, previous_match[i]);
       previous_match[i] = nn.index;
       if (nn.index != UINT32_MAX && nn.squared_distance <= gate2) matches.push_back({i, nn.index});

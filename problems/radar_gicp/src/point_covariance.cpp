@@ -1,7 +1,9 @@
 #include "concord/radar_gicp/point_covariance.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace concord::radar_gicp {
 
@@ -16,22 +18,28 @@ Status CovarianceParams::validate() const {
   return add_measurement ? noise.validate() : ok_status();
 }
 
-std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
-                                                  const geometry::KdTree& tree,
-                                                  const CovarianceParams& params,
-                                                  std::vector<Eigen::Vector3d>* normals) {
-  std::vector<Eigen::Matrix3d> out(points.size());
-  if (normals != nullptr) normals->assign(points.size(), Eigen::Vector3d::Zero());
+SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
+                                 const geometry::KdTree& tree, const CovarianceParams& params) {
+  SurfaceEstimate out;
+  const std::size_t n = points.size();
+  out.covariances.resize(n);
+  out.normals.assign(n, Eigen::Vector3d::Zero());
+  out.k = std::min(static_cast<std::size_t>(params.k_neighbors), n);
+  out.neighbors.resize(n * out.k);
+  out.neighbor_radius.resize(n);
   std::vector<geometry::Neighbor> nn;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    tree.knn(points[i], static_cast<std::size_t>(params.k_neighbors), nn);
+  for (std::size_t i = 0; i < n; ++i) {
+    tree.knn(points[i], out.k, nn);
+    for (std::size_t j = 0; j < nn.size(); ++j) out.neighbors[i * out.k + j] = nn[j].index;
+    out.neighbor_radius[i] = out.k == n || nn.empty() ? std::numeric_limits<double>::infinity()
+                                                      : std::sqrt(nn.back().squared_distance);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const geometry::Neighbor& n : nn) mean += points[n.index];
+    for (const geometry::Neighbor& m : nn) mean += points[m.index];
     mean /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const geometry::Neighbor& n : nn) {
-      const Eigen::Vector3d d = points[n.index] - mean;
+    for (const geometry::Neighbor& m : nn) {
+      const Eigen::Vector3d d = points[m.index] - mean;
       scatter += d * d.transpose();
     }
     scatter /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
@@ -51,12 +59,18 @@ std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vecto
     } else {
       const Eigen::Vector3d values(params.plane_epsilon * in_plane, in_plane, in_plane);
       cov = eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
-      if (normals != nullptr) (*normals)[i] = eig.eigenvectors().col(0);
+      out.normals[i] = eig.eigenvectors().col(0);
     }
     if (params.add_measurement) cov += radar::measurement_covariance(points[i], params.noise);
-    out[i] = cov;
+    out.covariances[i] = cov;
   }
   return out;
+}
+
+std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
+                                                  const geometry::KdTree& tree,
+                                                  const CovarianceParams& params) {
+  return estimate_surface(points, tree, params).covariances;
 }
 
 }  // namespace concord::radar_gicp

@@ -32,7 +32,18 @@ struct PreparedCloud {
   // Surface normals (zero where a point has no plane), for the point-to-plane cost.
   std::vector<Eigen::Vector3d> normals;
   geometry::KdTree tree;
+  // The k-NN rows of the covariance estimation (SurfaceEstimate), for nearest().
+  std::size_t k = 0;
+  std::vector<std::uint32_t> neighbors;
+  std::vector<double> neighbor_radius;
   std::size_t size() const { return points.size(); }
+
+  // The nearest point within max_distance, exactly as tree.nearest finds it. With `hint`, a
+  // point index near the query (the previous ICP iteration's match), the hint's neighbour row
+  // is tried first: when the best of it is closer than radius(hint) - |query - hint|, no point
+  // outside the row can be as close (triangle inequality), and the tree is not searched.
+  geometry::Neighbor nearest(const Eigen::Vector3d& query, double max_distance,
+                             std::uint32_t hint = UINT32_MAX) const;
 };
 
 // Points in the sensor frame (the measurement covariance is computed from their direction).

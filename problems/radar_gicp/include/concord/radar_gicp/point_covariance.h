@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "concord/core/result.h"
@@ -23,14 +24,29 @@ struct CovarianceParams {
   Status validate() const;
 };
 
-// One 3x3 covariance per point (sensor frame of the points). Points with fewer than 3
-// neighbours get an isotropic covariance of the neighbourhood scale. When `normals` is given it
-// receives each point's surface normal (the neighbourhood's axis of least spread, unit length,
-// sign arbitrary; zero where there is no plane: fewer than 3 neighbours), which the
-// point-to-plane cost uses.
+// What the k-NN neighbourhoods of a cloud give registration.
+struct SurfaceEstimate {
+  // One 3x3 covariance per point (sensor frame of the points). Points with fewer than 3
+  // neighbours get an isotropic covariance of the neighbourhood scale.
+  std::vector<Eigen::Matrix3d> covariances;
+  // Surface normals (the neighbourhood's axis of least spread, unit length, sign arbitrary;
+  // zero where there is no plane: fewer than 3 neighbours), for the point-to-plane cost.
+  std::vector<Eigen::Vector3d> normals;
+  // Each point's k nearest neighbours (itself among them), row i at neighbors[i * k], and the
+  // distance to the farthest of them (infinity when the row holds the whole cloud): every
+  // other point is at least that far, which lets association certify a nearest neighbour
+  // near the previous one without a tree search (PreparedCloud::nearest).
+  std::size_t k = 0;
+  std::vector<std::uint32_t> neighbors;
+  std::vector<double> neighbor_radius;
+};
+
+SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
+                                 const geometry::KdTree& tree, const CovarianceParams& params);
+
+// The covariances alone.
 std::vector<Eigen::Matrix3d> estimate_covariances(const std::vector<Eigen::Vector3d>& points,
                                                   const geometry::KdTree& tree,
-                                                  const CovarianceParams& params,
-                                                  std::vector<Eigen::Vector3d>* normals = nullptr);
+                                                  const CovarianceParams& params);
 
 }  // namespace concord::radar_gicp
