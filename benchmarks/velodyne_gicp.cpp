@@ -126,9 +126,12 @@ int main(int argc, char** argv) {
   const double pcl_median = median(methods.front().ms);
   for (const Method& m : methods) {
     const Eigen::Isometry3d error = truth.inverse() * m.last.T_target_source;
-    std::printf("| %s | %.1f | %.1f | %.2fx | %d | %.2f cm / %.3f deg%s |\n", m.name.c_str(),
+    // PCL does not report its iteration count.
+    const std::string iterations =
+        m.name == "pcl-gicp" ? std::string("-") : std::to_string(m.last.iterations);
+    std::printf("| %s | %.1f | %.1f | %.2fx | %s | %.2f cm / %.3f deg%s |\n", m.name.c_str(),
                 *std::min_element(m.ms.begin(), m.ms.end()), median(m.ms),
-                pcl_median / median(m.ms), m.last.iterations, 100.0 * error.translation().norm(),
+                pcl_median / median(m.ms), iterations.c_str(), 100.0 * error.translation().norm(),
                 geometry::rotation_angle(error.linear()) * 180.0 / std::numbers::pi,
                 m.last.status.ok() ? "" : (" (" + m.last.status.to_string() + ")").c_str());
   }

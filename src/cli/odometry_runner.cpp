@@ -137,6 +137,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["iterations"] = f.iterations;
     j["degenerate"] = f.degenerate;
     j["keyframe"] = f.keyframe;
+    if (f.keyframe) j["map_points"] = f.map_points;
     if (f.ego_velocity) {
       j["ego_velocity"] = io::Json::array_of(
           std::vector<double>{f.ego_velocity->x(), f.ego_velocity->y(), f.ego_velocity->z()});

@@ -32,6 +32,8 @@ const std::vector<OdometryKey>& odometry_keys() {
        [](P& p, double v) { p.submap_keyframes = static_cast<int>(v); }},
       {"odometry.keyframe_distance", "travel (m) between keyframes", false,
        [](P& p, double v) { p.keyframe_distance_m = v; }},
+      {"odometry.clean_map", "1: keyframes leave out rejected detections (--clean-map)", true,
+       [](P& p, double v) { p.clean_map = v != 0.0; }},
       {"filter.voxel", "voxel leaf (m) for scans, 0 = off", false,
        [](P& p, double v) { p.filter.voxel_m = v; }},
       {"filter.min_range", "drop detections closer than this (m)", false,

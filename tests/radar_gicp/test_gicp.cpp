@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 
@@ -169,6 +170,22 @@ TEST(Gicp, GncRejectsAMovingObjectThatBiasesLeastSquares) {
   };
   const double plain = error_of("none");
   EXPECT_GT(plain, 0.03) << "the moving block should bias plain GICP";
+  // The rejections name the block (its source points are the last 900): inside a dense block
+  // most displaced points still find a close neighbour of the block, the rest are rejected,
+  // and hardly anything of the static scene is.
+  GicpParams gnc;
+  gnc.strategy = *RejectionStrategy::parse("gnc:tls");
+  const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), gnc);
+  const std::size_t block_start = source.points.size() - 900;
+  std::size_t in_block = 0;
+  for (const std::size_t i : r.rejected) in_block += i >= block_start;
+  EXPECT_GT(in_block, 50u) << r.rejected.size() << " rejected";
+  EXPECT_GE(in_block, 9 * r.rejected.size() / 10) << "mostly the block";
+  for (const std::size_t i : r.inliers) {
+    EXPECT_EQ(std::count(r.rejected.begin(), r.rejected.end(), i), 0) << "inlier " << i;
+  }
+  GicpParams plain_params;
+  EXPECT_TRUE(align(*s, *t, Eigen::Isometry3d::Identity(), plain_params).rejected.empty());
   EXPECT_LT(error_of("gnc:tls"), 0.01);
   EXPECT_LT(error_of("gnc:gm"), 0.01);
 }

@@ -232,6 +232,44 @@ TEST(RadarOdometry, IsDeterministicAndScanToScanRuns) {
   EXPECT_EQ(run(seq, params).size(), seq.scans.size());
 }
 
+// clean_map: a keyframe maps exactly the detections the registration did not reject; without
+// it, all of them. On a drive with ghosts and clutter, PCM rejects some at most keyframes.
+TEST(RadarOdometry, CleanMapLeavesTheRejectedDetectionsOut) {
+  sim::SimParams p;
+  p.frames = 20;
+  p.radar.ghost_rate = 0.2;
+  p.radar.clutter_rate = 0.2;
+  const Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
+  ASSERT_TRUE(seq.ok());
+  OdometryParams params = odometry_params(*seq);
+  params.gicp.strategy = *RejectionStrategy::parse("pcm:mahalanobis:exact");
+  for (const bool clean : {false, true}) {
+    params.clean_map = clean;
+    Result<RadarOdometry> odometry =
+        RadarOdometry::create(params, seq->groundtruth.front().T_world_sensor);
+    ASSERT_TRUE(odometry.ok());
+    int keyframes = 0, cleaned = 0;
+    for (std::size_t i = 0; i < seq->scans.size(); ++i) {
+      const Result<OdometryFrame> frame = odometry->process(seq->scans[i], seq->times[i]);
+      ASSERT_TRUE(frame.ok());
+      if (!frame->keyframe || i == 0) continue;
+      ++keyframes;
+      ASSERT_TRUE(frame->status.ok() || frame->status.code() == StatusCode::kNotConverged);
+      ASSERT_LE(frame->map_points, frame->points);
+      if (!clean) {
+        EXPECT_EQ(frame->map_points, frame->points) << "scan " << i;
+      }
+      cleaned += frame->map_points < frame->points;
+      // Only rejections leave: the inliers and the unmatched detections stay.
+      EXPECT_GE(frame->map_points, frame->inliers) << "scan " << i;
+    }
+    ASSERT_GT(keyframes, 3);
+    if (clean) {
+      EXPECT_GT(cleaned, keyframes / 2);
+    }
+  }
+}
+
 TEST(RadarOdometry, BadScansAreReportedNotFatal) {
   const sim::SimulatedSequence seq = clean_drive(4);
   Result<RadarOdometry> odometry =

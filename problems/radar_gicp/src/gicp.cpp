@@ -110,14 +110,16 @@ class GncSchedule {
 };
 
 // The PCM stage: the matches in the largest mutually consistent subset.
+// `tested` receives the matches the clique was sought among.
 Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
                                       const PreparedCloud& source, const PreparedCloud& target,
-                                      const GicpParams& params, GicpTimings& timings) {
+                                      const GicpParams& params, GicpTimings& timings,
+                                      std::vector<Match>& tested) {
   const PcmStage& pcm = *params.strategy.pcm;
   // Deterministic cap that stays put across iterations: only source points whose index is a
   // multiple of the stride take part, so the O(N^2) graph is bounded and the tested subset does
   // not shift when a few matches enter or leave the gate.
-  std::vector<Match> tested;
+  tested.clear();
   const std::size_t stride =
       std::max<std::size_t>(1, (source.size() + params.max_graph_size - 1) / params.max_graph_size);
   for (const Match& m : matches) {
@@ -280,7 +282,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
                      params.max_iterations);
   }
   std::vector<double> gnc_weights;  // of `kept`, in the last iteration
-  // Each source point's match in the previous iteration: the k-d tree's starting bound.
+  // The matches the strategy judged in the last iteration (PCM: those tested for the clique;
+  // GNC: all): the ones not among the inliers are its rejections.
+  std::vector<Match> judged;
+  // Each source point's match in the previous iteration: the hint of PreparedCloud::nearest.
   std::vector<std::uint32_t> previous_match(source.size(), UINT32_MAX);
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
     result.iterations = iteration + 1;
@@ -304,10 +309,11 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     // 2. Reject.
     kept = matches;
+    judged = gnc ? matches : std::vector<Match>{};
     gnc_weights.clear();
     if (params.strategy.pcm) {
       Result<std::vector<Match>> filtered =
-          pcm_filter(matches, source, target, params, result.timings);
+          pcm_filter(matches, source, target, params, result.timings, judged);
       if (!filtered.ok()) {
         result.status = filtered.status();
         break;
@@ -377,13 +383,13 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     problem.SetManifold(qp, new ceres::EigenQuaternionManifold);
     ceres::Solver::Options options;
+    // Six unknowns: the normal equations are as good as QR and cheaper over per-match blocks.
     options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     options.max_num_iterations = 10;
     options.num_threads = 1;
     options.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
-
     result.timings.solve_s += since(solve_start);
     const Eigen::Quaterniond q_new = Eigen::Quaterniond(qp[3], qp[0], qp[1], qp[2]).normalized();
     const Eigen::Vector3d t_new(tp[0], tp[1], tp[2]);
@@ -408,6 +414,11 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     // GNC's inliers: the matches it trusts at least half in the last round.
     if (gnc && k < gnc_weights.size() && !(gnc_weights[k] >= 0.5)) continue;
     result.inliers.push_back(kept[k].source);
+  }
+  std::vector<unsigned char> inlier(source.size(), 0);
+  for (const std::size_t i : result.inliers) inlier[i] = 1;
+  for (const Match& m : judged) {
+    if (!inlier[m.source]) result.rejected.push_back(m.source);
   }
   // Hessian of the whitened residuals w.r.t. the right perturbation [dt; dtheta].
   Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();

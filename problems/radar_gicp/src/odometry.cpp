@@ -172,20 +172,29 @@ std::optional<MotionPrior> RadarOdometry::motion_prior(const EgoVelocity& veloci
   return prior;
 }
 
-void RadarOdometry::add_keyframe(const PreparedCloud& scan,
-                                 const Eigen::Isometry3d& T_world_sensor) {
+std::size_t RadarOdometry::add_keyframe(const PreparedCloud& scan,
+                                        const Eigen::Isometry3d& T_world_sensor,
+                                        const std::vector<std::size_t>& left_out) {
+  std::vector<unsigned char> skip(scan.size(), 0);
+  for (const std::size_t i : left_out) skip[i] = 1;
   Keyframe keyframe;
   const Eigen::Matrix3d r = T_world_sensor.linear();
   keyframe.points.reserve(scan.size());
-  for (const Eigen::Vector3d& p : scan.points) keyframe.points.push_back(T_world_sensor * p);
-  for (const Eigen::Matrix3d& c : scan.measurement_covariances) {
-    keyframe.measurement.push_back(r * c * r.transpose());
+  const bool measured = !scan.measurement_covariances.empty();
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (skip[i]) continue;
+    keyframe.points.push_back(T_world_sensor * scan.points[i]);
+    if (measured) {
+      keyframe.measurement.push_back(r * scan.measurement_covariances[i] * r.transpose());
+    }
   }
+  const std::size_t added = keyframe.points.size();
   keyframes_.push_back(std::move(keyframe));
   while (keyframes_.size() > static_cast<std::size_t>(params_.submap_keyframes)) {
     keyframes_.pop_front();
   }
   last_keyframe_pose_ = T_world_sensor;
+  return added;
 }
 
 Status RadarOdometry::rebuild_target() {
@@ -243,7 +252,9 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     frame.status = source.status();
   } else if (!target_) {
     frame.status = ok_status();  // the first usable scan starts the map at the initial pose
-  } else {
+  }
+  std::vector<std::size_t> rejected;
+  if (source.ok() && target_) {
     GicpResult aligned = aligner_->align(*source, predicted, prior);
     frame.status = aligned.status;
     frame.correspondences = aligned.correspondences;
@@ -255,6 +266,7 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     // prediction.
     if (aligned.status.ok() || aligned.status.code() == StatusCode::kNotConverged) {
       frame.T_world_sensor = aligned.T_target_source;
+      if (params_.clean_map) rejected = std::move(aligned.rejected);
     }
   }
   if (source.ok()) {
@@ -265,7 +277,7 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
         rotation_angle(frame.T_world_sensor, last_keyframe_pose_) * 180.0 / std::numbers::pi >=
             params_.keyframe_angle_deg;
     if (moved) {
-      add_keyframe(*source, frame.T_world_sensor);
+      frame.map_points = add_keyframe(*source, frame.T_world_sensor, rejected);
       if (Status s = rebuild_target(); !s.ok()) return s;
       frame.keyframe = true;
     }

@@ -105,6 +105,9 @@ struct GicpResult {
   Eigen::Matrix<double, 6, 1> hessian_eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();
   bool degenerate = false;
   std::vector<std::size_t> inliers;  // source indices kept in the last iteration
+  // Source indices the strategy judged and rejected in the last iteration (PCM: tested and not
+  // in the clique; GNC: weight below 0.5); empty for none and M-estimators, which reject nothing.
+  std::vector<std::size_t> rejected;
   std::size_t correspondences = 0;   // matches within the gate in the last iteration
   int iterations = 0;
   GicpTimings timings;

@@ -52,6 +52,11 @@ struct OdometryParams {
   int submap_keyframes = 10;            // sliding window of keyframes merged into the target
   double keyframe_distance_m = 2.0;     // a new keyframe after this much travel ...
   double keyframe_angle_deg = 5.0;      // ... or this much rotation
+  // A keyframe leaves out the detections the strategy rejected when registering its scan (PCM:
+  // outside the clique; GNC: weight below 0.5), so ghosts and movers it recognised do not
+  // become map points the next scans match against. Detections without a match (new ground
+  // entering the view) stay. Off by default (the paper configuration keeps every detection).
+  bool clean_map = false;
   Status validate() const;
 };
 
@@ -62,6 +67,7 @@ struct OdometryFrame {
   std::size_t detections = 0;  // in the raw scan
   std::size_t points = 0;      // after filtering
   std::size_t correspondences = 0, inliers = 0;
+  std::size_t map_points = 0;  // detections this scan added to the submap (keyframes only)
   int iterations = 0;
   bool degenerate = false;
   bool keyframe = false;
@@ -119,7 +125,9 @@ class RadarOdometry {
   Eigen::Isometry3d predict(double time) const;
   std::optional<MotionPrior> motion_prior(const EgoVelocity& velocity,
                                           const Eigen::Isometry3d& predicted, double time) const;
-  void add_keyframe(const PreparedCloud& scan, const Eigen::Isometry3d& T_world_sensor);
+  // `left_out`: scan indices not to map (clean_map). Returns the number of points added.
+  std::size_t add_keyframe(const PreparedCloud& scan, const Eigen::Isometry3d& T_world_sensor,
+                           const std::vector<std::size_t>& left_out);
   Status rebuild_target();
 
   OdometryParams params_;
