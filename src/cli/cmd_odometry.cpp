@@ -59,6 +59,7 @@ int run_odometry_command(const OdometryArgs& args) {
   out["ms_per_scan"] = run->ms_per_scan();
   out["failed_scans"] = run->failed_frames;
   out["degenerate_scans"] = run->degenerate_frames;
+  out["clique_time_limit_scans"] = run->clique_time_limit_frames;
   out["inlier_ratio"] = run->mean_inlier_ratio();
   std::optional<TrajectoryMetrics> metrics;
   if (sequence->groundtruth) {
@@ -78,6 +79,10 @@ int run_odometry_command(const OdometryArgs& args) {
   std::cout << run->frames.size() << " scans, " << fixed(run->ms_per_scan(), 2) << " ms/scan, "
             << run->failed_frames << " failed, " << run->degenerate_frames << " degenerate, "
             << "inlier ratio " << fixed(run->mean_inlier_ratio(), 3) << "\n";
+  if (run->clique_time_limit_frames > 0) {
+    report_warning(std::to_string(run->clique_time_limit_frames) +
+                   " scans used a clique cut short by its time limit (best found so far)");
+  }
   if (metrics) {
     Table table({"segment m", "segments", "trans RMSE m", "trans %", "rot deg/m"});
     for (const eval::SegmentErrors& s : metrics->rpe) {

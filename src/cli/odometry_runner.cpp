@@ -104,6 +104,7 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
       ++run.failed_frames;
     }
     if (frame->degenerate) ++run.degenerate_frames;
+    if (frame->clique_time_limits_hit > 0) ++run.clique_time_limit_frames;
     run.trajectory.push_back({frame->time, frame->T_world_sensor});
     run.frames.push_back(std::move(*frame));
     if (progress) progress(i + 1);
@@ -121,6 +122,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
   out["ms_per_scan"] = run.ms_per_scan();
   out["failed_scans"] = run.failed_frames;
   out["degenerate_scans"] = run.degenerate_frames;
+  out["clique_time_limit_scans"] = run.clique_time_limit_frames;
   out["inlier_ratio"] = run.mean_inlier_ratio();
   io::Json frames = io::Json::array();
   for (std::size_t i = 0; i < run.frames.size(); ++i) {
@@ -135,6 +137,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["correspondences"] = f.correspondences;
     j["inliers"] = f.inliers;
     j["iterations"] = f.iterations;
+    if (f.clique_time_limits_hit > 0) j["clique_time_limits_hit"] = f.clique_time_limits_hit;
     j["degenerate"] = f.degenerate;
     j["keyframe"] = f.keyframe;
     if (f.keyframe) j["map_points"] = f.map_points;

@@ -113,7 +113,7 @@ class GncSchedule {
 // `tested` receives the matches the clique was sought among.
 Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
                                       const PreparedCloud& source, const PreparedCloud& target,
-                                      const GicpParams& params, GicpTimings& timings,
+                                      const GicpParams& params, GicpResult& result,
                                       std::vector<Match>& tested) {
   const PcmStage& pcm = *params.strategy.pcm;
   // Deterministic cap that stays put across iterations: only source points whose index is a
@@ -145,8 +145,9 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   options.clique_time_limit_s = params.clique_time_limit_s;
   Result<solvers::PcmSelection> selection = solvers::pcm_select(set, pcm, options);
   if (!selection.ok()) return selection.status();
-  timings.graph_s += selection->graph_seconds;
-  timings.clique_s += selection->clique_seconds;
+  result.timings.graph_s += selection->graph_seconds;
+  result.timings.clique_s += selection->clique_seconds;
+  result.clique_time_limits_hit += selection->time_limit_hit ? 1 : 0;
   std::vector<Match> kept;
   for (const std::size_t v : selection->kept) kept.push_back(tested[v]);
   return kept;
@@ -313,7 +314,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     gnc_weights.clear();
     if (params.strategy.pcm) {
       Result<std::vector<Match>> filtered =
-          pcm_filter(matches, source, target, params, result.timings, judged);
+          pcm_filter(matches, source, target, params, result, judged);
       if (!filtered.ok()) {
         result.status = filtered.status();
         break;

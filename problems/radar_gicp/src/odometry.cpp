@@ -260,6 +260,7 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     frame.correspondences = aligned.correspondences;
     frame.inliers = aligned.inliers.size();
     frame.iterations = aligned.iterations;
+    frame.clique_time_limits_hit = aligned.clique_time_limits_hit;
     frame.degenerate = aligned.degenerate;
     frame.timings = aligned.timings;
     // Hitting the iteration limit still leaves a refined estimate; anything else keeps the

@@ -110,6 +110,9 @@ struct GicpResult {
   std::vector<std::size_t> rejected;
   std::size_t correspondences = 0;   // matches within the gate in the last iteration
   int iterations = 0;
+  // ICP iterations whose clique search stopped at clique_time_limit_s (the best clique found
+  // was used; a faster or slower machine may then find another).
+  int clique_time_limits_hit = 0;
   GicpTimings timings;
 };
 

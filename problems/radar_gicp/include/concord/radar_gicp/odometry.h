@@ -69,6 +69,7 @@ struct OdometryFrame {
   std::size_t correspondences = 0, inliers = 0;
   std::size_t map_points = 0;  // detections this scan added to the submap (keyframes only)
   int iterations = 0;
+  int clique_time_limits_hit = 0;  // GicpResult::clique_time_limits_hit
   bool degenerate = false;
   bool keyframe = false;
   std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
