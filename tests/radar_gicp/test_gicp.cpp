@@ -50,6 +50,17 @@ PointCloud transformed(const PointCloud& c, const Eigen::Isometry3d& t) {
   return out;
 }
 
+// The registration landed on `truth` within 1 cm and 0.1 deg, and saw no degeneracy.
+void expect_recovered(const GicpResult& r, const Eigen::Isometry3d& truth,
+                      const std::string& label) {
+  EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
+      << label << ": " << r.status.to_string();
+  const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+  EXPECT_LT(error.translation().norm(), 0.01) << label;
+  EXPECT_LT(geometry::rotation_angle(error.linear()), 0.1 * M_PI / 180) << label;
+  EXPECT_FALSE(r.degenerate) << label;
+}
+
 TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
   const PointCloud target = structured_scene(1, 0.01);
   const Eigen::Isometry3d truth =
@@ -64,12 +75,7 @@ TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
     GicpParams params;
     params.strategy = *RejectionStrategy::parse(strategy);
     const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
-    EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
-        << strategy << ": " << r.status.to_string();
-    const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
-    EXPECT_LT(error.translation().norm(), 0.01) << strategy;
-    EXPECT_LT(geometry::rotation_angle(error.linear()), 0.1 * M_PI / 180) << strategy;
-    EXPECT_FALSE(r.degenerate) << strategy;
+    expect_recovered(r, truth, strategy);
     EXPECT_GT(r.inliers.size(), 100u) << strategy;
   }
 }
@@ -92,20 +98,15 @@ TEST(Gicp, EveryCostRecoversTheMotionAndPointToPlaneSeesAPlaneIsDegenerate) {
       GicpParams params;
       params.cost = cost;
       params.strategy = *RejectionStrategy::parse(strategy);
-      const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
-      const std::string label = std::string(to_string(cost)) + " " + strategy;
-      EXPECT_TRUE(r.status.ok() || r.status.code() == StatusCode::kNotConverged)
-          << label << ": " << r.status.to_string();
-      const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
-      EXPECT_LT(error.translation().norm(), 0.01) << label;
-      EXPECT_LT(geometry::rotation_angle(error.linear()), 0.1 * M_PI / 180) << label;
-      EXPECT_FALSE(r.degenerate) << label;
+      expect_recovered(align(*s, *t, Eigen::Isometry3d::Identity(), params), truth,
+                       std::string(to_string(cost)) + " " + strategy);
     }
   }
   Rng rng(4);
   PointCloud plane;
-  for (int i = 0; i < 800; ++i)
+  for (int i = 0; i < 800; ++i) {
     plane.points.emplace_back(rng.uniform(0, 20), rng.uniform(-10, 10), 0.0);
+  }
   const Result<PreparedCloud> p = prepare_cloud(plane, cp);
   ASSERT_TRUE(p.ok());
   GicpParams params;
