@@ -38,6 +38,17 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
       ->capture_default_str();
   command.add_option("--min-range", p.filter.min_range_m, "Drop detections closer than this (m)")
       ->capture_default_str();
+  command
+      .add_option("--max-range", p.filter.max_range_m, "Drop detections beyond this (m, 0 = off)")
+      ->capture_default_str();
+  command
+      .add_option("--fov-azimuth", p.filter.max_azimuth_deg,
+                  "Keep detections with |azimuth| up to this (deg, 180 = all)")
+      ->capture_default_str();
+  command
+      .add_option("--fov-elevation", p.filter.max_elevation_deg,
+                  "Keep detections with |elevation| up to this (deg, 90 = all)")
+      ->capture_default_str();
   command.add_option("--voxel", p.filter.voxel_m, "Voxel grid leaf for scans (m, 0 = off)")
       ->capture_default_str();
 }
@@ -69,6 +80,9 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["mahalanobis_tau"] = p.gicp.mahalanobis_tau;
   settings["association_sigma_m"] = p.gicp.association_sigma_m;
   settings["min_range_m"] = p.filter.min_range_m;
+  settings["max_range_m"] = p.filter.max_range_m;
+  settings["max_azimuth_deg"] = p.filter.max_azimuth_deg;
+  settings["max_elevation_deg"] = p.filter.max_elevation_deg;
   settings["voxel_m"] = p.filter.voxel_m;
   return settings;
 }

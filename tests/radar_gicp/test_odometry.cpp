@@ -177,6 +177,43 @@ TEST(MotionPrior, ResolvesTheAlongTrackDegeneracyOfACorridor) {
   EXPECT_EQ(align(*source, *target, guess, params).status.code(), StatusCode::kInvalidArgument);
 }
 
+// Range and field-of-view crop: detections placed at known range, azimuth and elevation.
+TEST(ScanFilter, CropsRangeAndFieldOfView) {
+  PointCloud scan;
+  struct Placed {
+    double range, azimuth_deg, elevation_deg;
+  };
+  std::vector<Placed> placed;
+  for (double range : {0.5, 10.0, 90.0}) {
+    for (double azimuth : {-170.0, -60.0, -30.0, 0.0, 45.0, 100.0}) {
+      for (double elevation : {-20.0, -5.0, 0.0, 12.0, 40.0}) {
+        placed.push_back({range, azimuth, elevation});
+        const double a = azimuth * M_PI / 180, e = elevation * M_PI / 180;
+        scan.points.emplace_back(range * std::cos(e) * std::cos(a),
+                                 range * std::cos(e) * std::sin(a), range * std::sin(e));
+      }
+    }
+  }
+  ScanFilterParams params;
+  params.max_range_m = 50.0;
+  params.max_azimuth_deg = 50.0;
+  params.max_elevation_deg = 15.0;
+  const Result<FilteredScan> filtered = filter_scan(scan, params);
+  ASSERT_TRUE(filtered.ok());
+  std::size_t expected = 0;
+  for (const Placed& p : placed) {
+    expected += p.range >= 1.0 && p.range <= 50.0 && std::abs(p.azimuth_deg) <= 50.0 &&
+                std::abs(p.elevation_deg) <= 15.0;
+  }
+  EXPECT_EQ(filtered->cloud.size(), expected);
+  EXPECT_EQ(expected, 1u * 3u * 3u);  // range 10; azimuth -30, 0, 45; elevation -5, 0, 12
+  params.max_azimuth_deg = 0.0;
+  EXPECT_FALSE(filter_scan(scan, params).ok());
+  params.max_azimuth_deg = 180.0;
+  params.max_elevation_deg = 95.0;
+  EXPECT_FALSE(filter_scan(scan, params).ok());
+}
+
 sim::SimulatedSequence clean_drive(int frames) {
   sim::SimParams p;
   p.frames = frames;

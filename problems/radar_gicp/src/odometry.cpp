@@ -70,6 +70,12 @@ Status ScanFilterParams::validate() const {
   if (!(voxel_m >= 0.0) || !std::isfinite(voxel_m)) {
     return invalid_argument("filter voxel_m must be >= 0");
   }
+  if (!(max_azimuth_deg > 0.0 && max_azimuth_deg <= 180.0)) {
+    return invalid_argument("filter max_azimuth_deg must be in (0, 180]");
+  }
+  if (!(max_elevation_deg > 0.0 && max_elevation_deg <= 90.0)) {
+    return invalid_argument("filter max_elevation_deg must be in (0, 90]");
+  }
   return remove_moving ? ego_velocity.validate() : ok_status();
 }
 
@@ -113,9 +119,18 @@ Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams&
       out.ego_velocity = std::move(*ego);
     }
   }
+  const bool crop_azimuth = params.max_azimuth_deg < 180.0;
+  const bool crop_elevation = params.max_elevation_deg < 90.0;
+  const double max_azimuth = params.max_azimuth_deg * std::numbers::pi / 180.0;
+  const double max_elevation = params.max_elevation_deg * std::numbers::pi / 180.0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const double r = scan.points[i].norm();
+    const Eigen::Vector3d& p = scan.points[i];
+    const double r = p.norm();
     if (r < params.min_range_m || (params.max_range_m > 0.0 && r > params.max_range_m)) {
+      keep[i] = false;
+    }
+    if (crop_azimuth && std::abs(std::atan2(p.y(), p.x())) > max_azimuth) keep[i] = false;
+    if (crop_elevation && std::abs(std::atan2(p.z(), p.head<2>().norm())) > max_elevation) {
       keep[i] = false;
     }
   }

@@ -29,8 +29,13 @@ Result<OdometryMode> parse_odometry_mode(const std::string& name);  // submap | 
 std::string to_string(OdometryMode mode);
 
 struct ScanFilterParams {
-  double min_range_m = 1.0;    // closer returns are the vehicle itself and near-field clutter
-  double max_range_m = 0.0;    // 0: no far limit
+  double min_range_m = 1.0;  // closer returns are the vehicle itself and near-field clutter
+  double max_range_m = 0.0;  // 0: no far limit
+  // Field-of-view crop, sensor frame (x forward, z up): keep |azimuth| <= max_azimuth_deg and
+  // |elevation| <= max_elevation_deg. The edges of a radar's field of view carry the worst
+  // angular accuracy and the most sidelobe ghosts. 180 / 90: no crop.
+  double max_azimuth_deg = 180.0;
+  double max_elevation_deg = 90.0;
   double voxel_m = 0.0;        // 0: keep every detection (radar scans are already sparse)
   bool remove_moving = false;  // drop detections whose Doppler disagrees with the ego-velocity
                                // (off in the paper configuration)
