@@ -34,15 +34,27 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
     for (std::size_t j = 0; j < nn.size(); ++j) out.neighbors[i * out.k + j] = nn[j].index;
     out.neighbor_radius[i] = out.k == n || nn.empty() ? std::numeric_limits<double>::infinity()
                                                       : std::sqrt(nn.back().squared_distance);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const geometry::Neighbor& m : nn) mean += points[m.index];
-    mean /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    // One pass over the neighbours, relative to the query point (they are near it, so the
+    // moments do not cancel as they would about a far origin): scatter = E[d d^T] - E[d] E[d]^T.
+    const Eigen::Vector3d& origin = points[i];
+    double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
     for (const geometry::Neighbor& m : nn) {
-      const Eigen::Vector3d d = points[m.index] - mean;
-      scatter += d * d.transpose();
+      const Eigen::Vector3d d = points[m.index] - origin;
+      sx += d.x();
+      sy += d.y();
+      sz += d.z();
+      sxx += d.x() * d.x();
+      sxy += d.x() * d.y();
+      sxz += d.x() * d.z();
+      syy += d.y() * d.y();
+      syz += d.y() * d.z();
+      szz += d.z() * d.z();
     }
-    scatter /= static_cast<double>(std::max<std::size_t>(1, nn.size()));
+    const double count = static_cast<double>(std::max<std::size_t>(1, nn.size()));
+    const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / count;
+    Eigen::Matrix3d scatter;
+    scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+    scatter = scatter / count - mean * mean.transpose();
     // The closed-form 3x3 solver: a few times faster than the iterative one, and its loss of
     // accuracy is confined to nearly equal eigenvalues, where the normal is undefined anyway
     // and the regularised covariance barely depends on it.
