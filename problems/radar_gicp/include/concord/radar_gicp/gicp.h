@@ -79,8 +79,8 @@ struct GicpParams {
   RejectionStrategy strategy;  // default: none (plain GICP)
   // PCM settings used when the strategy has a pcm stage.
   // Default threshold of the euclidean invariant: 0.25 m, the reference method's setting.
-  // Measured (method.md "Thresholds", 3 seeds): exact clique 0.083 / 56.3 m RPE at 1 / 100 m against
-  // 0.101 / 67.7 m at 0.5 m and 0.144 / 52.7 m at 1.0 m; greedy alike at 0.25 and 0.5.
+  // Measured (method.md "Thresholds", 3 seeds): exact clique 0.083 / 56.3 m RPE at 1 / 100 m
+  // against 0.101 / 67.7 m at 0.5 m and 0.144 / 52.7 m at 1.0 m; greedy alike at 0.25 and 0.5.
   double euclidean_epsilon_m = 0.25;
   double mahalanobis_tau = 6.63;  // default threshold of the mahalanobis invariant (chi2(1) 0.99)
   // The mahalanobis invariant's per-point covariance is the measurement covariance plus
