@@ -111,7 +111,7 @@ struct GicpResult {
   // Source indices the strategy judged and rejected in the last iteration (PCM: tested and not
   // in the clique; GNC: weight below 0.5); empty for none and M-estimators, which reject nothing.
   std::vector<std::size_t> rejected;
-  std::size_t correspondences = 0;   // matches within the gate in the last iteration
+  std::size_t correspondences = 0;  // matches within the gate in the last iteration
   int iterations = 0;
   // ICP iterations whose clique search stopped at clique_time_limit_s (the best clique found
   // was used; a faster or slower machine may then find another).
