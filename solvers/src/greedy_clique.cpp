@@ -23,9 +23,9 @@ std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
     return a < b;
   });
 
-  std::vector<std::size_t> best(degeneracy.removal_order.begin() +
-                                    static_cast<std::ptrdiff_t>(degeneracy.clique_tail_start),
-                                degeneracy.removal_order.end());
+  std::vector<std::size_t> best(
+      degeneracy.removal_order.begin() + static_cast<std::ptrdiff_t>(degeneracy.clique_tail_start),
+      degeneracy.removal_order.end());
   std::vector<bool> used_as_member(n, false);
   std::vector<std::uint64_t> candidates(words);
   std::vector<std::size_t> clique;

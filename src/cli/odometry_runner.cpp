@@ -184,17 +184,15 @@ Status write_odometry_outputs(const OdometryRun& run, const LoadedSequence& sequ
   std::filesystem::create_directories(directory, error);
   if (error) return io_error(directory + ": cannot create folder: " + error.message());
   const std::filesystem::path dir(directory);
-  if (Status s = write_atomically((dir / "trajectory.tum").string(),
-                                  [&](const std::string& temporary) {
-                                    return io::write_tum(run.trajectory, temporary);
-                                  });
+  if (Status s = write_atomically(
+          (dir / "trajectory.tum").string(),
+          [&](const std::string& temporary) { return io::write_tum(run.trajectory, temporary); });
       !s.ok()) {
     return s;
   }
-  if (Status s = write_atomically((dir / "trajectory.kitti").string(),
-                                  [&](const std::string& temporary) {
-                                    return io::write_kitti(run.trajectory, temporary);
-                                  });
+  if (Status s = write_atomically(
+          (dir / "trajectory.kitti").string(),
+          [&](const std::string& temporary) { return io::write_kitti(run.trajectory, temporary); });
       !s.ok()) {
     return s;
   }

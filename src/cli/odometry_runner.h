@@ -25,7 +25,7 @@ struct OdometryRun {
   std::size_t failed_frames = 0;  // registration failed, prediction kept
   std::size_t degenerate_frames = 0;
   std::size_t clique_time_limit_frames = 0;  // frames where a clique search hit its time limit
-  double mean_inlier_ratio() const;  // inliers / correspondences, registered frames
+  double mean_inlier_ratio() const;          // inliers / correspondences, registered frames
   double ms_per_scan() const;
 };
 
