@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "concord/io/json.h"
 #include "concord/io/trajectory.h"
@@ -52,7 +53,9 @@ io::Json parse_json_line(const std::string& text) {
   std::string error;
   std::optional<io::Json> j = io::Json::parse(text, &error);
   EXPECT_TRUE(j.has_value()) << error << "\n" << text;
-  return j.value_or(io::Json());
+  // Not value_or: GCC 12's -Wmaybe-uninitialized misfires on it in the sanitizer build.
+  if (!j) return io::Json();
+  return std::move(*j);
 }
 
 // The member `key` of a JSON object; a null value (and a test failure) when it is missing.
