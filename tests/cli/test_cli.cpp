@@ -289,6 +289,20 @@ TEST(Cli, RegisterTheVelodynePair) {
               "251370668.pcd --strategy pcm:euclidean:pmc");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "unknown clique solver 'pmc'");
+
+  // The point-to-plane cost on the same pair, and an unknown cost naming the valid ones.
+  r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+              "251370668.pcd --voxel 0.25 --neighbors 20 --cost point-to-plane --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json plane = parse_json_line(r.out);
+  EXPECT_EQ(field(plane, "cost").as_string(), "point-to-plane");
+  const auto [plane_translation, plane_rotation] = error_vs_velodyne_truth(plane);
+  EXPECT_LT(plane_translation, 0.05);
+  EXPECT_LT(plane_rotation, 0.6 * M_PI / 180.0);
+  r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+              "251370668.pcd --cost plane");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "valid: gicp, point-to-plane, point-to-point");
 }
 
 TEST(Cli, PclGicpBaselineOnTheVelodynePair) {
