@@ -10,6 +10,11 @@ if(CONCORD_SANITIZE)
   target_compile_options(concord_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(concord_build_options INTERFACE -fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized misfires on instrumented code (std::variant moves inside
+  # std::optional in io::Json, clean in the release build); the release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(concord_build_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
   # Lets time-budgeted tests scale their budgets for instrumented (slower) code.
   target_compile_definitions(concord_build_options INTERFACE CONCORD_SANITIZED=1)
 endif()
