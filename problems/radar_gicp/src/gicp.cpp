@@ -191,8 +191,8 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
 geometry::Neighbor PreparedCloud::nearest(const Eigen::Vector3d& query, double max_distance,
                                           std::uint32_t hint) const {
   if (hint < points.size() && k > 0) {
-    const double to_hint = (points[hint] - query).norm();
     geometry::Neighbor best{hint, (points[hint] - query).squaredNorm()};
+    const double to_hint = std::sqrt(best.squared_distance);
     const std::uint32_t* row = neighbors.data() + static_cast<std::size_t>(hint) * k;
     for (std::size_t j = 0; j < k; ++j) {
       const geometry::Neighbor n{row[j], (points[row[j]] - query).squaredNorm()};
@@ -283,9 +283,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
                      params.max_iterations);
   }
   std::vector<double> gnc_weights;  // of `kept`, in the last iteration
-  // The matches the strategy judged in the last iteration (PCM: those tested for the clique;
-  // GNC: all): the ones not among the inliers are its rejections.
-  std::vector<Match> judged;
+  // The matches PCM tested for the clique in the last iteration. The strategy's rejections are
+  // the matches it judged (PCM: these; GNC alone: all, which are `kept`) that are not inliers.
+  std::vector<Match> tested;
   // Each source point's match in the previous iteration: the hint of PreparedCloud::nearest.
   std::vector<std::uint32_t> previous_match(source.size(), UINT32_MAX);
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
@@ -310,11 +310,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     // 2. Reject.
     kept = matches;
-    judged = gnc ? matches : std::vector<Match>{};
     gnc_weights.clear();
     if (params.strategy.pcm) {
       Result<std::vector<Match>> filtered =
-          pcm_filter(matches, source, target, params, result, judged);
+          pcm_filter(matches, source, target, params, result, tested);
       if (!filtered.ok()) {
         result.status = filtered.status();
         break;
@@ -418,6 +417,8 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   }
   std::vector<unsigned char> inlier(source.size(), 0);
   for (const std::size_t i : result.inliers) inlier[i] = 1;
+  static const std::vector<Match> kNothingJudged;  // none and M-estimators reject nothing
+  const std::vector<Match>& judged = params.strategy.pcm ? tested : gnc ? kept : kNothingJudged;
   for (const Match& m : judged) {
     if (!inlier[m.source]) result.rejected.push_back(m.source);
   }
