@@ -5,14 +5,13 @@
 
 namespace concord::solvers {
 
+namespace {
+
 // Batagelj-Zaversnik bin sort: vertices sit in an array sorted by current degree; removing the
 // front vertex decrements each remaining neighbour's degree by moving it one bin down. O(V + E).
-Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
+std::vector<std::size_t> removal_by_degree(const ConsistencyGraph& graph,
+                                           std::vector<std::size_t>& core_number) {
   const std::size_t n = graph.num_vertices();
-  Degeneracy out;
-  out.core_number.assign(n, 0);
-  if (n == 0) return out;
-
   std::vector<std::size_t> degree(n);
   std::size_t max_degree = 0;
   for (std::size_t v = 0; v < n; ++v) {
@@ -34,7 +33,7 @@ Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
   const std::size_t words = graph.words_per_row();
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t v = vert[i];
-    out.core_number[v] = degree[v];
+    core_number[v] = degree[v];
     const std::uint64_t* row = graph.row(v);
     for (std::size_t k = 0; k < words; ++k) {
       for (std::uint64_t w = row[k]; w != 0; w &= w - 1) {
@@ -56,6 +55,82 @@ Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
       }
     }
   }
+  return vert;
+}
+
+// The same order for a dense graph from its sparse complement. Among the r vertices left, a
+// vertex's degree is r - 1 - c with c its complement degree among them, so the minimum-degree
+// vertex is the one of largest c; removing v lowers r for all and c only for v's complement
+// neighbours. Vertices sit sorted by c, largest first; a decremented vertex moves to the back
+// of its bin, which then belongs to the next bin down. O(V^2 / 64 + complement edges).
+std::vector<std::size_t> removal_by_complement_degree(const ConsistencyGraph& graph,
+                                                      std::vector<std::size_t>& core_number) {
+  const std::size_t n = graph.num_vertices();
+  const std::size_t words = graph.words_per_row();
+  std::vector<std::size_t> cdeg(n);
+  for (std::size_t v = 0; v < n; ++v) cdeg[v] = n - 1 - graph.degree(v);
+  const std::size_t max_cdeg = *std::max_element(cdeg.begin(), cdeg.end());
+  // bin_end[c]: one past the last position holding complement degree c (bins descend in c).
+  std::vector<std::size_t> bin_end(max_cdeg + 1, 0);
+  for (std::size_t v = 0; v < n; ++v) ++bin_end[cdeg[v]];
+  for (std::size_t j = 0, total = 0; j <= max_cdeg; ++j) {
+    const std::size_t c = max_cdeg - j;
+    total += bin_end[c];
+    bin_end[c] = total;
+  }
+  std::vector<std::size_t> vert(n), pos(n);
+  {
+    std::vector<std::size_t> next(max_cdeg + 1);
+    for (std::size_t c = 0; c <= max_cdeg; ++c) {
+      next[c] = c == max_cdeg ? 0 : bin_end[c + 1];
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      pos[v] = next[cdeg[v]]++;
+      vert[pos[v]] = v;
+    }
+  }
+  std::vector<std::uint64_t> remaining(words, 0);
+  for (std::size_t v = 0; v < n; ++v) remaining[v >> 6] |= std::uint64_t{1} << (v & 63);
+  std::size_t core = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = vert[i];
+    const std::size_t left = n - i;  // v included
+    core = std::max(core, left - 1 - cdeg[v]);
+    core_number[v] = core;
+    remaining[v >> 6] &= ~(std::uint64_t{1} << (v & 63));
+    const std::uint64_t* row = graph.row(v);
+    for (std::size_t k = 0; k < words; ++k) {
+      for (std::uint64_t w = ~row[k] & remaining[k]; w != 0; w &= w - 1) {
+        const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(w));
+        const std::size_t cu = cdeg[u];
+        const std::size_t last = --bin_end[cu];  // the back of u's bin joins bin cu - 1
+        const std::size_t w_vertex = vert[last];
+        if (u != w_vertex) {
+          vert[pos[u]] = w_vertex;
+          pos[w_vertex] = pos[u];
+          vert[last] = u;
+          pos[u] = last;
+        }
+        --cdeg[u];
+      }
+    }
+  }
+  return vert;
+}
+
+}  // namespace
+
+Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
+  const std::size_t n = graph.num_vertices();
+  Degeneracy out;
+  out.core_number.assign(n, 0);
+  if (n == 0) return out;
+  // Scanning a vertex's neighbours costs its degree; for a graph denser than one half (PCM
+  // graphs of mostly consistent matches) the complement has fewer edges to scan.
+  const bool dense = 4 * graph.num_edges() > n * (n - 1);
+  const std::vector<std::size_t> vert = dense ? removal_by_complement_degree(graph, out.core_number)
+                                              : removal_by_degree(graph, out.core_number);
+  const std::size_t words = graph.words_per_row();
   out.removal_order = vert;
   out.max_core = *std::max_element(out.core_number.begin(), out.core_number.end());
 

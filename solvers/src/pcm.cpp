@@ -42,7 +42,8 @@ Status validate_pcm_stage(const PcmStage& stage) {
     return invalid_argument("unknown invariant '" + stage.invariant +
                             "' (valid: euclidean, mahalanobis)");
   }
-  if (!clique_solvers().contains(stage.solver)) return clique_solvers().create(stage.solver).status();
+  if (!clique_solvers().contains(stage.solver))
+    return clique_solvers().create(stage.solver).status();
   return ok_status();
 }
 
@@ -57,7 +58,11 @@ Result<PcmSelection> pcm_select(const CorrespondenceSet& set, const PcmStage& st
 
   PcmSelection out;
   const auto graph_start = std::chrono::steady_clock::now();
-  Result<ConsistencyGraph> graph = build_consistency_graph(**invariant, {options.threads});
+  Result<ConsistencyGraph> graph =
+      options.previous_graph != nullptr
+          ? update_consistency_graph(**invariant, *options.previous_graph, options.previous_vertex,
+                                     {options.threads})
+          : build_consistency_graph(**invariant, {options.threads});
   if (!graph.ok()) return graph.status();
   out.graph_seconds = seconds_since(graph_start);
   out.graph_edges = graph->num_edges();
@@ -67,12 +72,14 @@ Result<PcmSelection> pcm_select(const CorrespondenceSet& set, const PcmStage& st
   CliqueOptions clique_options;
   clique_options.time_limit_s = options.clique_time_limit_s;
   clique_options.threads = options.threads;
+  clique_options.initial_clique = options.initial_clique;
   const CliqueResult clique = solve_max_clique(*graph, stage.solver, clique_options);
   out.clique_seconds = seconds_since(clique_start);
   if (!clique.status.ok() && clique.status.code() != StatusCode::kTimeLimit) return clique.status;
   out.time_limit_hit = clique.status.code() == StatusCode::kTimeLimit;
   out.proven_optimal = clique.proven_optimal;
   out.kept = clique.vertices;
+  out.graph = std::move(*graph);
   return out;
 }
 

@@ -88,26 +88,43 @@ inline std::uint64_t pack_eight(const std::uint8_t* bytes) {
   return (x * 0x0102040810204080ULL) >> 56;
 }
 
-// Fills the upper-triangle bits (j > i) of every row i with i % stride == first. Each row is
-// tested from the start of the 64-bit word holding i + 1, so the 0/1 bytes pack straight into
-// whole words; the few tests of j <= i in that word are cleared before packing.
-void fill_rows(const PairwiseInvariant& invariant, ConsistencyGraph& graph, std::size_t first,
-               std::size_t stride) {
+// Fills the upper-triangle bits (j > i) of row i by testing every pair. The row is tested from
+// the start of the 64-bit word holding i + 1, so the 0/1 bytes pack straight into whole words;
+// the few tests of j <= i in that word are cleared before packing. `scratch` holds n + 8 bytes.
+void test_upper_row(const PairwiseInvariant& invariant, ConsistencyGraph& graph, std::size_t i,
+                    std::vector<std::uint8_t>& scratch) {
   const std::size_t n = graph.num_vertices();
-  std::vector<std::uint8_t> scratch(n + 8, 0);
-  for (std::size_t i = first; i < n; i += stride) {
-    if (i + 1 >= n) continue;
-    const std::size_t base = (i + 1) & ~std::size_t{63};
-    const std::size_t count = n - base;
-    invariant.test_row(i, base, n, scratch.data());
-    std::fill(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(i + 1 - base), 0);
-    std::fill(scratch.begin() + static_cast<std::ptrdiff_t>(count),
-              scratch.begin() + static_cast<std::ptrdiff_t>(count + 8), 0);
-    std::uint64_t* row = graph.mutable_row(i);
-    for (std::size_t k = 0; k < count; k += 8) {
-      row[(base + k) >> 6] |= pack_eight(scratch.data() + k) << ((base + k) & 63);
-    }
+  if (i + 1 >= n) return;
+  const std::size_t base = (i + 1) & ~std::size_t{63};
+  const std::size_t count = n - base;
+  invariant.test_row(i, base, n, scratch.data());
+  std::fill(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(i + 1 - base), 0);
+  std::fill(scratch.begin() + static_cast<std::ptrdiff_t>(count),
+            scratch.begin() + static_cast<std::ptrdiff_t>(count + 8), 0);
+  std::uint64_t* row = graph.mutable_row(i);
+  for (std::size_t k = 0; k < count; k += 8) {
+    row[(base + k) >> 6] |= pack_eight(scratch.data() + k) << ((base + k) & 63);
   }
+}
+
+// Calls fill_row(i, scratch) for every row, rows dealt out round-robin over the threads
+// (balanced over the triangle); each row's bits depend only on the inputs, so the graph is the
+// same for any thread count.
+template <class FillRow>
+void fill_upper_rows(ConsistencyGraph& graph, int requested_threads, FillRow fill_row) {
+  const std::size_t n = graph.num_vertices();
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(requested_threads)),
+                            std::max<std::size_t>(1, n / 64));
+  auto rows = [&](std::size_t first) {
+    std::vector<std::uint8_t> scratch(n + 8, 0);
+    for (std::size_t i = first; i < n; i += threads) fill_row(i, scratch);
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(threads - 1);
+  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(rows, t);
+  rows(0);
+  for (std::thread& w : workers) w.join();
 }
 
 }  // namespace
@@ -115,23 +132,68 @@ void fill_rows(const PairwiseInvariant& invariant, ConsistencyGraph& graph, std:
 Result<ConsistencyGraph> build_consistency_graph(const PairwiseInvariant& invariant,
                                                  const GraphBuildOptions& options) {
   if (Status s = options.validate(); !s.ok()) return s;
+  ConsistencyGraph graph(invariant.size());
+  fill_upper_rows(graph, options.threads, [&](std::size_t i, std::vector<std::uint8_t>& scratch) {
+    test_upper_row(invariant, graph, i, scratch);
+  });
+  graph.symmetrize_from_upper();
+  return graph;
+}
+
+Result<ConsistencyGraph> update_consistency_graph(const PairwiseInvariant& invariant,
+                                                  const ConsistencyGraph& previous,
+                                                  const std::vector<std::size_t>& previous_vertex,
+                                                  const GraphBuildOptions& options) {
+  if (Status s = options.validate(); !s.ok()) return s;
   const std::size_t n = invariant.size();
-  ConsistencyGraph graph(n);
-  // Rows are dealt out round-robin (balanced over the triangle); each row's bits depend only on
-  // the invariant, so the graph is the same for any thread count.
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(options.threads)),
-                            std::max<std::size_t>(1, n / 64));
-  if (threads <= 1) {
-    fill_rows(invariant, graph, 0, 1);
-  } else {
-    std::vector<std::thread> workers;
-    workers.reserve(threads - 1);
-    for (std::size_t t = 1; t < threads; ++t) {
-      workers.emplace_back(fill_rows, std::cref(invariant), std::ref(graph), t, threads);
+  if (previous_vertex.size() != n) {
+    return invalid_argument("update_consistency_graph: " + std::to_string(previous_vertex.size()) +
+                            " previous indices for " + std::to_string(n) + " vertices");
+  }
+  std::vector<bool> used(previous.num_vertices(), false);
+  std::vector<std::size_t> fresh;  // the new vertices, ascending
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t p = previous_vertex[i];
+    if (p == kNewVertex) {
+      fresh.push_back(i);
+      continue;
     }
-    fill_rows(invariant, graph, 0, threads);
-    for (std::thread& w : workers) w.join();
+    if (p >= previous.num_vertices() || used[p]) {
+      return invalid_argument("update_consistency_graph: vertex " + std::to_string(i) +
+                              (p >= previous.num_vertices() ? " maps past the previous graph"
+                                                            : " maps to a previous vertex twice"));
+    }
+    used[p] = true;
+  }
+  // Upper triangle: a new vertex's row is tested, a persisting one copies its pairs with the
+  // other persisting vertices. The pairs (persisting i, new j > i) come from testing the new
+  // vertices' rows below the diagonal afterwards, one vectorised row each instead of one test
+  // per pair, written serially since they land in other rows.
+  ConsistencyGraph graph(n);
+  fill_upper_rows(graph, options.threads, [&](std::size_t i, std::vector<std::uint8_t>& scratch) {
+    const std::size_t pi = previous_vertex[i];
+    if (pi == kNewVertex) {
+      test_upper_row(invariant, graph, i, scratch);
+      return;
+    }
+    std::uint64_t* row = graph.mutable_row(i);
+    const std::uint64_t* earlier = previous.row(pi);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const std::size_t pj = previous_vertex[j];
+      if (pj != kNewVertex && ((earlier[pj >> 6] >> (pj & 63)) & 1u)) {
+        row[j >> 6] |= std::uint64_t{1} << (j & 63);
+      }
+    }
+  });
+  std::vector<std::uint8_t> consistent(n);
+  for (const std::size_t j : fresh) {
+    if (j == 0) continue;
+    invariant.test_row(j, 0, j, consistent.data());
+    for (std::size_t i = 0; i < j; ++i) {
+      if (consistent[i] && previous_vertex[i] != kNewVertex) {
+        graph.mutable_row(i)[j >> 6] |= std::uint64_t{1} << (j & 63);
+      }
+    }
   }
   graph.symmetrize_from_upper();
   return graph;

@@ -1,6 +1,8 @@
 #include "concord/geometry/kdtree.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 
 namespace concord::geometry {
 namespace {
@@ -16,6 +18,24 @@ inline bool closer(const Neighbor& a, const Neighbor& b) {
 // The cell distance is summed in a different order from a point's squared norm, so it may round
 // up by a few ulps; a cell exactly at the bound (a tie) must still be visited.
 constexpr double kCellSlack = 1.0 + 1e-12;
+
+// Inserts n into `out`, which stays sorted by closer() and at most k long.
+void offer(std::vector<Neighbor>& out, std::size_t k, const Neighbor& n) {
+  std::size_t j = out.size();
+  if (j == k) {
+    if (!closer(n, out.back())) return;
+    --j;  // the worst is dropped
+  } else {
+    out.push_back(n);
+  }
+  // Shift the farther ones back: by distance first, then, among equal distances, by index.
+  const double d2 = n.squared_distance;
+  for (; j > 0 && out[j - 1].squared_distance > d2; --j) out[j] = out[j - 1];
+  for (; j > 0 && out[j - 1].squared_distance == d2 && out[j - 1].index > n.index; --j) {
+    out[j] = out[j - 1];
+  }
+  out[j] = n;
+}
 
 }  // namespace
 
@@ -62,45 +82,12 @@ std::int32_t KdTree::build(const std::vector<Eigen::Vector3d>& points,
   return id;
 }
 
-template <class Visitor>
-void KdTree::search(std::int32_t id, const Eigen::Vector3d& q, Visitor& visit, double& bound,
-                    double offset[3]) const {
-  const Node& node = nodes_[static_cast<std::size_t>(id)];
-  if (node.axis < 0) {
-    for (std::uint32_t i = node.begin; i < node.end; ++i) {
-      const double d2 = (leaf_points_[i] - q).squaredNorm();
-      if (d2 <= bound) visit(Neighbor{leaf_index_[i], d2}, bound);
-    }
-    return;
-  }
-  const double delta = q[node.axis] - node.split;
-  const std::int32_t near = delta < 0.0 ? node.left : node.right;
-  const std::int32_t far = delta < 0.0 ? node.right : node.left;
-  search(near, q, visit, bound, offset);
-  // The far cell lies beyond the split plane: its distance along this axis is |delta| (at least
-  // the parent cell's, since the split lies inside the parent). Points equal to the split value
-  // sit on either side, so the far side is visited on a tie.
-  const double saved = offset[node.axis];
-  offset[node.axis] = delta;
-  const double cell2 = offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2];
-  if (cell2 <= bound * kCellSlack) search(far, q, visit, bound, offset);
-  offset[node.axis] = saved;
-}
-
-std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, std::size_t k) const {
-  std::vector<Neighbor> out;
-  knn(query, k, out);
-  return out;
-}
-
-void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const {
-  out.clear();
-  k = std::min(k, leaf_points_.size());
-  if (k == 0) return;
-  out.reserve(k);
-  double bound = std::numeric_limits<double>::infinity();  // the k-th distance once k are found
-  // Depth first without recursion: each pending far cell carries its own axis offsets and is
-  // re-checked against the bound when popped (the bound only shrinks meanwhile).
+template <class Visit>
+void KdTree::search(const Eigen::Vector3d& query, double bound, Visit&& visit) const {
+  if (nodes_.empty()) return;
+  // Depth first without recursion: each pending far cell carries its own axis offsets (the
+  // query's distance to the cell along each axis, as in Arya and Mount's incremental distance)
+  // and is re-checked against the bound when popped, since the bound only shrinks meanwhile.
   struct Pending {
     std::int32_t node;
     double offset[3];
@@ -110,10 +97,13 @@ void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighb
   int top = 0;
   stack[top++] = {0, {0.0, 0.0, 0.0}, 0.0};
   while (top > 0) {
-    Pending cell = stack[--top];
+    const Pending cell = stack[--top];
     if (cell.cell2 > bound * kCellSlack) continue;
     std::int32_t id = cell.node;
-    // Walk down to the leaf on the query's side, leaving the far sides on the stack.
+    // Walk down to the leaf on the query's side, leaving the far sides on the stack. A far cell
+    // lies beyond the split plane, at |delta| along this axis (at least the parent cell's,
+    // since the split lies inside the parent); points equal to the split value sit on either
+    // side, so a far cell exactly at the bound (a tie) is still visited.
     while (nodes_[static_cast<std::size_t>(id)].axis >= 0) {
       const Node& node = nodes_[static_cast<std::size_t>(id)];
       const double delta = query[node.axis] - node.split;
@@ -129,44 +119,77 @@ void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighb
     const Node& leaf = nodes_[static_cast<std::size_t>(id)];
     for (std::uint32_t i = leaf.begin; i < leaf.end; ++i) {
       const double d2 = (leaf_points_[i] - query).squaredNorm();
-      if (d2 > bound) continue;
-      const Neighbor n{leaf_index_[i], d2};
-      std::size_t j = out.size();
-      if (j == k) {
-        if (!closer(n, out.back())) continue;
-        --j;  // the worst is dropped
-      } else {
-        out.push_back(n);
-      }
-      // Shift the farther ones back: by distance first, then, among equal distances, by index.
-      for (; j > 0 && out[j - 1].squared_distance > d2; --j) out[j] = out[j - 1];
-      for (; j > 0 && out[j - 1].squared_distance == d2 && out[j - 1].index > n.index; --j) {
-        out[j] = out[j - 1];
-      }
-      out[j] = n;
-      if (out.size() == k) bound = out.back().squared_distance;
+      if (d2 <= bound) visit(i, d2, bound);
     }
+  }
+}
+
+std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, std::size_t k) const {
+  std::vector<Neighbor> out;
+  knn(query, k, out);
+  return out;
+}
+
+void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const {
+  knn_within(query, k, std::numeric_limits<double>::infinity(), out);
+}
+
+void KdTree::knn_within(const Eigen::Vector3d& query, std::size_t k, double bound,
+                        std::vector<Neighbor>& out) const {
+  out.clear();
+  k = std::min(k, leaf_points_.size());
+  if (k == 0) return;
+  out.reserve(k);
+  // The caller's bound until k are found, then the k-th distance.
+  search(query, bound, [&](std::uint32_t position, double d2, double& b) {
+    offer(out, k, Neighbor{leaf_index_[position], d2});
+    if (out.size() == k) b = out.back().squared_distance;
+  });
+}
+
+void KdTree::for_each_member_knn(
+    std::size_t k,
+    const std::function<void(std::uint32_t, const std::vector<Neighbor>&)>& visit) const {
+  k = std::min(k, leaf_points_.size());
+  if (k == 0) return;
+  std::vector<Neighbor> row;
+  // In leaf order consecutive queries are neighbours, so the previous query's k neighbours are
+  // k distinct points near this one: the farthest of them bounds this query's k-th distance
+  // from the start, and the search prunes from its first cell on instead of only once k points
+  // are found. Any upper bound gives the same row.
+  std::vector<std::uint32_t> previous;  // leaf positions of the previous row
+  previous.reserve(k);
+  for (std::uint32_t position = 0; position < leaf_points_.size(); ++position) {
+    const Eigen::Vector3d& query = leaf_points_[position];
+    double bound = std::numeric_limits<double>::infinity();
+    if (!previous.empty()) {
+      bound = 0.0;
+      for (const std::uint32_t p : previous) {
+        bound = std::max(bound, (leaf_points_[p] - query).squaredNorm());
+      }
+    }
+    knn_within(query, k, bound, row);
+    visit(leaf_index_[position], row);
+    previous.clear();
+    for (const Neighbor& n : row) previous.push_back(leaf_position_[n.index]);
   }
 }
 
 Neighbor KdTree::nearest(const Eigen::Vector3d& query, double max_distance,
                          std::uint32_t hint) const {
   Neighbor best{UINT32_MAX, max_distance * max_distance};
-  if (leaf_points_.empty()) return best;
   if (hint < leaf_position_.size()) {
     const Neighbor guess{hint, (leaf_points_[leaf_position_[hint]] - query).squaredNorm()};
     if (guess.squared_distance <= best.squared_distance) best = guess;
   }
-  double bound = best.squared_distance;
-  auto visit = [&](const Neighbor& n, double& b) {
-    if (closer(n,
-               best)) {  // the sentinel's index UINT32_MAX loses every tie: the gate is inclusive
+  // The sentinel's index UINT32_MAX loses every tie: the gate is inclusive.
+  search(query, best.squared_distance, [&](std::uint32_t position, double d2, double& bound) {
+    const Neighbor n{leaf_index_[position], d2};
+    if (closer(n, best)) {
       best = n;
-      b = n.squared_distance;
+      bound = n.squared_distance;
     }
-  };
-  double offset[3] = {0.0, 0.0, 0.0};
-  search(0, query, visit, bound, offset);
+  });
   return best;
 }
 

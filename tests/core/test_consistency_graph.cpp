@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "concord/core/consistency_graph.h"
 #include "concord/core/euclidean_invariant.h"
 #include "support/test_support.h"
@@ -41,6 +43,7 @@ class RandomPoints : public PairwiseInvariant {
     Rng rng(seed);
     for (std::size_t i = 0; i < n; ++i) value_.push_back(rng.uniform());
   }
+  explicit RandomPoints(std::vector<double> values) : value_(std::move(values)) {}
   std::size_t size() const override { return value_.size(); }
   std::string name() const override { return "random-points"; }
   double score(std::size_t i, std::size_t j) const override {
@@ -98,6 +101,80 @@ TEST(BuildConsistencyGraph, IdenticalForAnyThreadCount) {
       }
     }
   }
+}
+
+// An ICP-like change of the set: some correspondences leave, new ones arrive, the rest persist
+// (in shuffled order too); the updated graph must equal a fresh build, for any thread count,
+// with the default test_row and with the Euclidean invariant's vectorised one.
+TEST(UpdateConsistencyGraph, EqualsAFreshBuild) {
+  Rng rng(17);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t n = 1 + rng.below(190);
+    std::vector<Eigen::Vector3d> p, q;
+    for (std::size_t i = 0; i < n; ++i) {
+      p.emplace_back(rng.uniform(), rng.uniform(), rng.uniform());
+      q.push_back(p.back() + 0.03 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()));
+    }
+    std::vector<std::size_t> keep;  // indices of the earlier set that persist
+    for (std::size_t i = 0; i < n; ++i) {
+      if (rng.uniform() < 0.8) keep.push_back(i);
+    }
+    if (trial % 3 == 0) {
+      for (std::size_t i = keep.size(); i > 1; --i) std::swap(keep[i - 1], keep[rng.below(i)]);
+    }
+    std::vector<std::size_t> previous_vertex;
+    CorrespondenceSet before, after;
+    std::vector<double> values_before, values_after;
+    for (std::size_t i = 0; i < n; ++i) {
+      before.add(p[i], q[i]);
+      values_before.push_back(p[i].x());
+    }
+    for (const std::size_t i : keep) {
+      while (rng.uniform() < 0.2) {  // a new correspondence
+        after.add({rng.uniform(), rng.uniform(), rng.uniform()},
+                  {rng.uniform(), rng.uniform(), rng.uniform()});
+        values_after.push_back(rng.uniform());
+        previous_vertex.push_back(kNewVertex);
+      }
+      after.add(p[i], q[i]);
+      values_after.push_back(p[i].x());
+      previous_vertex.push_back(i);
+    }
+    const RandomPoints values_earlier(values_before), values_now(values_after);
+    const Result<EuclideanInvariant> euclid_earlier = EuclideanInvariant::create(before, {0.05});
+    const Result<EuclideanInvariant> euclid_now = EuclideanInvariant::create(after, {0.05});
+    ASSERT_TRUE(euclid_earlier.ok() && euclid_now.ok());
+    const std::vector<std::pair<const PairwiseInvariant*, const PairwiseInvariant*>> invariants{
+        {&values_earlier, &values_now}, {&*euclid_earlier, &*euclid_now}};
+    for (const auto& [earlier, now] : invariants) {
+      const Result<ConsistencyGraph> previous = build_consistency_graph(*earlier, {1});
+      const Result<ConsistencyGraph> fresh = build_consistency_graph(*now, {1});
+      ASSERT_TRUE(previous.ok() && fresh.ok());
+      for (const int threads : {1, 3}) {
+        const Result<ConsistencyGraph> updated =
+            update_consistency_graph(*now, *previous, previous_vertex, {threads});
+        ASSERT_TRUE(updated.ok()) << updated.status().to_string();
+        for (std::size_t v = 0; v < now->size(); ++v) {
+          for (std::size_t k = 0; k < fresh->words_per_row(); ++k) {
+            ASSERT_EQ(updated->row(v)[k], fresh->row(v)[k]) << "trial " << trial << " v " << v;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(UpdateConsistencyGraph, RejectsABadVertexMap) {
+  const RandomPoints earlier(10, 1), now(4, 2);
+  const Result<ConsistencyGraph> previous = build_consistency_graph(earlier, {1});
+  ASSERT_TRUE(previous.ok());
+  const auto code = [&](const std::vector<std::size_t>& map) {
+    return update_consistency_graph(now, *previous, map, {1}).status().code();
+  };
+  EXPECT_EQ(code({0, 1, 2, kNewVertex}), StatusCode::kOk);
+  EXPECT_EQ(code({0, 1, 2}), StatusCode::kInvalidArgument);              // wrong size
+  EXPECT_EQ(code({0, 1, 2, 10}), StatusCode::kInvalidArgument);          // past the earlier graph
+  EXPECT_EQ(code({0, 1, 1, kNewVertex}), StatusCode::kInvalidArgument);  // used twice
 }
 
 TEST(BuildConsistencyGraph, RejectsNegativeThreads) {

@@ -58,6 +58,39 @@ TEST(KdTree, KnnEqualsBruteForce) {
   }
 }
 
+TEST(KdTree, MemberKnnEqualsBruteForce) {
+  // The members' rows are seeded with the previous row's bound: on clustered points with
+  // duplicates and exact ties (a grid) they must still equal the brute-force rows exactly.
+  Rng rng(2);
+  for (const std::size_t n : {1u, 3u, 9u, 20u, 21u, 500u, 3000u}) {
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % 4 == 0) {
+        points.emplace_back(std::floor(rng.uniform(0, 6)), std::floor(rng.uniform(0, 6)), 1.0);
+      } else if (i % 4 == 1) {
+        points.emplace_back(rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-3, 3));
+      } else {  // a dense cluster beside sparse points: the previous row's radius varies
+        points.emplace_back(rng.uniform(5, 6), rng.uniform(5, 6), rng.uniform(0, 0.1));
+      }
+    }
+    const KdTree tree(points);
+    for (const std::size_t k : {1u, 8u, 20u}) {
+      std::vector<int> visits(n, 0);
+      tree.for_each_member_knn(k, [&](std::uint32_t i, const std::vector<Neighbor>& row) {
+        ++visits[i];
+        const std::vector<Neighbor> want = brute_force_knn(points, points[i], k);
+        ASSERT_EQ(row.size(), want.size());
+        for (std::size_t j = 0; j < row.size(); ++j) {
+          ASSERT_EQ(row[j].index, want[j].index) << "n " << n << " k " << k << " point " << i;
+          ASSERT_EQ(row[j].squared_distance, want[j].squared_distance);
+        }
+      });
+      EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), static_cast<long>(n));
+    }
+  }
+  KdTree().for_each_member_knn(5, [](std::uint32_t, const std::vector<Neighbor>&) { FAIL(); });
+}
+
 TEST(KdTree, NearestRespectsTheGate) {
   const std::vector<Eigen::Vector3d> points{{0, 0, 0}, {10, 0, 0}};
   const KdTree tree(points);

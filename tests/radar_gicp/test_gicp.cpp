@@ -131,9 +131,11 @@ TEST(Gicp, HintedNearestEqualsTheTreeSearch) {
     ASSERT_TRUE(prepared.ok());
     for (int trial = 0; trial < 3000; ++trial) {
       const auto base = static_cast<std::uint32_t>(rng.below(n));
+      // Far, near, and very near the base point (the hint alone decides there).
+      const double spread = trial % 3 == 0 ? 2.0 : (trial % 3 == 1 ? 0.05 : 0.002);
       const Eigen::Vector3d query =
-          prepared->points[base] + rng.uniform(0, trial % 3 == 0 ? 2.0 : 0.05) *
-                                       Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+          prepared->points[base] +
+          rng.uniform(0, spread) * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
       const auto hint = trial % 5 == 0 ? static_cast<std::uint32_t>(rng.below(n)) : base;
       const double gate = trial % 4 == 0 ? 0.02 : 1.0;
       const geometry::Neighbor want = prepared->tree.nearest(query, gate);

@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "concord/core/random.h"
@@ -237,9 +238,15 @@ TEST(PointCovariance, PlaneRegularisedOnAPlane) {
   const std::vector<Eigen::Matrix3d>& covs = surface.covariances;
   ASSERT_EQ(surface.normals.size(), points.size());
   for (const Eigen::Vector3d& n : surface.normals) EXPECT_NEAR(std::abs(n.z()), 1.0, 1e-9);
-  // The neighbour rows and radii: every point outside a row is at least the radius away.
+  // The neighbour rows and radii: every point outside a row is at least the radius away; the
+  // separation is the distance to the nearest other point.
   ASSERT_EQ(surface.k, 10u);
   for (std::size_t i = 0; i < points.size(); ++i) {
+    double separation = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (j != i) separation = std::min(separation, (points[j] - points[i]).norm());
+    }
+    EXPECT_NEAR(surface.separation[i], separation, 1e-12);
     const std::uint32_t* row = surface.neighbors.data() + i * surface.k;
     for (std::size_t j = 0; j < points.size(); ++j) {
       if (std::find(row, row + surface.k, j) != row + surface.k) {

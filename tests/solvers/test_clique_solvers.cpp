@@ -255,6 +255,80 @@ void expect_time_limit_honoured(const ConsistencyGraph& g) {
   EXPECT_GE(r.seconds, 0.3 * 0.9);
 }
 
+// A random maximal clique: vertices in a random order, each added when adjacent to all so far.
+std::vector<std::size_t> random_maximal_clique(const ConsistencyGraph& g, Rng& rng) {
+  std::vector<std::size_t> order(g.num_vertices());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
+  std::vector<std::size_t> clique;
+  for (const std::size_t v : order) {
+    bool adjacent = true;
+    for (const std::size_t u : clique) adjacent = adjacent && g.has_edge(u, v);
+    if (adjacent) clique.push_back(v);
+  }
+  return clique;  // unsorted on purpose: solvers accept any order
+}
+
+// The warm start: exact still finds the maximum from any initial clique; exact and greedy never
+// return less than it, and return it unchanged when it is already maximum (on graphs with several
+// maximum cliques that is what keeps the choice stable); every solver rejects a non-clique.
+TEST(CliqueSolvers, InitialCliqueWarmStart) {
+  for (std::uint64_t seed = 0; seed < 600; ++seed) {
+    Rng rng(seed + 52000);
+    const std::size_t n = 2 + rng.below(23);
+    const ConsistencyGraph g = test::random_graph(n, 0.2 + 0.75 * rng.uniform(), seed + 900000);
+    const std::size_t omega = brute_force_omega(g);
+    CliqueOptions options;
+    options.initial_clique = random_maximal_clique(g, rng);
+    std::vector<std::size_t> sorted = options.initial_clique;
+    std::sort(sorted.begin(), sorted.end());
+    for (const std::string& name : clique_solvers().names()) {
+      const CliqueResult r = solve_max_clique(g, name, options);
+      ASSERT_TRUE(r.status.ok()) << name;
+      ASSERT_TRUE(g.is_clique(r.vertices)) << name << " seed " << seed;
+      if (name.starts_with("exact")) {
+        ASSERT_EQ(r.vertices.size(), omega) << name;
+      }
+      if (name.starts_with("exact") || name == "greedy") {
+        ASSERT_GE(r.vertices.size(), sorted.size()) << name << " seed " << seed;
+        if (sorted.size() == omega) {
+          ASSERT_EQ(r.vertices, sorted) << name << " seed " << seed;
+        }
+      }
+    }
+  }
+  // Dense graphs, where exact settles in the complement search or the colouring search: a
+  // maximum clique given as the start is returned as it is.
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const ConsistencyGraph g = planted_clique(60, 30, 0.6 + 0.015 * seed, seed);
+    Rng rng(seed);
+    CliqueOptions options;
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      options.initial_clique = random_maximal_clique(g, rng);
+      std::sort(options.initial_clique.begin(), options.initial_clique.end());
+      if (options.initial_clique.size() == omega_by_complement(g)) break;
+    }
+    for (const char* name : {"exact", "exact-colour", "exact-mis"}) {
+      const CliqueResult r = solve_max_clique(g, name, options);
+      ASSERT_TRUE(r.proven_optimal) << name;
+      ASSERT_EQ(r.vertices.size(), omega_by_complement(g)) << name << " seed " << seed;
+      if (options.initial_clique.size() == r.vertices.size()) {
+        EXPECT_EQ(r.vertices, options.initial_clique) << name << " seed " << seed;
+      }
+    }
+  }
+  ConsistencyGraph path(3);
+  path.add_edge(0, 1);
+  path.add_edge(1, 2);
+  CliqueOptions bad;
+  bad.initial_clique = {0, 2};
+  for (const std::string& name : clique_solvers().names()) {
+    const CliqueResult r = solve_max_clique(path, name, bad);
+    EXPECT_EQ(r.status.code(), StatusCode::kInvalidArgument) << name;
+    EXPECT_NE(r.status.message().find("not a clique"), std::string::npos) << name;
+  }
+}
+
 TEST(CliqueSolvers, ExactHonoursTimeLimit) {
   // Dense (the colouring search) and near-complete (the complement search: average complement
   // degree 6, a random sparse independent-set instance).

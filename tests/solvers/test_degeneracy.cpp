@@ -36,6 +36,31 @@ TEST(Degeneracy, RemovalOrderIsSmallestLastPermutation) {
   }
 }
 
+// A core ordering, checked step by step by brute force on sparse graphs (degree bins) and dense
+// ones (complement bins): core numbers never decrease along the removal order, equal Boost's,
+// and each vertex has at most its core number of neighbours among those not yet removed.
+TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    const std::size_t n = 1 + seed % 7 * 23;
+    const double p = seed % 2 == 0 ? 0.2 + 0.01 * seed : 0.55 + 0.007 * seed;
+    const ConsistencyGraph g = test::random_graph(n, p, seed);
+    const Degeneracy d = compute_degeneracy(g);
+    ASSERT_EQ(d.removal_order.size(), n);
+    EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
+    std::vector<bool> left(n, true);
+    std::size_t previous_core = 0;
+    for (const std::size_t v : d.removal_order) {
+      ASSERT_TRUE(left[v]) << "seed " << seed;
+      std::size_t degree = 0;
+      for (const std::size_t x : g.neighbors(v)) degree += left[x];
+      EXPECT_LE(degree, d.core_number[v]) << "seed " << seed;
+      EXPECT_GE(d.core_number[v], previous_core) << "seed " << seed;
+      previous_core = d.core_number[v];
+      left[v] = false;
+    }
+  }
+}
+
 TEST(Degeneracy, TailIsAClique) {
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     const ConsistencyGraph g = test::random_graph(40, 0.7, seed);

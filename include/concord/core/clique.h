@@ -28,7 +28,14 @@ struct CliqueOptions {
   // machine, so a budget-limited result is still deterministic. Hitting it reports kTimeLimit.
   std::uint64_t node_limit = 0;
   int threads = 1;  // solvers that parallelise give the same clique for any count
+  // A clique known beforehand, e.g. the previous ICP iteration's mapped into this graph: `exact`
+  // and `greedy` start from it and return it unless they find a larger one (a warm start that
+  // also keeps the choice among equally large cliques stable from one call to the next). Other
+  // solvers may ignore it. It must be a clique of the graph (kInvalidArgument otherwise).
+  std::vector<std::size_t> initial_clique;
   Status validate() const;
+  // validate() plus the initial clique checked against `graph`.
+  Status validate(const ConsistencyGraph& graph) const;
 };
 
 struct CliqueResult {

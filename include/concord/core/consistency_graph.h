@@ -61,4 +61,18 @@ struct GraphBuildOptions {
 Result<ConsistencyGraph> build_consistency_graph(const PairwiseInvariant& invariant,
                                                  const GraphBuildOptions& options = {});
 
+// previous_vertex[i] when vertex i has no counterpart in the earlier graph.
+inline constexpr std::size_t kNewVertex = SIZE_MAX;
+
+// The same graph for a correspondence set that overlaps an earlier one (ICP iterations, where
+// most matches persist): vertex i was vertex previous_vertex[i] of `previous` (kNewVertex when
+// new), and the pairs of two persisting vertices copy the earlier edge instead of being tested.
+// Valid when a pair's consistency depends only on its two correspondences and the threshold is
+// unchanged, as for every built-in invariant. kInvalidArgument when previous_vertex has the
+// wrong size, an index out of range or one used twice.
+Result<ConsistencyGraph> update_consistency_graph(const PairwiseInvariant& invariant,
+                                                  const ConsistencyGraph& previous,
+                                                  const std::vector<std::size_t>& previous_vertex,
+                                                  const GraphBuildOptions& options = {});
+
 }  // namespace concord

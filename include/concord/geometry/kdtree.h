@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -28,6 +29,12 @@ class KdTree {
   std::vector<Neighbor> knn(const Eigen::Vector3d& query, std::size_t k) const;
   // The same into `out` (cleared first), so a loop of queries reuses one buffer.
   void knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const;
+  // The k nearest neighbours of each of the tree's own points (itself among them), as knn()
+  // gives them: visit(i, row) once per input index i, in the tree's leaf order, `row` valid
+  // during the call only. Faster than a loop of knn() queries (see the definition).
+  void for_each_member_knn(
+      std::size_t k,
+      const std::function<void(std::uint32_t, const std::vector<Neighbor>&)>& visit) const;
   // The nearest point at distance <= max_distance, or index UINT32_MAX when there is none.
   // `hint`, a point index likely near the answer (the previous ICP iteration's match), only
   // tightens the search's bound from the start: the result is the same with or without it.
@@ -44,10 +51,15 @@ class KdTree {
   };
   std::int32_t build(const std::vector<Eigen::Vector3d>& points, std::vector<std::uint32_t>& order,
                      std::uint32_t begin, std::uint32_t end);
-  // `offset` holds, per axis, the query's distance to the current cell along that axis.
-  template <class Visitor>
-  void search(std::int32_t node, const Eigen::Vector3d& q, Visitor& visit, double& bound,
-              double offset[3]) const;
+  // Calls visit(leaf_position, squared_distance, bound) for every point within squared distance
+  // `bound` of the query that the search reaches, nearer cells first; visit may shrink the
+  // bound.
+  template <class Visit>
+  void search(const Eigen::Vector3d& query, double bound, Visit&& visit) const;
+  // knn() when every one of the k nearest is known to lie within squared distance `bound`
+  // (any upper bound on the k-th distance gives the same row as infinity, sooner).
+  void knn_within(const Eigen::Vector3d& query, std::size_t k, double bound,
+                  std::vector<Neighbor>& out) const;
 
   std::vector<Eigen::Vector3d> leaf_points_;  // the points in leaf order
   std::vector<std::uint32_t> leaf_index_;     // their indices in the input

@@ -109,17 +109,44 @@ class GncSchedule {
   double factor_ = 1.4;
 };
 
-// The PCM stage: the matches in the largest mutually consistent subset.
-// `tested` receives the matches the clique was sought among.
+// What one ICP iteration's PCM stage leaves the next. A pair's consistency depends only on the
+// two matches' points and covariances, so among the matches that persist (same source and target
+// point) the graph's edges carry over and the last clique is still a clique: the next graph
+// copies those edges, and its clique search starts from that clique (kept unless a larger one
+// exists, which also keeps ICP from alternating between equally large cliques). Matches are
+// sorted by source index throughout.
+struct PcmMemory {
+  std::vector<Match> tested;  // the graph's vertices
+  ConsistencyGraph graph;
+  std::vector<Match> clique;
+};
+
+// For each match of `now`, its index in `before` (kNewVertex when absent); both sorted by source.
+std::vector<std::size_t> positions_in(const std::vector<Match>& now,
+                                      const std::vector<Match>& before) {
+  std::vector<std::size_t> out(now.size(), kNewVertex);
+  for (std::size_t v = 0, p = 0; v < now.size(); ++v) {
+    while (p < before.size() && before[p].source < now[v].source) ++p;
+    if (p < before.size() && before[p].source == now[v].source &&
+        before[p].target == now[v].target) {
+      out[v] = p;
+    }
+  }
+  return out;
+}
+
+// The PCM stage: the matches in the largest mutually consistent subset. `memory` holds the last
+// iteration's stage (empty in the first) and receives this one's; memory.tested are the matches
+// the clique was sought among.
 Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
                                       const PreparedCloud& source, const PreparedCloud& target,
                                       const GicpParams& params, GicpResult& result,
-                                      std::vector<Match>& tested) {
+                                      PcmMemory& memory) {
   const PcmStage& pcm = *params.strategy.pcm;
   // Deterministic cap that stays put across iterations: only source points whose index is a
   // multiple of the stride take part, so the O(N^2) graph is bounded and the tested subset does
   // not shift when a few matches enter or leave the gate.
-  tested.clear();
+  std::vector<Match> tested;
   const std::size_t stride =
       std::max<std::size_t>(1, (source.size() + params.max_graph_size - 1) / params.max_graph_size);
   for (const Match& m : matches) {
@@ -143,6 +170,14 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   options.euclidean_epsilon_m = params.euclidean_epsilon_m;
   options.mahalanobis_tau = params.mahalanobis_tau;
   options.clique_time_limit_s = params.clique_time_limit_s;
+  if (!memory.tested.empty()) {
+    options.previous_graph = &memory.graph;
+    options.previous_vertex = positions_in(tested, memory.tested);
+    const std::vector<std::size_t> in_clique = positions_in(tested, memory.clique);
+    for (std::size_t v = 0; v < tested.size(); ++v) {
+      if (in_clique[v] != kNewVertex) options.initial_clique.push_back(v);
+    }
+  }
   Result<solvers::PcmSelection> selection = solvers::pcm_select(set, pcm, options);
   if (!selection.ok()) return selection.status();
   result.timings.graph_s += selection->graph_seconds;
@@ -150,6 +185,9 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   result.clique_time_limits_hit += selection->time_limit_hit ? 1 : 0;
   std::vector<Match> kept;
   for (const std::size_t v : selection->kept) kept.push_back(tested[v]);
+  memory.tested = std::move(tested);
+  memory.graph = std::move(selection->graph);
+  memory.clique = kept;
   return kept;
 }
 
@@ -179,6 +217,7 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
   out.k = estimate.k;
   out.neighbors = std::move(estimate.neighbors);
   out.neighbor_radius = std::move(estimate.neighbor_radius);
+  out.separation = std::move(estimate.separation);
   if (params.add_measurement && !measurement_covariances.empty()) {
     for (std::size_t i = 0; i < out.points.size(); ++i) {
       out.covariances[i] += measurement_covariances[i];
@@ -190,9 +229,19 @@ Result<PreparedCloud> prepare_points(std::vector<Eigen::Vector3d> points,
 
 geometry::Neighbor PreparedCloud::nearest(const Eigen::Vector3d& query, double max_distance,
                                           std::uint32_t hint) const {
+  const auto gated = [max_distance](const geometry::Neighbor& n) {
+    return n.squared_distance <= max_distance * max_distance
+               ? n
+               : geometry::Neighbor{UINT32_MAX, max_distance * max_distance};
+  };
   if (hint < points.size() && k > 0) {
     geometry::Neighbor best{hint, (points[hint] - query).squaredNorm()};
     const double to_hint = std::sqrt(best.squared_distance);
+    // Rounding margin for the strict inequalities below: no other point may tie.
+    const auto margin = [to_hint](double radius) { return 1e-9 * (radius + to_hint) + 1e-12; };
+    // Every other point is at least separation from the hint, so at least separation - to_hint
+    // from the query: farther than the hint when to_hint < separation / 2.
+    if (2.0 * to_hint < separation[hint] - margin(separation[hint])) return gated(best);
     const std::uint32_t* row = neighbors.data() + static_cast<std::size_t>(hint) * k;
     for (std::size_t j = 0; j < k; ++j) {
       const geometry::Neighbor n{row[j], (points[row[j]] - query).squaredNorm()};
@@ -201,13 +250,10 @@ geometry::Neighbor PreparedCloud::nearest(const Eigen::Vector3d& query, double m
         best = n;
       }
     }
-    // Strictly inside the certified radius, with a margin for rounding: no outside point can
-    // be closer or tie.
+    // Strictly inside the certified radius: no outside point can be closer or tie.
     const double certified = neighbor_radius[hint] - to_hint;
-    const double margin = 1e-9 * (neighbor_radius[hint] + to_hint) + 1e-12;
-    if (std::sqrt(best.squared_distance) < certified - margin) {
-      if (best.squared_distance <= max_distance * max_distance) return best;
-      return geometry::Neighbor{UINT32_MAX, max_distance * max_distance};
+    if (std::sqrt(best.squared_distance) < certified - margin(neighbor_radius[hint])) {
+      return gated(best);
     }
   }
   return tree.nearest(query, max_distance, hint);
@@ -283,9 +329,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
                      params.max_iterations);
   }
   std::vector<double> gnc_weights;  // of `kept`, in the last iteration
-  // The matches PCM tested for the clique in the last iteration. The strategy's rejections are
-  // the matches it judged (PCM: these; GNC alone: all, which are `kept`) that are not inliers.
-  std::vector<Match> tested;
+  // The last iteration's PCM stage. The strategy's rejections are the matches it judged (PCM:
+  // pcm_memory.tested; GNC alone: all, which are `kept`) that are not inliers.
+  PcmMemory pcm_memory;
   // Each source point's match in the previous iteration: the hint of PreparedCloud::nearest.
   std::vector<std::uint32_t> previous_match(source.size(), UINT32_MAX);
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
@@ -313,7 +359,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     gnc_weights.clear();
     if (params.strategy.pcm) {
       Result<std::vector<Match>> filtered =
-          pcm_filter(matches, source, target, params, result, tested);
+          pcm_filter(matches, source, target, params, result, pcm_memory);
       if (!filtered.ok()) {
         result.status = filtered.status();
         break;
@@ -418,7 +464,9 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   std::vector<unsigned char> inlier(source.size(), 0);
   for (const std::size_t i : result.inliers) inlier[i] = 1;
   static const std::vector<Match> kNothingJudged;  // none and M-estimators reject nothing
-  const std::vector<Match>& judged = params.strategy.pcm ? tested : gnc ? kept : kNothingJudged;
+  const std::vector<Match>& judged = params.strategy.pcm ? pcm_memory.tested
+                                     : gnc               ? kept
+                                                         : kNothingJudged;
   for (const Match& m : judged) {
     if (!inlier[m.source]) result.rejected.push_back(m.source);
   }

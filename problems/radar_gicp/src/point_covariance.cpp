@@ -27,13 +27,21 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
   out.k = std::min(static_cast<std::size_t>(params.k_neighbors), n);
   out.neighbors.resize(n * out.k);
   out.neighbor_radius.resize(n);
-  std::vector<geometry::Neighbor> nn;
+  out.separation.resize(n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  for (std::size_t i = 0; i < n; ++i) {
-    tree.knn(points[i], out.k, nn);
+  tree.for_each_member_knn(out.k, [&](std::uint32_t i, const std::vector<geometry::Neighbor>& nn) {
     for (std::size_t j = 0; j < nn.size(); ++j) out.neighbors[i * out.k + j] = nn[j].index;
     out.neighbor_radius[i] = out.k == n || nn.empty() ? std::numeric_limits<double>::infinity()
                                                       : std::sqrt(nn.back().squared_distance);
+    // The row is sorted, so the first entry that is not the point itself is the nearest other
+    // (a duplicate with a smaller index may come before the point).
+    out.separation[i] = std::numeric_limits<double>::infinity();
+    for (const geometry::Neighbor& m : nn) {
+      if (m.index != i) {
+        out.separation[i] = std::sqrt(m.squared_distance);
+        break;
+      }
+    }
     // One pass over the neighbours, relative to the query point (they are near it, so the
     // moments do not cancel as they would about a far origin): scatter = E[d d^T] - E[d] E[d]^T.
     const Eigen::Vector3d& origin = points[i];
@@ -75,7 +83,7 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
     }
     if (params.add_measurement) cov += radar::measurement_covariance(points[i], params.noise);
     out.covariances[i] = cov;
-  }
+  });
   return out;
 }
 

@@ -25,6 +25,14 @@ struct PcmOptions {
   double mahalanobis_tau = 6.63;     // default tau (chi^2(1) 0.99 quantile)
   double clique_time_limit_s = 0.0;  // 0 = none: exact solvers prove optimality
   int threads = 1;                   // graph build and clique threads (results never depend on it)
+  // Indices into the set known to be mutually consistent (e.g. the previous ICP iteration's
+  // clique among the matches that persist): the clique solver's warm start (CliqueOptions).
+  std::vector<std::size_t> initial_clique;
+  // The graph of an earlier call on an overlapping set with the same stage (the previous ICP
+  // iteration's, PcmSelection::graph) and each correspondence's index in it (kNewVertex when
+  // new): the pairs of persisting correspondences copy its edges (update_consistency_graph).
+  const ConsistencyGraph* previous_graph = nullptr;
+  std::vector<std::size_t> previous_vertex;
 };
 
 struct PcmSelection {
@@ -34,6 +42,7 @@ struct PcmSelection {
   bool proven_optimal = false;  // the clique is maximum
   bool time_limit_hit = false;  // the clique solver stopped at its time limit (best so far)
   double graph_seconds = 0.0, clique_seconds = 0.0;
+  ConsistencyGraph graph;  // the consistency graph itself, for PcmOptions::previous_graph
 };
 
 // The invariant names known to make_invariant(), sorted.

@@ -36,12 +36,14 @@ struct PreparedCloud {
   std::size_t k = 0;
   std::vector<std::uint32_t> neighbors;
   std::vector<double> neighbor_radius;
+  std::vector<double> separation;
   std::size_t size() const { return points.size(); }
 
   // The nearest point within max_distance, exactly as tree.nearest finds it. With `hint`, a
-  // point index near the query (the previous ICP iteration's match), the hint's neighbour row
-  // is tried first: when the best of it is closer than radius(hint) - |query - hint|, no point
-  // outside the row can be as close (triangle inequality), and the tree is not searched.
+  // point index near the query (the previous ICP iteration's match), the hint itself is the
+  // answer when |query - hint| < separation(hint) / 2; else the hint's neighbour row is tried:
+  // when the best of it is closer than radius(hint) - |query - hint|, no point outside the row
+  // can be as close (triangle inequality), and the tree is not searched.
   geometry::Neighbor nearest(const Eigen::Vector3d& query, double max_distance,
                              std::uint32_t hint = UINT32_MAX) const;
 };

@@ -39,8 +39,12 @@ struct SurfaceEstimate {
   std::size_t k = 0;
   std::vector<std::uint32_t> neighbors;
   std::vector<double> neighbor_radius;
+  // Each point's distance to the nearest other point (0 when it has a duplicate, infinity in a
+  // one-point cloud): a query closer to a point than half of it has that point as its nearest.
+  std::vector<double> separation;
 };
 
+// `tree` is the k-d tree of `points` (the k-NN rows are its members' neighbours).
 SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
                                  const geometry::KdTree& tree, const CovarianceParams& params);
 
