@@ -7,7 +7,11 @@
 namespace concord::geometry {
 namespace {
 
-constexpr std::uint32_t kLeafSize = 8;
+// Larger leaves trade distance computations (cheap, contiguous) for node visits (a branch the
+// CPU cannot predict each): measured on the 0.25 m Velodyne clouds (6147 points), 12 against 8
+// takes 10% off nearest-neighbour association and 4-5% off the k = 20 member queries of the
+// covariances; 16 is no better than 12.
+constexpr std::uint32_t kLeafSize = 12;
 
 // Orders neighbours by distance, then index: the deterministic tie-break.
 inline bool closer(const Neighbor& a, const Neighbor& b) {
@@ -85,43 +89,33 @@ std::int32_t KdTree::build(const std::vector<Eigen::Vector3d>& points,
 template <class Visit>
 void KdTree::search(const Eigen::Vector3d& query, double bound, Visit&& visit) const {
   if (nodes_.empty()) return;
-  // Depth first without recursion: each pending far cell carries its own axis offsets (the
-  // query's distance to the cell along each axis, as in Arya and Mount's incremental distance)
-  // and is re-checked against the bound when popped, since the bound only shrinks meanwhile.
-  struct Pending {
-    std::int32_t node;
-    double offset[3];
-    double cell2;
-  };
-  Pending stack[64];  // depth <= log2(n / kLeafSize) + 1 < 64 for any 32-bit index
-  int top = 0;
-  stack[top++] = {0, {0.0, 0.0, 0.0}, 0.0};
-  while (top > 0) {
-    const Pending cell = stack[--top];
-    if (cell.cell2 > bound * kCellSlack) continue;
-    std::int32_t id = cell.node;
-    // Walk down to the leaf on the query's side, leaving the far sides on the stack. A far cell
-    // lies beyond the split plane, at |delta| along this axis (at least the parent cell's,
-    // since the split lies inside the parent); points equal to the split value sit on either
-    // side, so a far cell exactly at the bound (a tie) is still visited.
-    while (nodes_[static_cast<std::size_t>(id)].axis >= 0) {
-      const Node& node = nodes_[static_cast<std::size_t>(id)];
-      const double delta = query[node.axis] - node.split;
-      Pending far{delta < 0.0 ? node.right : node.left,
-                  {cell.offset[0], cell.offset[1], cell.offset[2]},
-                  0.0};
-      far.offset[node.axis] = delta;
-      far.cell2 = far.offset[0] * far.offset[0] + far.offset[1] * far.offset[1] +
-                  far.offset[2] * far.offset[2];
-      if (far.cell2 <= bound * kCellSlack) stack[top++] = far;
-      id = delta < 0.0 ? node.left : node.right;
-    }
-    const Node& leaf = nodes_[static_cast<std::size_t>(id)];
-    for (std::uint32_t i = leaf.begin; i < leaf.end; ++i) {
+  double offset[3] = {0.0, 0.0, 0.0};
+  descend(0, query, visit, bound, offset);
+}
+
+template <class Visit>
+void KdTree::descend(std::int32_t id, const Eigen::Vector3d& query, Visit& visit, double& bound,
+                     double offset[3]) const {
+  const Node& node = nodes_[static_cast<std::size_t>(id)];
+  if (node.axis < 0) {
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
       const double d2 = (leaf_points_[i] - query).squaredNorm();
       if (d2 <= bound) visit(i, d2, bound);
     }
+    return;
   }
+  const double delta = query[node.axis] - node.split;
+  descend(delta < 0.0 ? node.left : node.right, query, visit, bound, offset);
+  // The far cell lies beyond the split plane: its distance along this axis is |delta| (at least
+  // the parent cell's, since the split lies inside the parent). Points equal to the split value
+  // sit on either side, so the far side is visited on a tie.
+  const double saved = offset[node.axis];
+  offset[node.axis] = delta;
+  const double cell2 = offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2];
+  if (cell2 <= bound * kCellSlack) {
+    descend(delta < 0.0 ? node.right : node.left, query, visit, bound, offset);
+  }
+  offset[node.axis] = saved;
 }
 
 std::vector<Neighbor> KdTree::knn(const Eigen::Vector3d& query, std::size_t k) const {

@@ -1,6 +1,6 @@
 // KdTree: a static 3D k-d tree for nearest-neighbour association and k-NN covariance
 // estimation in registration. Built once over a point set (median splits on the widest axis,
-// leaves of up to 8 points stored contiguously), queried many times; a subtree is skipped when
+// leaves of up to 12 points stored contiguously), queried many times; a subtree is skipped when
 // the distance from the query to its cell (all axes, as in Arya and Mount's incremental
 // distance) exceeds the current bound. The results are deterministic (ties broken by the
 // smaller index) and equal a brute-force search.
@@ -25,6 +25,8 @@ class KdTree {
   explicit KdTree(const std::vector<Eigen::Vector3d>& points);
 
   std::size_t size() const { return leaf_points_.size(); }
+  // The input indices in leaf order: consecutive ones are near each other in space.
+  const std::vector<std::uint32_t>& leaf_order() const { return leaf_index_; }
   // The k nearest points to `query`, closest first (fewer when the tree has fewer points).
   std::vector<Neighbor> knn(const Eigen::Vector3d& query, std::size_t k) const;
   // The same into `out` (cleared first), so a loop of queries reuses one buffer.
@@ -56,6 +58,11 @@ class KdTree {
   // bound.
   template <class Visit>
   void search(const Eigen::Vector3d& query, double bound, Visit&& visit) const;
+  // The recursion of search(): `offset` holds, per axis, the query's distance to the cell of
+  // `node` along that axis (Arya and Mount's incremental distance).
+  template <class Visit>
+  void descend(std::int32_t node, const Eigen::Vector3d& query, Visit& visit, double& bound,
+               double offset[3]) const;
   // knn() when every one of the k nearest is known to lie within squared distance `bound`
   // (any upper bound on the k-th distance gives the same row as infinity, sooner).
   void knn_within(const Eigen::Vector3d& query, std::size_t k, double bound,

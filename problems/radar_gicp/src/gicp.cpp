@@ -332,18 +332,27 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   // The last iteration's PCM stage. The strategy's rejections are the matches it judged (PCM:
   // pcm_memory.tested; GNC alone: all, which are `kept`) that are not inliers.
   PcmMemory pcm_memory;
-  // Each source point's match in the previous iteration: the hint of PreparedCloud::nearest.
-  std::vector<std::uint32_t> previous_match(source.size(), UINT32_MAX);
+  // Each source point's nearest target point under the current estimate; the previous
+  // iteration's is the hint of PreparedCloud::nearest.
+  std::vector<geometry::Neighbor> nearest(source.size(), geometry::Neighbor{UINT32_MAX, 0.0});
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
     result.iterations = iteration + 1;
     // 1. Associate.
     const auto association_start = Clock::now();
+    // In the source tree's leaf order, so that a point without a match of its own from the last
+    // iteration (all of them in the first) takes its spatial predecessor's as the hint.
+    std::uint32_t last_found = UINT32_MAX;
+    for (const std::uint32_t i : source.tree.leaf_order()) {
+      const std::uint32_t hint = nearest[i].index != UINT32_MAX ? nearest[i].index : last_found;
+      nearest[i] =
+          target.nearest(q * source.points[i] + t, params.max_correspondence_distance_m, hint);
+      if (nearest[i].index != UINT32_MAX) last_found = nearest[i].index;
+    }
     std::vector<Match> matches;
     for (std::size_t i = 0; i < source.size(); ++i) {
-      const geometry::Neighbor nn = target.nearest(
-          q * source.points[i] + t, params.max_correspondence_distance_m, previous_match[i]);
-      previous_match[i] = nn.index;
-      if (nn.index != UINT32_MAX && nn.squared_distance <= gate2) matches.push_back({i, nn.index});
+      if (nearest[i].index != UINT32_MAX && nearest[i].squared_distance <= gate2) {
+        matches.push_back({i, nearest[i].index});
+      }
     }
     result.timings.association_s += since(association_start);
     result.correspondences = matches.size();

@@ -1,6 +1,7 @@
-// Degeneracy (smallest-last) ordering and core numbers of a ConsistencyGraph, in O(V + E) with
-// bucket queues over the bitset rows. The exact and greedy clique solvers order and prune by it;
-// tests check it against boost::core_numbers.
+// Degeneracy (smallest-last) ordering and core numbers of a ConsistencyGraph, with bucket queues
+// over the bitset rows: O(V + E) over the degrees, or for a graph denser than one half
+// O(V^2 / 64 + complement edges) over the complement's degrees. The exact and greedy clique
+// solvers order and prune by it; tests check it against boost::core_numbers.
 #pragma once
 
 #include <cstddef>
@@ -11,8 +12,9 @@
 namespace concord::solvers {
 
 struct Degeneracy {
-  // removal_order[k] is the k-th vertex removed (always a minimum-degree vertex of what is left;
-  // ties broken by the smallest index, so the order is deterministic).
+  // removal_order[k] is the k-th vertex removed: core numbers never decrease along it, and each
+  // vertex has at most its core number of neighbours among those removed after it. The order
+  // is deterministic (a function of the graph alone).
   std::vector<std::size_t> removal_order;
   std::vector<std::size_t> core_number;  // per vertex
   std::size_t max_core = 0;              // the graph's degeneracy; clique number <= max_core + 1
