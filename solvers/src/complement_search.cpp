@@ -275,6 +275,18 @@ class IndependentSetSearch {
     if (check_time()) return;
     const std::size_t entry_trail = trail_.size();
     const std::size_t entry_taken = taken_.size();
+    // The LP bound first: it costs one matching, while the domination rules cost O(d^2 log d)
+    // per vertex, and on a PCM graph with a good incumbent (a warm start) it alone proves that
+    // nothing larger exists.
+    if (alive_count_ > 0) {
+      const std::size_t lp = lp_reduce();
+      if (lp != kChanged && taken_.size() + alive_count_ - lp <= best_size_) {
+        if (root) root_bound_ = taken_.size() + alive_count_ - lp;
+        undo(entry_trail);
+        taken_.resize(entry_taken);
+        return;
+      }
+    }
     std::size_t lp = reduce_fully();
     if (alive_count_ == 0) {
       if (taken_.size() > best_size_) {
@@ -332,12 +344,12 @@ ComplementPlan plan_complement_search(const ConsistencyGraph& graph) {
   const std::size_t twice_edges = 2 * complement_edges(graph);
   // Average complement degree at most 8 (measured in docs/benchmarks.md: below it the reductions
   // and the matching bound settle graphs on which colouring explores millions of nodes).
-  if (twice_edges <= 8 * n) return ComplementPlan::kSearch;
+  if (twice_edges <= kComplementSearchMaxDegree * n) return ComplementPlan::kSearch;
   // Up to 32, a short probe: a registration graph (a planted clique of inliers, outliers
   // consistent with few others) at complement degree 12-18 is settled by the reductions in
   // 1-11 nodes, 3-5x faster than colouring's few hundred; a random graph there is not, and the
   // probe's kComplementProbeNodes nodes cost well under a millisecond at n = 200.
-  if (twice_edges <= 32 * n) return ComplementPlan::kProbe;
+  if (twice_edges <= kComplementProbeMaxDegree * n) return ComplementPlan::kProbe;
   return ComplementPlan::kSkip;
 }
 

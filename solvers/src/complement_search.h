@@ -42,6 +42,10 @@ struct ComplementSearchResult {
 enum class ComplementPlan { kSkip, kProbe, kSearch };
 ComplementPlan plan_complement_search(const ConsistencyGraph& graph);
 inline constexpr std::uint64_t kComplementProbeNodes = 32;
+// The plan's bands in average complement degree: search up to kComplementSearchMaxDegree,
+// probe up to kComplementProbeMaxDegree.
+inline constexpr std::size_t kComplementSearchMaxDegree = 8;
+inline constexpr std::size_t kComplementProbeMaxDegree = 32;
 
 // Searches for a clique larger than lower_bound until `clock` reaches options.time_limit_s or
 // options.node_limit nodes are explored (0: no limit).

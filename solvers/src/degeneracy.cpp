@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 
+#include "complement_search.h"
+
 namespace concord::solvers {
 
 namespace {
@@ -125,11 +127,17 @@ Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
   Degeneracy out;
   out.core_number.assign(n, 0);
   if (n == 0) return out;
-  // Scanning a vertex's neighbours costs its degree; for a graph denser than one half (PCM
-  // graphs of mostly consistent matches) the complement has fewer edges to scan.
-  const bool dense = 4 * graph.num_edges() > n * (n - 1);
-  const std::vector<std::size_t> vert = dense ? removal_by_complement_degree(graph, out.core_number)
-                                              : removal_by_degree(graph, out.core_number);
+  // Near-complete graphs (PCM's, mostly consistent matches) are ordered over the complement,
+  // which has a few edges per vertex where the graph has hundreds: there `exact` searches the
+  // complement, whose result does not depend on the order. Elsewhere Batagelj and Zaversnik's
+  // order is kept: the colouring search is sensitive to how ties are broken (the complement's
+  // order makes `exact` prove gen400_p0.9_75 in 0.3 s instead of 16 s, but leaves san400_0.9_1,
+  // 0.2 s with this order, unsolved after 60 s).
+  const std::size_t twice_complement_edges = n * (n - 1) - 2 * graph.num_edges();
+  const bool near_complete = twice_complement_edges <= kComplementProbeMaxDegree * n;
+  const std::vector<std::size_t> vert = near_complete
+                                            ? removal_by_complement_degree(graph, out.core_number)
+                                            : removal_by_degree(graph, out.core_number);
   const std::size_t words = graph.words_per_row();
   out.removal_order = vert;
   out.max_core = *std::max_element(out.core_number.begin(), out.core_number.end());

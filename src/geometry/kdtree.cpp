@@ -1,7 +1,6 @@
 #include "concord/geometry/kdtree.h"
 
 #include <algorithm>
-#include <cmath>
 #include <functional>
 
 namespace concord::geometry {

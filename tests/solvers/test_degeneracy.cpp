@@ -40,10 +40,12 @@ TEST(Degeneracy, RemovalOrderIsSmallestLastPermutation) {
 // ones (complement bins): core numbers never decrease along the removal order, equal Boost's,
 // and each vertex has at most its core number of neighbours among those not yet removed.
 TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
+  int near_complete = 0;  // graphs ordered over the complement (average complement degree <= 32)
   for (std::uint64_t seed = 0; seed < 60; ++seed) {
     const std::size_t n = 1 + seed % 7 * 23;
     const double p = seed % 2 == 0 ? 0.2 + 0.01 * seed : 0.55 + 0.007 * seed;
     const ConsistencyGraph g = test::random_graph(n, p, seed);
+    near_complete += n * (n - 1) - 2 * g.num_edges() <= 32 * n;
     const Degeneracy d = compute_degeneracy(g);
     ASSERT_EQ(d.removal_order.size(), n);
     EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
@@ -59,6 +61,7 @@ TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
       left[v] = false;
     }
   }
+  EXPECT_GE(near_complete, 15);
 }
 
 TEST(Degeneracy, TailIsAClique) {

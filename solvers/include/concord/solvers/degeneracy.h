@@ -1,7 +1,8 @@
 // Degeneracy (smallest-last) ordering and core numbers of a ConsistencyGraph, with bucket queues
-// over the bitset rows: O(V + E) over the degrees, or for a graph denser than one half
-// O(V^2 / 64 + complement edges) over the complement's degrees. The exact and greedy clique
-// solvers order and prune by it; tests check it against boost::core_numbers.
+// over the bitset rows: O(V + E) over the degrees (Batagelj and Zaversnik), or for a
+// near-complete graph (average complement degree <= 32) O(V^2 / 64 + complement edges) over the
+// complement's degrees. The exact and greedy clique solvers order and prune by it; tests check
+// it against boost::core_numbers.
 #pragma once
 
 #include <cstddef>
