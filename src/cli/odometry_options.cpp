@@ -14,6 +14,9 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
                    "Use the Doppler ego-velocity as a prior on the translation");
   command.add_flag("--clean-map", p.clean_map,
                    "Leave the detections the strategy rejected out of the submap keyframes");
+  command.add_flag("!--pcm-fresh-clique", p.gicp.pcm_warm_start,
+                   "PCM: each ICP iteration picks its clique afresh instead of keeping the last "
+                   "one on ties");
   command.add_option("--keyframes", p.submap_keyframes, "Keyframes in the sliding submap")
       ->capture_default_str();
   command.add_option("--keyframe-distance", p.keyframe_distance_m, "Travel (m) between keyframes")
@@ -71,6 +74,7 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["doppler_prior"] = p.doppler_prior;
   settings["remove_moving"] = p.filter.remove_moving;
   settings["clean_map"] = p.clean_map;
+  settings["pcm_warm_start"] = p.gicp.pcm_warm_start;
   settings["keyframes"] = p.submap_keyframes;
   settings["keyframe_distance_m"] = p.keyframe_distance_m;
   settings["gate_m"] = p.gicp.max_correspondence_distance_m;

@@ -34,6 +34,8 @@ const std::vector<OdometryKey>& odometry_keys() {
        [](P& p, double v) { p.keyframe_distance_m = v; }},
       {"odometry.clean_map", "1: keyframes leave out rejected detections (--clean-map)", true,
        [](P& p, double v) { p.clean_map = v != 0.0; }},
+      {"pcm.warm_start", "1: keep the last ICP iteration's clique on ties (0: --pcm-fresh-clique)",
+       true, [](P& p, double v) { p.gicp.pcm_warm_start = v != 0.0; }},
       {"filter.voxel", "voxel leaf (m) for scans, 0 = off", false,
        [](P& p, double v) { p.filter.voxel_m = v; }},
       {"filter.min_range", "drop detections closer than this (m)", false,

@@ -78,6 +78,15 @@ TEST(Gicp, RecoversAKnownMotionOnAStructuredScene) {
     expect_recovered(r, truth, strategy);
     EXPECT_GT(r.inliers.size(), 100u) << strategy;
   }
+  // PCM with and without the warm start from the last iteration's clique.
+  for (const bool warm : {true, false}) {
+    GicpParams params;
+    params.strategy = *RejectionStrategy::parse("pcm:euclidean:exact:0.1");
+    params.pcm_warm_start = warm;
+    const GicpResult r = align(*s, *t, Eigen::Isometry3d::Identity(), params);
+    expect_recovered(r, truth, warm ? "pcm warm" : "pcm fresh");
+    EXPECT_GT(r.inliers.size(), 100u) << warm;
+  }
 }
 
 // Every cost variant (registration_cost.h) recovers the motion on the structured scene, with

@@ -173,9 +173,11 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   if (!memory.tested.empty()) {
     options.previous_graph = &memory.graph;
     options.previous_vertex = positions_in(tested, memory.tested);
-    const std::vector<std::size_t> in_clique = positions_in(tested, memory.clique);
-    for (std::size_t v = 0; v < tested.size(); ++v) {
-      if (in_clique[v] != kNewVertex) options.initial_clique.push_back(v);
+    if (params.pcm_warm_start) {
+      const std::vector<std::size_t> in_clique = positions_in(tested, memory.clique);
+      for (std::size_t v = 0; v < tested.size(); ++v) {
+        if (in_clique[v] != kNewVertex) options.initial_clique.push_back(v);
+      }
     }
   }
   Result<solvers::PcmSelection> selection = solvers::pcm_select(set, pcm, options);

@@ -90,8 +90,13 @@ struct GicpParams {
   // from the true point by up to half the target's point spacing. 0.25 m is half the spacing of
   // a radar submap at 30-50 m (1 deg rays, several keyframes); lower it for dense lidar targets.
   double association_sigma_m = 0.25;
-  std::size_t max_graph_size = 600;   // matches tested pairwise at most (deterministic stride)
-  double clique_time_limit_s = 0.05;  // per iteration; the best clique so far is used
+  std::size_t max_graph_size = 600;  // matches tested pairwise at most (deterministic stride)
+  // Each ICP iteration's clique search starts from the last iteration's clique among the matches
+  // that persist, and keeps it unless a larger one exists (fewer ICP iterations: ties no longer
+  // flip between equally large cliques). false: every iteration picks afresh among the maximum
+  // cliques (docs/results.md "Warm start or not" measures both).
+  bool pcm_warm_start = true;
+  double clique_time_limit_s = 0.05;        // per iteration; the best clique so far is used
   std::optional<MotionPrior> motion_prior;  // unset: geometry only (the paper configuration)
   Status validate() const;
 };
