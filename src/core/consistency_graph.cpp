@@ -48,10 +48,21 @@ std::vector<std::size_t> ConsistencyGraph::neighbors(std::size_t v) const {
 }
 
 bool ConsistencyGraph::is_clique(const std::vector<std::size_t>& vertices) const {
-  for (std::size_t a = 0; a < vertices.size(); ++a) {
-    if (vertices[a] >= n_) return false;
-    for (std::size_t b = a + 1; b < vertices.size(); ++b) {
-      if (vertices[a] == vertices[b] || !has_edge(vertices[a], vertices[b])) return false;
+  // As a bitset: every member's row must hold all the other members. O(k N / 64) rather than
+  // k^2 / 2 edge lookups, since PCM checks its warm start (hundreds of vertices) every call.
+  std::vector<std::uint64_t> members(words_, 0);
+  for (const std::size_t v : vertices) {
+    if (v >= n_) return false;
+    const std::uint64_t bit = std::uint64_t{1} << (v & 63);
+    if (members[v >> 6] & bit) return false;  // repeated vertex
+    members[v >> 6] |= bit;
+  }
+  for (const std::size_t v : vertices) {
+    const std::uint64_t* r = row(v);
+    for (std::size_t k = 0; k < words_; ++k) {
+      std::uint64_t need = members[k];
+      if (k == (v >> 6)) need &= ~(std::uint64_t{1} << (v & 63));
+      if ((r[k] & need) != need) return false;
     }
   }
   return true;

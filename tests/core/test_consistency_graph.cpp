@@ -37,6 +37,30 @@ TEST(ConsistencyGraph, IsClique) {
   EXPECT_FALSE(g.is_clique({0, 9}));  // out of range
 }
 
+// The bitset test against pairwise lookups, on random graphs over several words per row with
+// random subsets (cliques grown greedily, and the same with one vertex swapped for another).
+TEST(ConsistencyGraph, IsCliqueEqualsPairwiseCheck) {
+  Rng rng(5);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t n = 1 + rng.below(200);
+    const ConsistencyGraph g = test::random_graph(n, 0.5 + 0.5 * rng.uniform(), trial);
+    std::vector<std::size_t> subset;
+    for (std::size_t v = rng.below(n); v < n; v += 1 + rng.below(4)) {
+      bool adjacent = true;
+      for (const std::size_t u : subset) adjacent = adjacent && g.has_edge(u, v);
+      if (adjacent || trial % 3 == 0) subset.push_back(v);
+    }
+    if (trial % 5 == 0 && !subset.empty()) subset[rng.below(subset.size())] = rng.below(n);
+    bool pairwise = true;
+    for (std::size_t a = 0; a < subset.size(); ++a) {
+      for (std::size_t b = a + 1; b < subset.size(); ++b) {
+        pairwise = pairwise && subset[a] != subset[b] && g.has_edge(subset[a], subset[b]);
+      }
+    }
+    ASSERT_EQ(g.is_clique(subset), pairwise) << "trial " << trial;
+  }
+}
+
 class RandomPoints : public PairwiseInvariant {
  public:
   explicit RandomPoints(std::size_t n, std::uint64_t seed) {
