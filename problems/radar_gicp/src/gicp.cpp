@@ -118,7 +118,7 @@ class GncSchedule {
 struct PcmMemory {
   std::vector<Match> tested;  // the graph's vertices
   ConsistencyGraph graph;
-  std::vector<Match> clique;
+  std::vector<std::size_t> clique;  // indices into `tested`
 };
 
 // For each match of `now`, its index in `before` (kNewVertex when absent); both sorted by source.
@@ -174,9 +174,11 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
     options.previous_graph = &memory.graph;
     options.previous_vertex = positions_in(tested, memory.tested);
     if (params.pcm_warm_start) {
-      const std::vector<std::size_t> in_clique = positions_in(tested, memory.clique);
+      std::vector<bool> was_in_clique(memory.tested.size(), false);
+      for (const std::size_t p : memory.clique) was_in_clique[p] = true;
       for (std::size_t v = 0; v < tested.size(); ++v) {
-        if (in_clique[v] != kNewVertex) options.initial_clique.push_back(v);
+        const std::size_t p = options.previous_vertex[v];
+        if (p != kNewVertex && was_in_clique[p]) options.initial_clique.push_back(v);
       }
     }
   }
@@ -189,7 +191,7 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   for (const std::size_t v : selection->kept) kept.push_back(tested[v]);
   memory.tested = std::move(tested);
   memory.graph = std::move(selection->graph);
-  memory.clique = kept;
+  memory.clique = std::move(selection->kept);
   return kept;
 }
 
