@@ -122,20 +122,25 @@ std::vector<std::size_t> removal_by_complement_degree(const ConsistencyGraph& gr
 
 }  // namespace
 
-Degeneracy compute_degeneracy(const ConsistencyGraph& graph) {
+DegeneracyQueue default_degeneracy_queue(const ConsistencyGraph& graph) {
+  // Near-complete graphs (PCM's, mostly consistent matches) are ordered over the complement,
+  // which has a few edges per vertex where the graph has hundreds: there `exact` searches the
+  // complement, whose result does not depend on the order.
+  const std::size_t n = graph.num_vertices();
+  if (n == 0) return DegeneracyQueue::kByDegree;
+  const std::size_t twice_complement_edges = n * (n - 1) - 2 * graph.num_edges();
+  return twice_complement_edges <= kComplementProbeMaxDegree * n
+             ? DegeneracyQueue::kByComplementDegree
+             : DegeneracyQueue::kByDegree;
+}
+
+Degeneracy compute_degeneracy(const ConsistencyGraph& graph, DegeneracyQueue queue) {
   const std::size_t n = graph.num_vertices();
   Degeneracy out;
   out.core_number.assign(n, 0);
   if (n == 0) return out;
-  // Near-complete graphs (PCM's, mostly consistent matches) are ordered over the complement,
-  // which has a few edges per vertex where the graph has hundreds: there `exact` searches the
-  // complement, whose result does not depend on the order. Elsewhere Batagelj and Zaversnik's
-  // order is kept: the colouring search is sensitive to how ties are broken (the complement's
-  // order makes `exact` prove gen400_p0.9_75 in 0.3 s instead of 16 s, but leaves san400_0.9_1,
-  // 0.2 s with this order, unsolved after 60 s).
-  const std::size_t twice_complement_edges = n * (n - 1) - 2 * graph.num_edges();
-  const bool near_complete = twice_complement_edges <= kComplementProbeMaxDegree * n;
-  const std::vector<std::size_t> vert = near_complete
+  if (queue == DegeneracyQueue::kAuto) queue = default_degeneracy_queue(graph);
+  const std::vector<std::size_t> vert = queue == DegeneracyQueue::kByComplementDegree
                                             ? removal_by_complement_degree(graph, out.core_number)
                                             : removal_by_degree(graph, out.core_number);
   const std::size_t words = graph.words_per_row();

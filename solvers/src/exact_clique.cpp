@@ -53,6 +53,21 @@ constexpr double kMaxSatMinDensity = 0.8;
 // 10-25% faster (N = 5000 at 99% outliers: 17 ms vs 41 ms), pruning most of the root at once.
 constexpr double kPositionRootMinDensity = 0.7;
 
+// The colouring search's node count depends on how the degeneracy order breaks ties, and
+// heavily so on some graphs (DegeneracyQueue). Measured on the DIMACS must tier: the two
+// queues' orders take about the same nodes on most instances, but gen400_p0.9_75 is proven in
+// 33 thousand nodes in the complement queue's order and 1.9 million in the degree queue's;
+// san400_0.9_1's maximum clique is found within 27 thousand nodes in the degree queue's order
+// and not in 10 million in the other's (given it, that order proves it in 600); johnson16-2-4
+// (a regular graph: every choice is a tie) takes 220 thousand and 380 thousand. Neither order
+// is better in general, so the search runs in the degree queue's order and, once it runs long,
+// restarts one in the other order now and then (race_alternate_order), each from the best
+// clique either has found, with 1/kAlternateShare of the nodes the main search has spent. As
+// the budgets double, the restarts together cost at most 2/kAlternateShare of the main search
+// (25%), and a graph on which only the other order is fast is solved after about
+// kAlternateShare times that order's nodes.
+constexpr std::uint64_t kAlternateShare = 8;
+
 // removed_by_ of the vertex unit propagation chose in a unit class: it was not removed, so a
 // conflict's subset does not follow it (any value >= t would do; this one says what it is).
 constexpr std::size_t kChosen = std::numeric_limits<std::size_t>::max();
@@ -70,6 +85,7 @@ class BranchAndBound {
         words_((vertices.size() + 63) / 64),
         adjacency_(m_ * words_, 0),
         best_size_(best_size),
+        max_clique_size_(max_clique_size),
         time_limit_s_(time_limit_s),
         node_limit_(node_limit) {
     // Per-depth scratch, allocated once: frames hold references into these, so the outer
@@ -121,9 +137,22 @@ class BranchAndBound {
     solve_clock_ = &clock;
   }
 
+  // After `nodes` nodes, and again each time the node count doubles, a fresh search of the same
+  // vertices in the order of `queue` runs from the best clique so far with a budget of
+  // 1/kAlternateShare of this search's nodes; what it finds becomes the incumbent, and when it
+  // finishes within its budget it has proven the incumbent optimal and this search stops.
+  void race_alternate_order(std::uint64_t nodes, DegeneracyQueue queue) {
+    next_alternate_at_ = nodes;
+    alternate_queue_ = queue;
+  }
+
+  // True when the search stopped at its time limit or node budget (the clique may not be
+  // maximum), false when it, or an alternate-order search, finished.
   bool timed_out() const { return timed_out_; }
-  std::size_t root_bound() const { return root_bound_; }
-  std::uint64_t nodes() const { return nodes_; }
+  // Valid when timed out: no clique is larger than this or the best found.
+  std::size_t root_bound() const { return std::min(root_bound_, alternate_bound_); }
+  // Nodes of this search and of its alternate-order searches.
+  std::uint64_t nodes() const { return nodes_ + alternate_nodes_; }
   std::size_t best_size() const { return best_size_; }
   const std::vector<std::size_t>& best_local() const { return best_local_; }
 
@@ -131,13 +160,17 @@ class BranchAndBound {
   const std::uint64_t* adj(std::size_t v) const { return adjacency_.data() + v * words_; }
 
   // Counts the node against the budget; reads the clock every 256 nodes when there is a limit.
+  // Returns whether the search is to stop.
   bool check_time() {
     if (improve_at_ > 0 && nodes_ == improve_at_) improve_incumbent();
-    if (node_limit_ > 0 && nodes_ >= node_limit_) timed_out_ = true;
-    if ((++nodes_ & 255) != 0 || time_limit_s_ <= 0.0) return timed_out_;
+    if (next_alternate_at_ > 0 && nodes_ == next_alternate_at_) run_alternate_order();
+    if (node_limit_ > 0 && nodes() >= node_limit_) timed_out_ = true;
+    if ((++nodes_ & 255) != 0 || time_limit_s_ <= 0.0) return stopped();
     if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
-    return timed_out_;
+    return stopped();
   }
+
+  bool stopped() const { return timed_out_ || proven_by_alternate_; }
 
   // Greedy sequential colouring of P, class by class; fills order/colour with the vertices
   // whose colour can still beat the incumbent (colour >= kmin), in non-decreasing colour.
@@ -418,7 +451,7 @@ class BranchAndBound {
           expand(1, child);
         }
         current_.clear();
-        if (timed_out_) return tighten_root_bound(p);
+        if (stopped()) return tighten_root_bound(p);
       }
       p[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
     }
@@ -428,6 +461,7 @@ class BranchAndBound {
   // the current one included), so a colouring of p bounds them too, usually far below the
   // positions' bound (C500.9: 433 by positions).
   void tighten_root_bound(const std::vector<std::uint64_t>& p) {
+    if (!timed_out_) return;  // proven by an alternate-order search: no bound needed
     root_bound_ =
         std::min(root_bound_, colour(p, best_size_ + 1, order_stack_[0], colour_stack_[0]));
   }
@@ -468,7 +502,7 @@ class BranchAndBound {
         expand(depth + 1, child);
       }
       current_.pop_back();
-      if (timed_out_) return;
+      if (stopped()) return;
       p[v >> 6] &= ~(std::uint64_t{1} << (v & 63));
     }
   }
@@ -491,6 +525,43 @@ class BranchAndBound {
     best_local_ = std::move(mapped);
   }
 
+  // One alternate-order search (race_alternate_order): its vertices (the same as this search's,
+  // in the other queue's order, computed at the first run), its budget and its result.
+  void run_alternate_order() {
+    const std::uint64_t budget_nodes = next_alternate_at_ / kAlternateShare;
+    next_alternate_at_ *= 2;
+    std::uint64_t budget = budget_nodes;
+    if (node_limit_ > 0) budget = std::min(budget, node_limit_ - std::min(node_limit_, nodes()));
+    double time_left = 0.0;
+    if (time_limit_s_ > 0.0) {
+      time_left = time_limit_s_ - clock_.seconds();
+      if (time_left <= 0.0) return;  // this search stops at its next clock reading
+    }
+    if (budget == 0) return;
+    if (alternate_vertices_.empty()) {
+      const Degeneracy other = compute_degeneracy(graph_, alternate_queue_);
+      for (auto it = other.removal_order.rbegin(); it != other.removal_order.rend(); ++it) {
+        if (local_[*it] < m_) alternate_vertices_.push_back(*it);
+      }
+    }
+    BranchAndBound other(graph_, alternate_vertices_, best_size_, max_clique_size_, time_left,
+                         budget);
+    other.run();
+    alternate_nodes_ += other.nodes();
+    if (!other.best_local().empty()) {
+      best_local_.clear();
+      for (const std::size_t i : other.best_local()) {
+        best_local_.push_back(local_[alternate_vertices_[i]]);
+      }
+      best_size_ = best_local_.size();
+    }
+    if (other.timed_out()) {
+      alternate_bound_ = std::min(alternate_bound_, other.root_bound());
+    } else {
+      proven_by_alternate_ = true;
+    }
+  }
+
   const ConsistencyGraph& graph_;
   std::vector<std::size_t> vertices_;  // graph vertex of each local index
   std::vector<std::size_t> local_;     // local index of each graph vertex (m_ if not here)
@@ -498,6 +569,7 @@ class BranchAndBound {
   std::size_t words_;
   std::vector<std::uint64_t> adjacency_;
   std::size_t best_size_;
+  std::size_t max_clique_size_;
   std::vector<std::size_t> best_local_;
   std::vector<std::size_t> current_;
   std::vector<std::vector<std::size_t>> order_stack_, colour_stack_;
@@ -524,6 +596,13 @@ class BranchAndBound {
   bool timed_out_ = false;
   std::size_t root_bound_ = std::numeric_limits<std::size_t>::max();
   std::uint64_t nodes_ = 0;
+  // Alternate-order searches (race_alternate_order; next_alternate_at_ = 0: none).
+  std::uint64_t next_alternate_at_ = 0;
+  DegeneracyQueue alternate_queue_ = DegeneracyQueue::kAuto;
+  std::vector<std::size_t> alternate_vertices_;
+  std::uint64_t alternate_nodes_ = 0;
+  std::size_t alternate_bound_ = std::numeric_limits<std::size_t>::max();
+  bool proven_by_alternate_ = false;
 };
 
 // Nodes the colouring search takes before the local search is asked for a better incumbent.
@@ -577,6 +656,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     budget.max_work = incumbent_search_work(n);
     budget.deadline_s = options.time_limit_s;
     search.improve_incumbent_after(kProbeNodes, result.vertices, budget, clock);
+    search.race_alternate_order(kProbeNodes, DegeneracyQueue::kByComplementDegree);
     search.run();
     if (!search.best_local().empty()) {
       result.vertices.clear();
@@ -636,7 +716,15 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
     const std::size_t probe_bound = result.upper_bound;
     CliqueOptions rest = options;
     if (rest.node_limit > 0) rest.node_limit -= probe_nodes;
-    search_by_colouring(graph, degeneracy, rest, clock, result);
+    // The colouring search's own order is always the degree queue's (see kAlternateShare); on a
+    // near-complete graph, ordered over its complement so far, that costs O(E) once more, as
+    // much as the search's adjacency rows.
+    if (default_degeneracy_queue(graph) == DegeneracyQueue::kByDegree) {
+      search_by_colouring(graph, degeneracy, rest, clock, result);
+    } else {
+      search_by_colouring(graph, compute_degeneracy(graph, DegeneracyQueue::kByDegree), rest, clock,
+                          result);
+    }
     result.nodes_explored += probe_nodes;
     result.upper_bound =
         std::max(result.vertices.size(), std::min(result.upper_bound, probe_bound));

@@ -337,18 +337,22 @@ TEST(CliqueSolvers, ExactHonoursTimeLimit) {
 }
 
 TEST(CliqueSolvers, ExactHonoursNodeLimitDeterministically) {
-  for (const double density : {0.9, 0.998}) {
+  // 60000 nodes: long enough for the colouring search's restarts in the other tie order (from
+  // its 20000th node), whose nodes count against the same budget.
+  for (const auto& [density, limit] : std::vector<std::pair<double, std::uint64_t>>{
+           {0.9, 2000}, {0.998, 2000}, {0.9, 60000}}) {
     const ConsistencyGraph g = test::random_graph(density > 0.99 ? 3000 : 300, density, 5);
     CliqueOptions options;
-    options.node_limit = 2000;
+    options.node_limit = limit;
     const CliqueResult a = solve_max_clique(g, "exact", options);
     const CliqueResult b = solve_max_clique(g, "exact", options);
     EXPECT_EQ(a.status.code(), StatusCode::kTimeLimit) << density;
     EXPECT_NE(a.status.message().find("node limit"), std::string::npos) << a.status.message();
     EXPECT_FALSE(a.proven_optimal);
     EXPECT_TRUE(g.is_clique(a.vertices));
-    EXPECT_LE(a.nodes_explored, 2001u);
+    EXPECT_LE(a.nodes_explored, limit + 1);
     EXPECT_EQ(a.vertices, b.vertices);
+    EXPECT_EQ(a.nodes_explored, b.nodes_explored);
     EXPECT_EQ(a.upper_bound, b.upper_bound);
   }
 }

@@ -46,22 +46,43 @@ TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
     const double p = seed % 2 == 0 ? 0.2 + 0.01 * seed : 0.55 + 0.007 * seed;
     const ConsistencyGraph g = test::random_graph(n, p, seed);
     near_complete += n * (n - 1) - 2 * g.num_edges() <= 32 * n;
-    const Degeneracy d = compute_degeneracy(g);
-    ASSERT_EQ(d.removal_order.size(), n);
-    EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
-    std::vector<bool> left(n, true);
-    std::size_t previous_core = 0;
-    for (const std::size_t v : d.removal_order) {
-      ASSERT_TRUE(left[v]) << "seed " << seed;
-      std::size_t degree = 0;
-      for (const std::size_t x : g.neighbors(v)) degree += left[x];
-      EXPECT_LE(degree, d.core_number[v]) << "seed " << seed;
-      EXPECT_GE(d.core_number[v], previous_core) << "seed " << seed;
-      previous_core = d.core_number[v];
-      left[v] = false;
+    EXPECT_EQ(default_degeneracy_queue(g), n * (n - 1) - 2 * g.num_edges() <= 32 * n
+                                               ? DegeneracyQueue::kByComplementDegree
+                                               : DegeneracyQueue::kByDegree);
+    // Either queue on any graph (the exact solver runs both).
+    for (const DegeneracyQueue queue : {DegeneracyQueue::kAuto, DegeneracyQueue::kByDegree,
+                                        DegeneracyQueue::kByComplementDegree}) {
+      const Degeneracy d = compute_degeneracy(g, queue);
+      ASSERT_EQ(d.removal_order.size(), n);
+      EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
+      std::vector<bool> left(n, true);
+      std::size_t previous_core = 0;
+      for (const std::size_t v : d.removal_order) {
+        ASSERT_TRUE(left[v]) << "seed " << seed;
+        std::size_t degree = 0;
+        for (const std::size_t x : g.neighbors(v)) degree += left[x];
+        EXPECT_LE(degree, d.core_number[v]) << "seed " << seed;
+        EXPECT_GE(d.core_number[v], previous_core) << "seed " << seed;
+        previous_core = d.core_number[v];
+        left[v] = false;
+      }
     }
   }
   EXPECT_GE(near_complete, 15);
+}
+
+// The two queues break ties differently (which is why the exact solver runs both): on a
+// regular graph every removal is a tie, and the orders differ.
+TEST(Degeneracy, QueuesBreakTiesDifferently) {
+  const std::size_t n = 40;
+  ConsistencyGraph ring(n);  // each vertex adjacent to the 3 nearest on either side
+  for (std::size_t v = 0; v < n; ++v) {
+    for (std::size_t k = 1; k <= 3; ++k) ring.add_edge(v, (v + k) % n);
+  }
+  const Degeneracy by_degree = compute_degeneracy(ring, DegeneracyQueue::kByDegree);
+  const Degeneracy by_complement = compute_degeneracy(ring, DegeneracyQueue::kByComplementDegree);
+  EXPECT_EQ(by_degree.core_number, by_complement.core_number);
+  EXPECT_NE(by_degree.removal_order, by_complement.removal_order);
 }
 
 TEST(Degeneracy, TailIsAClique) {

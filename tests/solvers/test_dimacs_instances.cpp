@@ -4,6 +4,7 @@
 // are measured by `concord bench-clique` (docs/benchmarks.md), not here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -68,6 +69,34 @@ TEST(DimacsInstances, ExactNeverContradictsKnownOmega) {
     proven += r.proven_optimal;
   }
   EXPECT_GT(proven, 30);  // most must-tier instances are proven well inside 0.4 s
+}
+
+// The colouring search's node count depends on how its degeneracy order breaks ties
+// (exact_clique.cpp, kAlternateShare): it runs in the degree queue's order and restarts in the
+// complement queue's now and then. Each of these instances is hard in one of the orders:
+// gen400_p0.9_75 takes 1.9 million nodes to prove in the degree queue's order (33 thousand in
+// the other), so it needs the restarts; san400_0.9_1's maximum clique is not found in 10 million
+// nodes in the complement queue's order, and johnson16-2-4 (regular) takes 380 thousand there
+// (220 thousand in the degree queue's), so neither may be the main order. Node budgets are
+// deterministic, so this does not depend on the machine.
+TEST(DimacsInstances, ExactProvesWhatOneTieOrderFindsHard) {
+  const std::vector<Instance> instances = read_instances();
+  for (const auto& [name, node_budget] :
+       std::vector<std::pair<std::string, std::uint64_t>>{
+           {"gen400_p0.9_75", 400000}, {"san400_0.9_1", 200000}, {"johnson16-2-4", 330000}}) {
+    const auto inst = std::find_if(instances.begin(), instances.end(),
+                                   [&](const Instance& i) { return i.name == name; });
+    ASSERT_NE(inst, instances.end()) << name;
+    Result<io::DimacsGraph> g = io::read_dimacs(test::shared_data("dimacs/" + name + ".clq"));
+    ASSERT_TRUE(g.ok()) << g.status().message();
+    CliqueOptions options;
+    options.node_limit = node_budget;
+    const CliqueResult r = solve_max_clique(g->graph, "exact", options);
+    EXPECT_TRUE(r.proven_optimal) << name << ": " << r.status.message();
+    EXPECT_EQ(r.vertices.size(), inst->omega) << name;
+    EXPECT_TRUE(g->graph.is_clique(r.vertices)) << name;
+    EXPECT_LE(r.nodes_explored, node_budget) << name;
+  }
 }
 
 }  // namespace
