@@ -22,3 +22,8 @@ concord_target_defaults(bench_loop_invariant)
 add_executable(velodyne_gicp velodyne_gicp.cpp)
 target_link_libraries(velodyne_gicp PRIVATE concord_radar_gicp concord_pcl_gicp concord_io)
 concord_target_defaults(velodyne_gicp)
+
+# Diagnosis, not a timing: why the wrong loop closures a strategy keeps survive (docs/results.md).
+add_executable(posegraph_surviving_outliers posegraph_surviving_outliers.cpp)
+target_link_libraries(posegraph_surviving_outliers PRIVATE concord_pose_graph concord_io)
+concord_target_defaults(posegraph_surviving_outliers)

@@ -62,6 +62,9 @@ target_link_libraries(eval_tests PRIVATE concord_eval)
 concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp
                         radar_gicp/test_odometry.cpp)
 target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io)
+target_compile_definitions(radar_gicp_tests PRIVATE
+  CONCORD_TEST_PLUGIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(radar_gicp_tests concord_pcl_gicp_plugin)
 
 concord_test_executable(registration_tests registration/test_registration.cpp
                         registration/test_registration_parts.cpp)
@@ -93,6 +96,7 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
+                 -DDATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

@@ -12,6 +12,8 @@
 //    Quan's MaxCLQ): unit propagation over the kept classes shows for many of them that they cannot
 //    extend the clique beyond the incumbent, so they need no branch (prune_by_unit_propagation); in
 //    the others Re-NUMBER moves some into kept classes.
+//    A search still running after 20 000 nodes asks a local search for a better incumbent, and
+//    restarts now and then in the other tie order of the degeneracy queues (kAlternateShare).
 // 3. Anytime: the clock is read every 256 nodes. When the limit hits, the best clique found is
 //    returned with a valid upper bound: every unseen clique ends at a root position not yet
 //    done, and those positions' bounds are known.
@@ -528,9 +530,8 @@ class BranchAndBound {
   // One alternate-order search (race_alternate_order): its vertices (the same as this search's,
   // in the other queue's order, computed at the first run), its budget and its result.
   void run_alternate_order() {
-    const std::uint64_t budget_nodes = next_alternate_at_ / kAlternateShare;
+    std::uint64_t budget = next_alternate_at_ / kAlternateShare;
     next_alternate_at_ *= 2;
-    std::uint64_t budget = budget_nodes;
     if (node_limit_ > 0) budget = std::min(budget, node_limit_ - std::min(node_limit_, nodes()));
     double time_left = 0.0;
     if (time_limit_s_ > 0.0) {

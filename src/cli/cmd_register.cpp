@@ -13,7 +13,7 @@
 #include "concord/io/pcd.h"
 #include "concord/io/scan_io.h"
 #include "concord/radar_gicp/gicp.h"
-#include "concord/radar_gicp/pcl_gicp.h"
+#include "pcl_gicp_baseline.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -90,7 +90,9 @@ int run_register(const RegisterArgs& args) {
     if (Status st = pcl.validate(); !st.ok()) return report_error(st);
     if (Status st = source_cloud.validate(args.source); !st.ok()) return report_error(st);
     if (Status st = target_cloud.validate(args.target); !st.ok()) return report_error(st);
-    r = radar_gicp::pcl_gicp_align(source_cloud.points, target_cloud.points, initial, pcl);
+    Result<const radar_gicp::PclGicpPlugin*> baseline = pcl_gicp_baseline();
+    if (!baseline.ok()) return report_error(baseline.status());
+    r = (*baseline)->align(source_cloud.points, target_cloud.points, initial, pcl);
     source_points = source_cloud.size();
     target_points = target_cloud.size();
   } else {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "concord/radar_gicp/pcl_gicp.h"
+#include "pcl_gicp_baseline.h"
 
 namespace concord::cli {
 namespace {
@@ -74,7 +74,9 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
     pcl.max_iterations = params.gicp.max_iterations;
     pcl.max_correspondence_distance_m = params.gicp.max_correspondence_distance_m;
     pcl.k_neighbors = params.covariance.k_neighbors;
-    aligner = radar_gicp::make_pcl_gicp_aligner(pcl);
+    Result<const radar_gicp::PclGicpPlugin*> baseline = pcl_gicp_baseline();
+    if (!baseline.ok()) return baseline.status();
+    aligner = (*baseline)->make_aligner(pcl);
   } else if (!is_special(strategy)) {
     params.gicp.strategy = *RejectionStrategy::parse(strategy);
   }

@@ -8,6 +8,7 @@
 #include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
 #include "concord/radar_gicp/pcl_gicp.h"
+#include "concord/radar_gicp/pcl_gicp_plugin.h"
 #include "concord/sim/simulator.h"
 
 namespace concord::radar_gicp {
@@ -340,6 +341,43 @@ TEST(RadarOdometry, PclGicpPlugsInAsTheAligner) {
   const GicpResult tiny = pcl_gicp_align({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {1, 0, 0}},
                                          Eigen::Isometry3d::Identity(), PclGicpParams{});
   EXPECT_EQ(tiny.status.code(), StatusCode::kTooFewCorrespondences);
+}
+
+// The CLI runs the baseline through the plugin (pcl_gicp_plugin.h): a missing plugin is an
+// error naming where it was looked for; the loaded one is the same code as the linked library,
+// so it gives the same answer bit for bit, and odometry runs with its aligner.
+TEST(PclGicpPlugin, LoadsFromItsDirectoryAndMatchesTheLinkedBaseline) {
+  const Result<const PclGicpPlugin*> missing = load_pcl_gicp_plugin({"/nonexistent/plugins"});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kIoError);
+  EXPECT_NE(missing.status().message().find("/nonexistent/plugins/libconcord_pcl_gicp_plugin.so"),
+            std::string::npos)
+      << missing.status().message();
+  const Result<const PclGicpPlugin*> plugin =
+      load_pcl_gicp_plugin({"/nonexistent/plugins", CONCORD_TEST_PLUGIN_DIR});
+  ASSERT_TRUE(plugin.ok()) << plugin.status().message();
+  const Result<const PclGicpPlugin*> again = load_pcl_gicp_plugin({});
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, *plugin);  // loaded once per process
+
+  const sim::SimulatedSequence seq = clean_drive(3);
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.translation() = Eigen::Vector3d(0.3, -0.2, 0.05);
+  const GicpResult linked =
+      pcl_gicp_align(seq.scans[1].points, seq.scans[0].points, guess, PclGicpParams{});
+  const GicpResult loaded =
+      (*plugin)->align(seq.scans[1].points, seq.scans[0].points, guess, PclGicpParams{});
+  ASSERT_TRUE(linked.status.ok()) << linked.status.message();
+  EXPECT_EQ(loaded.status.code(), linked.status.code());
+  EXPECT_EQ(loaded.T_target_source.matrix(), linked.T_target_source.matrix());
+  const std::vector<Eigen::Isometry3d> poses =
+      run(seq, odometry_params(seq), (*plugin)->make_aligner(PclGicpParams{}));
+  const std::vector<Eigen::Isometry3d> linked_poses =
+      run(seq, odometry_params(seq), make_pcl_gicp_aligner(PclGicpParams{}));
+  ASSERT_EQ(poses.size(), linked_poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(poses[i].matrix(), linked_poses[i].matrix()) << "scan " << i;
+  }
 }
 
 }  // namespace

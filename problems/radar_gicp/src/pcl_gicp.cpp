@@ -89,17 +89,6 @@ class PclGicpAligner final : public ScanAligner {
 
 }  // namespace
 
-Status PclGicpParams::validate() const {
-  if (max_iterations < 1) return invalid_argument("pcl-gicp max_iterations must be >= 1");
-  if (Status s = validate_positive(max_correspondence_distance_m,
-                                   "pcl-gicp max_correspondence_distance_m");
-      !s.ok()) {
-    return s;
-  }
-  if (k_neighbors < 3) return invalid_argument("pcl-gicp k_neighbors must be >= 3");
-  return validate_positive(transformation_epsilon, "pcl-gicp transformation_epsilon");
-}
-
 GicpResult pcl_gicp_align(const std::vector<Eigen::Vector3d>& source,
                           const std::vector<Eigen::Vector3d>& target,
                           const Eigen::Isometry3d& initial_guess, const PclGicpParams& params) {
