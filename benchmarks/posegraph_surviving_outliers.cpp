@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
     }
   }
   if (positional.size() < 2) {
-    return fail("usage: posegraph_surviving_outliers GRAPH FRACTION [STRATEGY] "
-                "[--information-is-sqrt]");
+    return fail(
+        "usage: posegraph_surviving_outliers GRAPH FRACTION [STRATEGY] "
+        "[--information-is-sqrt]");
   }
   const double fraction = std::atof(positional[1].c_str());
   if (!(fraction > 0.0 && fraction < 1.0)) return fail("FRACTION must be in (0, 1)");
@@ -75,8 +76,8 @@ int main(int argc, char** argv) {
   if (!injected.ok()) return fail(injected.status().message());
 
   pose_graph::SolveParams params;
-  Result<RejectionStrategy> strategy =
-      RejectionStrategy::parse(positional.size() > 2 ? positional[2] : "pcm:loop:exact+mest:cauchy");
+  Result<RejectionStrategy> strategy = RejectionStrategy::parse(
+      positional.size() > 2 ? positional[2] : "pcm:loop:exact+mest:cauchy");
   if (!strategy.ok()) return fail(strategy.status().message());
   params.strategy = *strategy;
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
@@ -102,10 +103,11 @@ int main(int argc, char** argv) {
   const std::vector<double> at_solution = pose_graph::edge_errors(*graph, with->poses);
   std::size_t wrong_kept = 0;
   for (const std::size_t c : solution->kept) wrong_kept += (*injected)[c];
-  std::printf("%s: %zu wrong closures injected, %zu closures kept, %zu of them wrong; "
-              "chi2_%d(0.999) = %.2f\n",
-              positional[0].c_str(), outliers.count, solution->kept.size(), wrong_kept, dof,
-              pose_graph::chi2_999(dof));
+  std::printf(
+      "%s: %zu wrong closures injected, %zu closures kept, %zu of them wrong; "
+      "chi2_%d(0.999) = %.2f\n",
+      positional[0].c_str(), outliers.count, solution->kept.size(), wrong_kept, dof,
+      pose_graph::chi2_999(dof));
 
   std::vector<std::size_t> examined;
   for (const std::size_t c : solution->kept) {
@@ -115,10 +117,11 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < solution->kept.size(); i += step) {
     if (!(*injected)[solution->kept[i]]) examined.push_back(solution->kept[i]);
   }
-  std::printf("| closure | wrong | poses apart | correct closures within %zu poses | error at "
-              "outlier-free optimum | error at solution | leave-one-out 2 dF |\n|---|---|---|---|"
-              "---|---|---|\n",
-              kNeighbourhood);
+  std::printf(
+      "| closure | wrong | poses apart | correct closures within %zu poses | error at "
+      "outlier-free optimum | error at solution | leave-one-out 2 dF |\n|---|---|---|---|"
+      "---|---|---|\n",
+      kNeighbourhood);
   for (const std::size_t c : examined) {
     const pose_graph::PoseGraph::Edge& edge = graph->edges[c];
     auto near = [&](std::size_t p, std::size_t q) {

@@ -339,8 +339,8 @@ TEST(CliqueSolvers, ExactHonoursTimeLimit) {
 TEST(CliqueSolvers, ExactHonoursNodeLimitDeterministically) {
   // 60000 nodes: long enough for the colouring search's restarts in the other tie order (from
   // its 20000th node), whose nodes count against the same budget.
-  for (const auto& [density, limit] : std::vector<std::pair<double, std::uint64_t>>{
-           {0.9, 2000}, {0.998, 2000}, {0.9, 60000}}) {
+  for (const auto& [density, limit] :
+       std::vector<std::pair<double, std::uint64_t>>{{0.9, 2000}, {0.998, 2000}, {0.9, 60000}}) {
     const ConsistencyGraph g = test::random_graph(density > 0.99 ? 3000 : 300, density, 5);
     CliqueOptions options;
     options.node_limit = limit;

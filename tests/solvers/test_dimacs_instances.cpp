@@ -81,8 +81,7 @@ TEST(DimacsInstances, ExactNeverContradictsKnownOmega) {
 // deterministic, so this does not depend on the machine.
 TEST(DimacsInstances, ExactProvesWhatOneTieOrderFindsHard) {
   const std::vector<Instance> instances = read_instances();
-  for (const auto& [name, node_budget] :
-       std::vector<std::pair<std::string, std::uint64_t>>{
+  for (const auto& [name, node_budget] : std::vector<std::pair<std::string, std::uint64_t>>{
            {"gen400_p0.9_75", 400000}, {"san400_0.9_1", 200000}, {"johnson16-2-4", 330000}}) {
     const auto inst = std::find_if(instances.begin(), instances.end(),
                                    [&](const Instance& i) { return i.name == name; });

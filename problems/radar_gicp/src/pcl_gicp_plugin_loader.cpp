@@ -11,14 +11,15 @@ namespace {
 Result<const PclGicpPlugin*> load_once(const std::vector<std::string>& directories) {
   std::string tried;
   for (const std::string& directory : directories) {
-    const std::string path = (directory.empty() ? std::string(".") : directory) + "/" +
-                             kPclGicpPluginFile;
+    const std::string path =
+        (directory.empty() ? std::string(".") : directory) + "/" + kPclGicpPluginFile;
     // RTLD_LOCAL: PCL's symbols stay out of the process's global scope. The handle is never
     // closed: aligners made by the plugin may live until exit.
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* error = dlerror();  // names the path
-      tried += (tried.empty() ? " " : "; ") + (error ? std::string(error) : path + ": not loadable");
+      tried +=
+          (tried.empty() ? " " : "; ") + (error ? std::string(error) : path + ": not loadable");
       continue;
     }
     using Entry = const PclGicpPlugin* (*)();

@@ -1,8 +1,8 @@
 // Degeneracy (smallest-last) ordering and core numbers of a ConsistencyGraph, with bucket queues
 // over the bitset rows: O(V + E) over the degrees (Batagelj and Zaversnik), or
 // O(V^2 / 64 + complement edges) over the complement's degrees (the default for near-complete
-// graphs, average complement degree <= 32). The exact and greedy clique solvers order and prune by it; tests check
-// it against boost::core_numbers.
+// graphs, average complement degree <= 32). The exact and greedy clique solvers order and prune by
+// it; tests check it against boost::core_numbers.
 #pragma once
 
 #include <cstddef>
