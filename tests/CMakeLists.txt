@@ -40,6 +40,7 @@ concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp
   solvers/test_clique_solvers.cpp
   solvers/test_clique_local_search.cpp
+  solvers/test_deadline.cpp
   solvers/test_ceres_loss.cpp
   solvers/test_dimacs_instances.cpp
   solvers/test_gnc.cpp

@@ -2,9 +2,8 @@
 // of the Boost.Graph view; the largest (first found on ties) is the answer. Exponential in the
 // worst case: it is the independent oracle the tests compare the exact solver against. A time
 // limit stops the enumeration (by an exception thrown from the visitor, Boost's only exit).
-#include <boost/graph/bron_kerbosch_all_cliques.hpp>
-
 #include <algorithm>
+#include <boost/graph/bron_kerbosch_all_cliques.hpp>
 
 #include "concord/solvers/boost_graph_view.h"
 #include "concord/solvers/clique_solvers.h"
@@ -18,16 +17,13 @@ struct EnumerationStopped {};
 struct LargestCliqueVisitor {
   std::vector<std::size_t>* best;
   std::uint64_t* visited;
-  const Stopwatch* clock;
-  double time_limit_s;
+  Deadline* deadline;
 
   template <class Clique, class Graph>
   void clique(const Clique& c, const Graph&) {
     ++*visited;
     if (c.size() > best->size()) best->assign(c.begin(), c.end());
-    if (time_limit_s > 0.0 && (*visited & 63) == 0 && clock->seconds() >= time_limit_s) {
-      throw EnumerationStopped{};
-    }
+    if (deadline->expired()) throw EnumerationStopped{};
   }
 };
 
@@ -39,8 +35,8 @@ class BronKerboschCliqueSolver final : public TimedCliqueSolver {
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
            CliqueResult& result) const override {
     const BoostGraph g = to_boost_graph(graph);
-    LargestCliqueVisitor visitor{&result.vertices, &result.nodes_explored, &clock,
-                                 options.time_limit_s};
+    Deadline deadline(clock, options.time_limit_s);
+    LargestCliqueVisitor visitor{&result.vertices, &result.nodes_explored, &deadline};
     bool finished = true;
     try {
       boost::bron_kerbosch_all_cliques(g, visitor, 1);
@@ -53,8 +49,9 @@ class BronKerboschCliqueSolver final : public TimedCliqueSolver {
       result.upper_bound = result.vertices.size();
     } else {
       result.upper_bound = graph.num_vertices();
-      result.status = Status(StatusCode::kTimeLimit, "bron-kerbosch enumeration stopped by the "
-                                                     "time limit; clique is the best found so far");
+      result.status = Status(StatusCode::kTimeLimit,
+                             "bron-kerbosch enumeration stopped by the "
+                             "time limit; clique is the best found so far");
     }
   }
 };

@@ -128,10 +128,9 @@ std::vector<std::size_t> local_search_clique(const ConsistencyGraph& graph,
   for (const std::size_t v : start) search.add(v);
   SplitMix rng(0x636f6e636f7264ULL);  // fixed: results must not depend on the run
   std::uint64_t plateau = 0;
+  Deadline deadline(clock, budget.deadline_s);
   for (std::uint64_t step = 1; search.work() < budget.max_work; ++step) {
-    if (budget.deadline_s > 0.0 && (step & 1023) == 0 && clock.seconds() >= budget.deadline_s) {
-      break;
-    }
+    if (deadline.expired()) break;
     search.collect_moves(step);
     const std::vector<std::size_t>& adds = search.adds();
     if (!adds.empty()) {

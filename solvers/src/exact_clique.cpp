@@ -161,14 +161,13 @@ class BranchAndBound {
  private:
   const std::uint64_t* adj(std::size_t v) const { return adjacency_.data() + v * words_; }
 
-  // Counts the node against the budget; reads the clock every 256 nodes when there is a limit.
-  // Returns whether the search is to stop.
+  // Counts the node against the budget and the deadline. Returns whether the search is to stop.
   bool check_time() {
     if (improve_at_ > 0 && nodes_ == improve_at_) improve_incumbent();
     if (next_alternate_at_ > 0 && nodes_ == next_alternate_at_) run_alternate_order();
     if (node_limit_ > 0 && nodes() >= node_limit_) timed_out_ = true;
-    if ((++nodes_ & 255) != 0 || time_limit_s_ <= 0.0) return stopped();
-    if (clock_.seconds() >= time_limit_s_) timed_out_ = true;
+    ++nodes_;
+    if (deadline_.expired()) timed_out_ = true;
     return stopped();
   }
 
@@ -594,6 +593,7 @@ class BranchAndBound {
   double time_limit_s_;
   std::uint64_t node_limit_;
   Stopwatch clock_;
+  Deadline deadline_{clock_, time_limit_s_};
   bool timed_out_ = false;
   std::size_t root_bound_ = std::numeric_limits<std::size_t>::max();
   std::uint64_t nodes_ = 0;
