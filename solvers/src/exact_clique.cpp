@@ -101,10 +101,11 @@ class BranchAndBound {
     // Induced subgraph on `vertices`, renumbered 0..m-1 in the given order.
     for (std::size_t i = 0; i < m_; ++i) local_[vertices[i]] = i;
     for (std::size_t i = 0; i < m_; ++i) {
-      for (const std::size_t u : graph.neighbors(vertices[i])) {
+      std::uint64_t* row = adjacency_.data() + i * words_;
+      graph.for_each_neighbor(vertices[i], [&](std::size_t u) {
         const std::size_t j = local_[u];
-        if (j < m_) adjacency_[i * words_ + (j >> 6)] |= std::uint64_t{1} << (j & 63);
-      }
+        if (j < m_) row[j >> 6] |= std::uint64_t{1} << (j & 63);
+      });
     }
     std::size_t edges_twice = 0;
     for (const std::uint64_t w : adjacency_)

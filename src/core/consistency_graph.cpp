@@ -38,12 +38,8 @@ std::size_t ConsistencyGraph::degree(std::size_t v) const {
 
 std::vector<std::size_t> ConsistencyGraph::neighbors(std::size_t v) const {
   std::vector<std::size_t> out;
-  const std::uint64_t* r = row(v);
-  for (std::size_t k = 0; k < words_; ++k) {
-    for (std::uint64_t w = r[k]; w != 0; w &= w - 1) {
-      out.push_back(64 * k + static_cast<std::size_t>(std::countr_zero(w)));
-    }
-  }
+  out.reserve(degree(v));
+  for_each_neighbor(v, [&out](std::size_t u) { out.push_back(u); });
   return out;
 }
 

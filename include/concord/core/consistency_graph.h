@@ -7,6 +7,7 @@
 // build_consistency_graph(), multi-threaded with a result that never depends on thread count.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -38,6 +39,16 @@ class ConsistencyGraph {
 
   std::size_t degree(std::size_t v) const;
   std::vector<std::size_t> neighbors(std::size_t v) const;
+  // Calls f(u) for every neighbour u of v, ascending, without allocating.
+  template <class F>
+  void for_each_neighbor(std::size_t v, F&& f) const {
+    const std::uint64_t* r = row(v);
+    for (std::size_t k = 0; k < words_; ++k) {
+      for (std::uint64_t w = r[k]; w != 0; w &= w - 1) {
+        f(64 * k + static_cast<std::size_t>(std::countr_zero(w)));
+      }
+    }
+  }
   // True iff the vertices are distinct, in range and pairwise adjacent.
   bool is_clique(const std::vector<std::size_t>& vertices) const;
   std::size_t memory_bytes() const { return bits_.size() * sizeof(std::uint64_t); }
