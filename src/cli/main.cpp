@@ -1,30 +1,63 @@
-// `concord`: the command-line front end. Each subcommand lives in its own cmd_*.cpp file; this
-// file parses the command line, runs the chosen subcommand and maps failures to exit codes.
+// `concord`: the thin front end. It runs `concord clique` (and `--version`) itself, linking only
+// concord's core, io and clique solvers, and loads the full command line (libconcord_cli.so:
+// full_cli.cpp, with Ceres, SuiteSparse and BLAS behind it) for every other command. Mapping that
+// solver stack is most of a process's start-up (docs/benchmarks.md: 8.7-9.2 ms for the full
+// binary against 2.4-2.7 ms for a clique-only one), and clique runs are the ones that are often
+// shorter than that.
+#include <dlfcn.h>
+
 #include <CLI/CLI.hpp>
-#include <exception>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <system_error>
 
 #include "cli_common.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+constexpr const char* kFullCliModule = "libconcord_cli.so";
+
+// Loads the full command line from the executable's directory (build tree) or the install's
+// module directory and runs it.
+int run_full_cli(int argc, char** argv) {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  std::string tried;
+  if (!error) {
+    const std::filesystem::path bin = exe.parent_path();
+    for (const std::filesystem::path& dir :
+         {bin, (bin / CONCORD_PLUGIN_DIR_FROM_BIN).lexically_normal()}) {
+      const std::string path = (dir / kFullCliModule).string();
+      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        const char* message = dlerror();
+        tried += std::string(tried.empty() ? " " : "; ") + (message ? message : path.c_str());
+        continue;
+      }
+      using Main = int (*)(int, char**);
+      const auto entry = reinterpret_cast<Main>(dlsym(handle, "concord_cli_main"));
+      if (!entry) {
+        tried += (tried.empty() ? " " : "; ") + path + ": no concord_cli_main";
+        continue;
+      }
+      return entry(argc, argv);
+    }
+  }
+  return concord::cli::report_error(std::string("cannot load the concord command line ") +
+                                    kFullCliModule + "; tried:" +
+                                    (tried.empty() ? std::string(" no directories") : tried));
+}
+
+// `concord clique ...` and `concord --version`, parsed as the full command line would.
+int run_clique_cli(int argc, char** argv) {
   using namespace concord::cli;
   CLI::App app{"concord: robust estimation by graph-theoretic outlier rejection (PCM)"};
   app.name("concord");
   app.require_subcommand(1);
   app.set_version_flag("--version", "concord 0.1.0");
   Action action;
-  add_info_command(app, action);
   add_clique_command(app, action);
-  add_bench_clique_command(app, action);
-  add_simulate_command(app, action);
-  add_eval_command(app, action);
-  add_register_command(app, action);
-  add_odometry_command(app, action);
-  add_compare_command(app, action);
-  add_sweep_command(app, action);
-  add_match_command(app, action);
-  add_bench_match_command(app, action);
-  add_posegraph_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -43,4 +76,13 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return report_error(std::string("internal error: ") + e.what());
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool clique = argc >= 2 && std::strcmp(argv[1], "clique") == 0;
+  const bool version = argc == 2 && std::strcmp(argv[1], "--version") == 0;
+  if (clique || version) return run_clique_cli(argc, argv);
+  return run_full_cli(argc, argv);
 }

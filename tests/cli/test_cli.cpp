@@ -30,15 +30,15 @@ std::string read_file(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
-CliRun run_cli(const std::string& args) {
+CliRun run_cli(const std::string& args, const std::string& binary = CONCORD_CLI) {
   static int counter = 0;
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   // Unique per process and call: ctest runs test cases of this binary in parallel.
   const std::string tag = std::to_string(getpid()) + "_" + std::to_string(counter++);
   const std::filesystem::path out = dir / ("concord_cli_out_" + tag);
   const std::filesystem::path err = dir / ("concord_cli_err_" + tag);
-  const std::string command = std::string(CONCORD_CLI) + " " + args + " >" + out.string() + " 2>" +
-                              err.string() + " </dev/null";
+  const std::string command =
+      binary + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(command.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -710,4 +710,28 @@ TEST(Cli, BenchMatchReportsSuccessRates) {
 }
 
 }  // namespace
+// The thin front end (src/cli/main.cpp) runs `clique` and `--version` by itself and loads the
+// full command line (libconcord_cli.so) for the rest: a copy of the executable alone still solves
+// cliques, and any other command then fails with an error naming where it looked.
+TEST(Cli, CliqueRunsWithoutTheFullCommandLineModule) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("concord_thin_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path alone = dir / "concord";
+  std::filesystem::copy_file(CONCORD_CLI, alone,
+                             std::filesystem::copy_options::overwrite_existing);
+  const CliRun clique =
+      run_cli("clique --dimacs " + test::shared_data("dimacs/hamming6-4.clq") + " --json",
+              alone.string());
+  EXPECT_EQ(clique.code, 0) << clique.err;
+  EXPECT_EQ(field(parse_json_line(clique.out), "omega").as_number(), 4.0);
+  const CliRun version = run_cli("--version", alone.string());
+  EXPECT_EQ(version.code, 0);
+  const CliRun info = run_cli("info", alone.string());
+  EXPECT_NE(info.code, 0);
+  EXPECT_NE(info.err.find("libconcord_cli.so"), std::string::npos) << info.err;
+  EXPECT_NE(info.err.find(dir.string()), std::string::npos) << info.err;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace concord
