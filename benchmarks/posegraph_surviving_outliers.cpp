@@ -84,14 +84,9 @@ int main(int argc, char** argv) {
   if (!solution.ok()) return fail(solution.status().message());
 
   // The cost the leave-one-out compares: odometry and kept closures, the strategy's kernel.
-  const int dof = graph->dimension == 2 ? 3 : 6;
   pose_graph::OptimizeParams optimize;
   optimize.max_iterations = kConvergedIterations;
-  if (params.strategy.loss && params.strategy.loss->kind == LossStageKind::kMEstimator) {
-    optimize.loop_closure_loss =
-        RobustLoss{params.strategy.loss->kernel,
-                   params.strategy.loss->scale.value_or(std::sqrt(pose_graph::chi2_999(dof)))};
-  }
+  optimize.loop_closure_loss = pose_graph::loop_closure_loss(params.strategy, *graph);
   std::vector<double> weights(graph->edges.size(), 0.0);
   for (std::size_t e = 0; e < graph->edges.size(); ++e) weights[e] = graph->edges[e].odometry;
   for (const std::size_t c : solution->kept) weights[c] = 1.0;
@@ -103,6 +98,7 @@ int main(int argc, char** argv) {
   const std::vector<double> at_solution = pose_graph::edge_errors(*graph, with->poses);
   std::size_t wrong_kept = 0;
   for (const std::size_t c : solution->kept) wrong_kept += (*injected)[c];
+  const int dof = graph->dimension == 2 ? 3 : 6;
   std::printf(
       "%s: %zu wrong closures injected, %zu closures kept, %zu of them wrong; "
       "chi2_%d(0.999) = %.2f\n",

@@ -11,6 +11,7 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   core/clique.cpp
   core/robust_loss.cpp
   core/rejection.cpp
+  core/shared_module.cpp
   geometry/se3.cpp
   geometry/point_cloud.cpp
   geometry/kdtree.cpp
@@ -18,7 +19,7 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   geometry/umeyama.cpp
   radar/measurement_model.cpp
 )
-target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 
 # concord::io — file formats: JSON, DIMACS graphs, trajectories, scans (binary, CSV, PCD),
 # sequence folders, flat YAML, SVG. Eigen and the standard library only (src/io/pcd.cpp says why

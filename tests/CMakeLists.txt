@@ -22,8 +22,16 @@ concord_test_executable(core_tests
   radar/test_measurement_model.cpp
   core/test_kdtree.cpp
   core/test_umeyama.cpp
+  core/test_shared_module.cpp
 )
 target_link_libraries(core_tests PRIVATE concord_core)
+# A module for the shared-module loader's test to find.
+add_library(concord_test_module MODULE core/test_module.cpp)
+set_target_properties(concord_test_module PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_modules)
+target_compile_definitions(core_tests PRIVATE
+  CONCORD_TEST_MODULE_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_modules")
+add_dependencies(core_tests concord_test_module)
 
 concord_test_executable(io_tests
   io/test_json.cpp

@@ -9,8 +9,7 @@ concord_add_library(radar_gicp ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/pcl_gicp_params.cpp
   src/pcl_gicp_plugin_loader.cpp
 )
-target_link_libraries(concord_radar_gicp PUBLIC concord_core concord_solvers Ceres::ceres
-                      PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(concord_radar_gicp PUBLIC concord_core concord_solvers Ceres::ceres)
 
 # concord::pcl_gicp — PCL's GICP as the peer baseline, apart so concord::radar_gicp stays PCL-free.
 concord_add_library(pcl_gicp ${CMAKE_CURRENT_SOURCE_DIR}/include src/pcl_gicp.cpp)

@@ -48,8 +48,7 @@ add_dependencies(concord_cli concord_pcl_gicp_plugin)
 install(TARGETS concord_cli LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/concord)
 
 add_executable(concord main.cpp cli_common.cpp table.cpp cmd_clique.cpp)
-target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers CLI11::CLI11
-                      ${CMAKE_DL_LIBS})
+target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers CLI11::CLI11)
 concord_target_defaults(concord)
 target_compile_definitions(concord PRIVATE
   CONCORD_PLUGIN_DIR_FROM_BIN="${concord_plugin_dir_from_bin}")

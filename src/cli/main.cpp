@@ -4,15 +4,12 @@
 // solver stack is most of a process's start-up (docs/benchmarks.md: 8.7-9.2 ms for the full
 // binary against 2.4-2.7 ms for a clique-only one), and clique runs are the ones that are often
 // shorter than that.
-#include <dlfcn.h>
-
 #include <CLI/CLI.hpp>
 #include <cstring>
-#include <filesystem>
 #include <iostream>
-#include <system_error>
 
 #include "cli_common.h"
+#include "concord/core/shared_module.h"
 
 namespace {
 
@@ -21,32 +18,14 @@ constexpr const char* kFullCliModule = "libconcord_cli.so";
 // Loads the full command line from the executable's directory (build tree) or the install's
 // module directory and runs it.
 int run_full_cli(int argc, char** argv) {
-  std::error_code error;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  std::string tried;
-  if (!error) {
-    const std::filesystem::path bin = exe.parent_path();
-    for (const std::filesystem::path& dir :
-         {bin, (bin / CONCORD_PLUGIN_DIR_FROM_BIN).lexically_normal()}) {
-      const std::string path = (dir / kFullCliModule).string();
-      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!handle) {
-        const char* message = dlerror();
-        tried += std::string(tried.empty() ? " " : "; ") + (message ? message : path.c_str());
-        continue;
-      }
-      using Main = int (*)(int, char**);
-      const auto entry = reinterpret_cast<Main>(dlsym(handle, "concord_cli_main"));
-      if (!entry) {
-        tried += (tried.empty() ? " " : "; ") + path + ": no concord_cli_main";
-        continue;
-      }
-      return entry(argc, argv);
-    }
+  const concord::Result<void*> entry = concord::load_module_symbol(
+      kFullCliModule, "concord_cli_main",
+      concord::executable_module_directories(CONCORD_PLUGIN_DIR_FROM_BIN));
+  if (!entry.ok()) {
+    return concord::cli::report_error("the concord command line: " + entry.status().message());
   }
-  return concord::cli::report_error(std::string("cannot load the concord command line ") +
-                                    kFullCliModule + "; tried:" +
-                                    (tried.empty() ? std::string(" no directories") : tried));
+  using Main = int (*)(int, char**);
+  return reinterpret_cast<Main>(*entry)(argc, argv);
 }
 
 // `concord clique ...` and `concord --version`, parsed as the full command line would.

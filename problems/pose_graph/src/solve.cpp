@@ -35,6 +35,16 @@ Status SolveParams::validate() const {
   return optimize.validate();
 }
 
+double loop_closure_loss_scale(const LossStage& loss, const PoseGraph& graph) {
+  return loss.scale.value_or(std::sqrt(chi2_999(graph.dimension == 2 ? 3 : 6)));
+}
+
+std::optional<RobustLoss> loop_closure_loss(const RejectionStrategy& strategy,
+                                            const PoseGraph& graph) {
+  if (!strategy.loss || strategy.loss->kind != LossStageKind::kMEstimator) return std::nullopt;
+  return RobustLoss{strategy.loss->kernel, loop_closure_loss_scale(*strategy.loss, graph)};
+}
+
 Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& params) {
   const auto start = Clock::now();
   if (Status s = params.validate(); !s.ok()) return s;
@@ -73,12 +83,8 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
   }
 
   OptimizeParams optimize = params.optimize;
-  const double default_scale = std::sqrt(chi2_999(dof));
   std::vector<Eigen::Isometry3d> poses = graph.initial;
-  if (strategy.loss && strategy.loss->kind == LossStageKind::kMEstimator) {
-    optimize.loop_closure_loss =
-        RobustLoss{strategy.loss->kernel, strategy.loss->scale.value_or(default_scale)};
-  }
+  optimize.loop_closure_loss = loop_closure_loss(strategy, graph);
   if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc && !candidates.empty()) {
     const auto gnc_start = Clock::now();
     auto solve = [&](const std::vector<double>& w) -> Result<std::vector<double>> {
@@ -93,7 +99,7 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     };
     solvers::GncParams gnc;
     gnc.kernel = strategy.loss->kernel;
-    gnc.scale = strategy.loss->scale.value_or(default_scale);
+    gnc.scale = loop_closure_loss_scale(*strategy.loss, graph);
     const solvers::GncResult result = solvers::run_gnc(candidates.size(), solve, gnc);
     if (!result.status.ok() && result.status.code() != StatusCode::kNotConverged)
       return result.status;

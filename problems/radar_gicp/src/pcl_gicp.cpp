@@ -7,8 +7,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "concord/core/params.h"
-
 namespace concord::radar_gicp {
 namespace {
 

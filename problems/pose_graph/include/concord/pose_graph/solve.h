@@ -11,6 +11,7 @@
 // below 99.9% of the time.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "concord/core/rejection.h"
@@ -49,5 +50,13 @@ struct Solution {
 };
 
 Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& params);
+
+// The kernel scale of a loss stage on `graph`'s loop closures: the stage's own, or
+// sqrt(chi^2_0.999(d)) for the graph's residual dimension d (see the top of this file).
+double loop_closure_loss_scale(const LossStage& loss, const PoseGraph& graph);
+// The loss the final optimisation puts on loop closures under `strategy`: its M-estimator stage
+// (GNC's kernel lives in its weights instead), none otherwise.
+std::optional<RobustLoss> loop_closure_loss(const RejectionStrategy& strategy,
+                                            const PoseGraph& graph);
 
 }  // namespace concord::pose_graph
