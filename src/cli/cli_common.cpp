@@ -1,9 +1,38 @@
 #include "cli_common.h"
 
+#include <CLI/CLI.hpp>
 #include <charconv>
+#include <exception>
 #include <iostream>
 
 namespace concord::cli {
+
+int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands) {
+  CLI::App app{"concord: robust estimation by graph-theoretic outlier rejection (PCM)"};
+  app.name("concord");
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "concord 0.1.0");
+  Action action;
+  for (const AddCommand add : commands) add(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << " (run 'concord --help')\n";
+    return kExitUsage;
+  }
+  if (!action) return report_error("no subcommand given (run 'concord --help')");
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    return report_error(std::string("internal error: ") + e.what());
+  }
+}
 
 int report_error(const std::string& message) {
   std::string line = message;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <initializer_list>
 #include <string>
 
 #include "concord/core/result.h"
@@ -43,6 +44,12 @@ void add_sweep_command(CLI::App& app, Action& action);
 void add_match_command(CLI::App& app, Action& action);
 void add_bench_match_command(CLI::App& app, Action& action);
 void add_posegraph_command(CLI::App& app, Action& action);
+
+// Parses the command line with the given subcommands, runs the chosen one and maps failures to
+// exit codes (usage errors 2, failures and internal errors 1); --help and --version as CLI11
+// prints them. Both the thin executable (main.cpp) and the full command line (full_cli.cpp).
+using AddCommand = void (*)(CLI::App& app, Action& action);
+int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands);
 
 // The whole of `text` as a number (std::from_chars: no spaces, no trailing characters).
 bool parse_number(const std::string& text, double* value);

@@ -4,9 +4,7 @@
 // solver stack is most of a process's start-up (docs/benchmarks.md: 8.7-9.2 ms for the full
 // binary against 2.4-2.7 ms for a clique-only one), and clique runs are the ones that are often
 // shorter than that.
-#include <CLI/CLI.hpp>
 #include <cstring>
-#include <iostream>
 
 #include "cli_common.h"
 #include "concord/core/shared_module.h"
@@ -28,40 +26,13 @@ int run_full_cli(int argc, char** argv) {
   return reinterpret_cast<Main>(*entry)(argc, argv);
 }
 
-// `concord clique ...` and `concord --version`, parsed as the full command line would.
-int run_clique_cli(int argc, char** argv) {
-  using namespace concord::cli;
-  CLI::App app{"concord: robust estimation by graph-theoretic outlier rejection (PCM)"};
-  app.name("concord");
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "concord 0.1.0");
-  Action action;
-  add_clique_command(app, action);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << e.what() << " (run 'concord --help')\n";
-    return kExitUsage;
-  }
-  if (!action) return report_error("no subcommand given (run 'concord --help')");
-  try {
-    return action();
-  } catch (const std::exception& e) {
-    return report_error(std::string("internal error: ") + e.what());
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const bool clique = argc >= 2 && std::strcmp(argv[1], "clique") == 0;
   const bool version = argc == 2 && std::strcmp(argv[1], "--version") == 0;
-  if (clique || version) return run_clique_cli(argc, argv);
+  if (clique || version) {
+    return concord::cli::run_command_line(argc, argv, {concord::cli::add_clique_command});
+  }
   return run_full_cli(argc, argv);
 }
