@@ -3,7 +3,10 @@
 // anisotropic radar noise, gicp-pcm recovers the pose better than plain GICP and than the best
 // M-estimator").
 //
-//   build/bin/radar_pairs [--seeds N] [--frames-apart K]
+//   build/bin/radar_pairs [--seeds N] [--frames-apart K] [--strategies S1,S2,...] [--stages]
+//
+// --stages adds a table of where each strategy's time goes (medians over the pairs): preparing
+// both clouds, association, consistency graph, clique, Ceres solves, ICP iterations.
 //
 // For each outlier level the simulator's ghost and clutter rates are set equal to
 // r = f / (2 (1 - f)), which makes the expected outlier fraction f with no trucks; the levels
@@ -33,8 +36,20 @@ namespace {
 
 struct Errors {
   std::vector<double> trans, rot, ms;  // ms: both clouds' preparation + the registration
+  std::vector<double> prepare_ms, association_ms, graph_ms, clique_ms, solve_ms, iterations;
   int failures = 0;
 };
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -52,20 +67,46 @@ double mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   int seeds = 5, apart = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool stages = false;
+  std::string strategy_list;
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--seeds") seeds = std::atoi(argv[i + 1]);
-    if (a == "--frames-apart") apart = std::atoi(argv[i + 1]);
+    if (a == "--stages") {
+      stages = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    if (a == "--seeds") {
+      seeds = std::atoi(argv[++i]);
+    } else if (a == "--frames-apart") {
+      apart = std::atoi(argv[++i]);
+    } else if (a == "--strategies") {
+      strategy_list = argv[++i];
+    } else {
+      std::fprintf(stderr, "error: unknown option %s\n", a.c_str());
+      return 2;
+    }
   }
-  const std::vector<std::string> strategies{"none",
-                                            "mest:huber",
-                                            "mest:cauchy",
-                                            "mest:gm",
-                                            "mest:tukey",
-                                            "pcm:euclidean:exact",
-                                            "pcm:mahalanobis:exact",
-                                            "pcm:mahalanobis:greedy",
-                                            "pcm:mahalanobis:exact+mest:cauchy"};
+  std::vector<std::string> strategies{"none",
+                                      "mest:huber",
+                                      "mest:cauchy",
+                                      "mest:gm",
+                                      "mest:tukey",
+                                      "pcm:euclidean:exact",
+                                      "pcm:mahalanobis:exact",
+                                      "pcm:mahalanobis:greedy",
+                                      "pcm:mahalanobis:exact+mest:cauchy"};
+  if (!strategy_list.empty()) strategies = split_list(strategy_list);
+  for (const std::string& s : strategies) {
+    if (const Result<RejectionStrategy> parsed = RejectionStrategy::parse(s); !parsed.ok()) {
+      std::fprintf(stderr, "error: %s\n", parsed.status().message().c_str());
+      return 2;
+    }
+  }
+  std::string stage_rows;
   struct Level {
     const char* name;
     double fraction;
@@ -129,6 +170,12 @@ int main(int argc, char** argv) {
           const Eigen::Isometry3d err = truth.inverse() * res.T_target_source;
           e.trans.push_back(err.translation().norm());
           e.ms.push_back(prepare_ms + 1e3 * res.timings.total_s);
+          e.prepare_ms.push_back(prepare_ms);
+          e.association_ms.push_back(1e3 * res.timings.association_s);
+          e.graph_ms.push_back(1e3 * res.timings.graph_s);
+          e.clique_ms.push_back(1e3 * res.timings.clique_s);
+          e.solve_ms.push_back(1e3 * res.timings.solve_s);
+          e.iterations.push_back(res.iterations);
           e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
         }
       }
@@ -138,7 +185,19 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f | %.3f | %.3f | %.2f |\n", level.name,
                   100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures, e.failures,
                   mean(e.trans), median(e.trans), mean(e.rot), median(e.ms));
+      char row[512];
+      std::snprintf(
+          row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+          level.name, s.c_str(), median(e.ms), median(e.prepare_ms), median(e.association_ms),
+          median(e.graph_ms), median(e.clique_ms), median(e.solve_ms), mean(e.iterations));
+      stage_rows += row;
     }
+  }
+  if (stages) {
+    std::printf(
+        "\n| outliers | strategy | ms | prepare | association | graph | clique | solve | "
+        "iterations |\n|---|---|---|---|---|---|---|---|---|\n%s",
+        stage_rows.c_str());
   }
   return 0;
 }
