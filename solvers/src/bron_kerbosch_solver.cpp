@@ -49,9 +49,9 @@ class BronKerboschCliqueSolver final : public TimedCliqueSolver {
       result.upper_bound = result.vertices.size();
     } else {
       result.upper_bound = graph.num_vertices();
-      result.status = Status(StatusCode::kTimeLimit,
-                             "bron-kerbosch enumeration stopped by the "
-                             "time limit; clique is the best found so far");
+      result.status = Status(
+          StatusCode::kTimeLimit,
+          "bron-kerbosch enumeration stopped by the time limit; clique is the best found so far");
     }
   }
 };

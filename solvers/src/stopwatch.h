@@ -20,8 +20,10 @@ class Stopwatch {
 // on 64 or on 5000 vertices; the same node under a sanitizer) when its deadline has passed. The
 // clock (about 25 ns) is read every `stride` steps; the stride doubles while readings fall less
 // than kMinGapS apart, up to kMaxStride, and drops to 1 when they fall more than kMaxGapS apart.
-// Cheap steps then pay under 2% for the clock, and expensive ones overrun the deadline by one
-// step, not by a fixed 256 of them (60 ms on brock800 under AddressSanitizer).
+// Cheap steps then pay under 2% for the clock, and expensive ones overrun the deadline by about
+// one step, not by a fixed 256 of them: a colouring node on a 5000-vertex registration graph
+// costs ~0.1 ms (N = 5000 at 50% outliers: ~5000 nodes in 0.2-0.6 s), so a 256-node stride could
+// overrun a limit by 25 ms.
 class Deadline {
  public:
   // deadline_s <= 0: no deadline, expired() is always false.
