@@ -33,12 +33,17 @@ std::vector<std::size_t> removal_by_degree(const ConsistencyGraph& graph,
   }
   std::vector<std::size_t>& bin = bin_start;  // bin[d] = first position holding degree d
   const std::size_t words = graph.words_per_row();
+  // Vertices not yet removed: a removed neighbour needs no update, and masking the row skips
+  // it by the word (on average half of each row is already removed).
+  std::vector<std::uint64_t> present(words, ~std::uint64_t{0});
+  if (n % 64 != 0) present[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t v = vert[i];
     core_number[v] = degree[v];
+    present[v >> 6] &= ~(std::uint64_t{1} << (v & 63));
     const std::uint64_t* row = graph.row(v);
     for (std::size_t k = 0; k < words; ++k) {
-      for (std::uint64_t w = row[k]; w != 0; w &= w - 1) {
+      for (std::uint64_t w = row[k] & present[k]; w != 0; w &= w - 1) {
         const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(w));
         if (degree[u] > degree[v]) {
           const std::size_t du = degree[u];
