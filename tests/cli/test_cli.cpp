@@ -709,20 +709,17 @@ TEST(Cli, BenchMatchReportsSuccessRates) {
   }
 }
 
-}  // namespace
 // The thin front end (src/cli/main.cpp) runs `clique` and `--version` by itself and loads the
 // full command line (libconcord_cli.so) for the rest: a copy of the executable alone still solves
 // cliques, and any other command then fails with an error naming where it looked.
 TEST(Cli, CliqueRunsWithoutTheFullCommandLineModule) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("concord_thin_" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("concord_thin_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path alone = dir / "concord";
-  std::filesystem::copy_file(CONCORD_CLI, alone,
-                             std::filesystem::copy_options::overwrite_existing);
-  const CliRun clique =
-      run_cli("clique --dimacs " + test::shared_data("dimacs/hamming6-4.clq") + " --json",
-              alone.string());
+  std::filesystem::copy_file(CONCORD_CLI, alone, std::filesystem::copy_options::overwrite_existing);
+  const CliRun clique = run_cli(
+      "clique --dimacs " + test::shared_data("dimacs/hamming6-4.clq") + " --json", alone.string());
   EXPECT_EQ(clique.code, 0) << clique.err;
   EXPECT_EQ(field(parse_json_line(clique.out), "omega").as_number(), 4.0);
   const CliRun version = run_cli("--version", alone.string());
@@ -734,4 +731,5 @@ TEST(Cli, CliqueRunsWithoutTheFullCommandLineModule) {
   std::filesystem::remove_all(dir);
 }
 
+}  // namespace
 }  // namespace concord
