@@ -27,7 +27,7 @@ const concord::pose_graph::LoopClosureInvariant& invariant_of(const std::string&
   auto graph = concord::pose_graph::make_pose_graph(*data);
   if (!graph.ok()) std::exit(1);
   auto inv = concord::pose_graph::LoopClosureInvariant::create(
-      *graph, concord::pose_graph::chi2_999(graph->dimension == 2 ? 3 : 6));
+      *graph, concord::pose_graph::chi2_999(graph->residual_dof()));
   if (!inv.ok()) std::exit(1);
   return cache.emplace(path, std::move(*inv)).first->second;
 }

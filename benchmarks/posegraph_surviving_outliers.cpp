@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   const std::vector<double> at_solution = pose_graph::edge_errors(*graph, with->poses);
   std::size_t wrong_kept = 0;
   for (const std::size_t c : solution->kept) wrong_kept += (*injected)[c];
-  const int dof = graph->dimension == 2 ? 3 : 6;
+  const int dof = graph->residual_dof();
   std::printf(
       "%s: %zu wrong closures injected, %zu closures kept, %zu of them wrong; "
       "chi2_%d(0.999) = %.2f\n",

@@ -19,7 +19,7 @@ constexpr std::size_t kMaxPairs = 20000;
 }  // namespace
 
 Result<InformationScale> estimate_information_scale(const PoseGraph& graph) {
-  const int dof = graph.dimension == 2 ? 3 : 6;
+  const int dof = graph.residual_dof();
   Result<LoopClosureInvariant> invariant = LoopClosureInvariant::create(graph, chi2_999(dof));
   if (!invariant.ok()) return invariant.status();
   std::vector<double> by_closure(invariant->size());  // infinite: not scorable

@@ -36,7 +36,7 @@ Status SolveParams::validate() const {
 }
 
 double loop_closure_loss_scale(const LossStage& loss, const PoseGraph& graph) {
-  return loss.scale.value_or(std::sqrt(chi2_999(graph.dimension == 2 ? 3 : 6)));
+  return loss.scale.value_or(std::sqrt(chi2_999(graph.residual_dof())));
 }
 
 std::optional<RobustLoss> loop_closure_loss(const RejectionStrategy& strategy,
@@ -49,7 +49,7 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
   const auto start = Clock::now();
   if (Status s = params.validate(); !s.ok()) return s;
   const RejectionStrategy& strategy = params.strategy;
-  const int dof = graph.dimension == 2 ? 3 : 6;
+  const int dof = graph.residual_dof();
   Solution out;
   std::vector<double> weights(graph.edges.size(), 1.0);
   std::vector<std::size_t> candidates = graph.loop_closures;

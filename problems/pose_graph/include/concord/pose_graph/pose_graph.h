@@ -27,6 +27,8 @@ struct PoseGraph {
   std::vector<std::size_t> loop_closures;  // indices into edges, ascending
 
   std::size_t num_poses() const { return ids.size(); }
+  // Degrees of freedom of one edge's residual: 3 in 2D (x, y, yaw), 6 in 3D.
+  int residual_dof() const { return dimension == 2 ? 3 : 6; }
 };
 
 // Maps ids, classifies edges and fills the initial guess: the file's vertices when it has them,
