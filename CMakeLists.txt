@@ -14,6 +14,7 @@ endif()
 option(CONCORD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONCORD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CONCORD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CONCORD_POPCNT "Use the x86 POPCNT instruction when the build machine runs it" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(GNUInstallDirs)

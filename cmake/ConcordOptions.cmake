@@ -6,6 +6,24 @@ target_compile_options(concord_build_options INTERFACE -Wall -Wextra -Wpedantic)
 # concord never reads errno from math functions; without this flag GCC cannot vectorise loops
 # that call sqrt (the invariants' pair tests). IEEE results are unchanged.
 target_compile_options(concord_build_options INTERFACE -fno-math-errno)
+# The clique solvers and the consistency graph count bits everywhere (degrees, densities,
+# bounds); x86-64's baseline has no POPCNT instruction, so without -mpopcnt GCC calls libgcc's
+# table-driven __popcountdi2 (18% of the greedy solver's time at N = 1000, docs/benchmarks.md).
+# Every x86-64 CPU since 2008-2009 has POPCNT; the flag is used only when a program built with it
+# runs on the build machine, so a build never produces code its own machine cannot execute.
+if(CONCORD_POPCNT AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -mpopcnt)
+  check_cxx_source_runs("
+    int main(int argc, char**) {
+      volatile unsigned long long x = 0xF0F0ull * static_cast<unsigned long long>(argc);
+      return __builtin_popcountll(x) == 8 ? 0 : 1;
+    }" CONCORD_POPCNT_RUNS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(CONCORD_POPCNT_RUNS)
+    target_compile_options(concord_build_options INTERFACE -mpopcnt)
+  endif()
+endif()
 if(CONCORD_SANITIZE)
   target_compile_options(concord_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
