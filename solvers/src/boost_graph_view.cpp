@@ -19,8 +19,8 @@ BoostGraph to_boost_graph(const ConsistencyGraph& graph) {
 std::vector<std::size_t> boost_core_numbers(const ConsistencyGraph& graph) {
   const BoostGraph g = to_boost_graph(graph);
   std::vector<std::size_t> core(graph.num_vertices(), 0);
-  boost::core_numbers(g, boost::make_iterator_property_map(core.begin(),
-                                                           boost::get(boost::vertex_index, g)));
+  boost::core_numbers(
+      g, boost::make_iterator_property_map(core.begin(), boost::get(boost::vertex_index, g)));
   return core;
 }
 

@@ -261,6 +261,77 @@ class IndependentSetSearch {
     return best;
   }
 
+  // The connected components of the alive part, each ascending, smallest first (ties by first
+  // vertex); empty when it is connected. O(alive + edges).
+  std::vector<std::vector<std::uint32_t>> alive_components() {
+    const std::size_t n = adj_.size();
+    seen_.assign(n, 0);
+    std::vector<std::vector<std::uint32_t>> components;
+    for (std::uint32_t start = 0; start < n; ++start) {
+      if (!alive_[start] || seen_[start]) continue;
+      std::vector<std::uint32_t> component{start};
+      seen_[start] = 1;
+      for (std::size_t head = 0; head < component.size(); ++head) {
+        for (const std::uint32_t u : adj_[component[head]]) {
+          if (alive_[u] && !seen_[u]) {
+            seen_[u] = 1;
+            component.push_back(u);
+          }
+        }
+      }
+      if (components.empty() && component.size() == alive_count_) return {};
+      std::sort(component.begin(), component.end());
+      components.push_back(std::move(component));
+    }
+    std::stable_sort(components.begin(), components.end(),
+                     [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    return components;
+  }
+
+  // An independent set of a disconnected graph is one of each component, so alpha is the sum
+  // of the components' and each is searched on its own, by a search over its induced subgraph
+  // (this one's state is untouched): without this, branching interleaves the components and
+  // the nodes multiply (j components whose LP bound is loose: 2^j nodes). The smaller ones are
+  // solved first, to optimality; the largest last, asked only for more than the incumbent
+  // leaves to it, so its own bounds prune as this search's would.
+  void search_components(const std::vector<std::vector<std::uint32_t>>& components) {
+    std::vector<std::uint32_t> found = taken_;
+    for (std::size_t c = 0; c < components.size(); ++c) {
+      const std::vector<std::uint32_t>& component = components[c];
+      const bool last = c + 1 == components.size();
+      const std::size_t need = last && best_size_ > found.size() ? best_size_ - found.size() : 0;
+      for (std::size_t i = 0; i < component.size(); ++i) {
+        local_[component[i]] = static_cast<std::uint32_t>(i);
+      }
+      std::vector<std::vector<std::uint32_t>> induced(component.size());
+      for (std::size_t i = 0; i < component.size(); ++i) {
+        for (const std::uint32_t u : adj_[component[i]]) {
+          if (alive_[u]) induced[i].push_back(local_[u]);  // ascending: ids keep their order
+        }
+      }
+      CliqueOptions options;
+      options.time_limit_s = time_limit_s_;
+      if (node_limit_ > 0) {
+        if (nodes_ >= node_limit_) {
+          timed_out_ = true;
+          return;
+        }
+        options.node_limit = node_limit_ - nodes_;  // the parts share this search's budget
+      }
+      IndependentSetSearch part(std::move(induced), need, options, clock_);
+      part.run();
+      nodes_ += part.nodes();
+      if (part.timed_out()) {
+        timed_out_ = true;
+        return;
+      }
+      if (part.best().empty()) return;  // the largest cannot make up what the incumbent needs
+      for (const std::uint32_t v : part.best()) found.push_back(component[v]);
+    }
+    best_size_ = found.size();
+    best_ = std::move(found);
+  }
+
   // Every node costs O(alive + edges), so the clock (tens of ns) is read at each one.
   bool check_time() {
     if (node_limit_ > 0 && nodes_ >= node_limit_) timed_out_ = true;
@@ -298,15 +369,20 @@ class IndependentSetSearch {
       const std::size_t bound = taken_.size() + alive_count_ - lp;
       if (root) root_bound_ = bound;
       if (bound > best_size_) {
-        const std::size_t reduced = trail_.size();
-        const std::uint32_t v = max_degree_vertex();
-        remove(v);
-        search(false);
-        undo(reduced);
-        if (!timed_out_) {
-          take(v);
+        std::vector<std::vector<std::uint32_t>> components = alive_components();
+        if (!components.empty()) {
+          search_components(components);
+        } else {
+          const std::size_t reduced = trail_.size();
+          const std::uint32_t v = max_degree_vertex();
+          remove(v);
           search(false);
           undo(reduced);
+          if (!timed_out_) {
+            take(v);
+            search(false);
+            undo(reduced);
+          }
         }
       }
     }
@@ -321,7 +397,8 @@ class IndependentSetSearch {
   std::vector<std::uint32_t> trail_, taken_, best_, queue_;
   std::vector<char> queued_;
   std::vector<std::uint32_t> mate_left_, mate_right_, layer_, scratch_;
-  std::vector<char> in_z_left_, in_z_right_;
+  std::vector<char> in_z_left_, in_z_right_, seen_;
+  std::vector<std::uint32_t> local_ = std::vector<std::uint32_t>(adj_.size());
   std::size_t best_size_;
   std::size_t root_bound_ = 0;
   double time_limit_s_;
@@ -331,51 +408,83 @@ class IndependentSetSearch {
   std::uint64_t nodes_ = 0;
 };
 
-std::size_t complement_edges(const ConsistencyGraph& graph) {
-  const std::size_t n = graph.num_vertices();
-  return n < 2 ? 0 : n * (n - 1) / 2 - graph.num_edges();
+// The subset as a bit mask over the graph's vertices.
+std::vector<std::uint64_t> subset_mask(const ConsistencyGraph& graph,
+                                       const std::vector<std::size_t>& vertices) {
+  std::vector<std::uint64_t> mask(graph.words_per_row(), 0);
+  for (const std::size_t v : vertices) mask[v >> 6] |= std::uint64_t{1} << (v & 63);
+  return mask;
 }
 
-}  // namespace
+// Twice the complement's edges inside the subset: O(|vertices| x words) by popcount.
+std::size_t twice_complement_edges(const ConsistencyGraph& graph,
+                                   const std::vector<std::size_t>& vertices,
+                                   const std::vector<std::uint64_t>& mask) {
+  const std::size_t m = vertices.size();
+  std::size_t twice_edges = m * (m - 1);
+  for (const std::size_t v : vertices) {
+    const std::uint64_t* row = graph.row(v);
+    for (std::size_t k = 0; k < mask.size(); ++k) {
+      twice_edges -= static_cast<std::size_t>(std::popcount(row[k] & mask[k]));
+    }
+  }
+  return twice_edges;
+}
 
-ComplementPlan plan_complement_search(const ConsistencyGraph& graph) {
-  const std::size_t n = graph.num_vertices();
-  if (n < 2) return ComplementPlan::kSkip;
-  const std::size_t twice_edges = 2 * complement_edges(graph);
+ComplementPlan plan_by_complement_degree(std::size_t m, std::size_t twice_edges) {
+  if (m < 2) return ComplementPlan::kSkip;
   // Average complement degree at most 8 (measured in docs/benchmarks.md: below it the reductions
   // and the matching bound settle graphs on which colouring explores millions of nodes).
-  if (twice_edges <= kComplementSearchMaxDegree * n) return ComplementPlan::kSearch;
+  if (twice_edges <= kComplementSearchMaxDegree * m) return ComplementPlan::kSearch;
   // Up to 32, a short probe: a registration graph (a planted clique of inliers, outliers
   // consistent with few others) at complement degree 12-18 is settled by the reductions in
   // 1-11 nodes, 3-5x faster than colouring's few hundred; a random graph there is not, and the
   // probe's kComplementProbeNodes nodes cost well under a millisecond at n = 200.
-  if (twice_edges <= kComplementProbeMaxDegree * n) return ComplementPlan::kProbe;
+  if (twice_edges <= kComplementProbeMaxDegree * m) return ComplementPlan::kProbe;
   return ComplementPlan::kSkip;
 }
 
+}  // namespace
+
+ComplementPlan plan_complement_search(const ConsistencyGraph& graph,
+                                      const std::vector<std::size_t>& vertices) {
+  if (vertices.size() < 2) return ComplementPlan::kSkip;
+  return plan_by_complement_degree(
+      vertices.size(), twice_complement_edges(graph, vertices, subset_mask(graph, vertices)));
+}
+
+ComplementPlan plan_complement_search(const ConsistencyGraph& graph) {
+  const std::size_t n = graph.num_vertices();
+  if (n < 2) return ComplementPlan::kSkip;
+  return plan_by_complement_degree(n, n * (n - 1) - 2 * graph.num_edges());
+}
+
 ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
+                                                const std::vector<std::size_t>& vertices,
                                                 std::size_t lower_bound,
                                                 const CliqueOptions& options,
                                                 const Stopwatch& clock) {
-  const std::size_t n = graph.num_vertices();
+  const std::size_t m = vertices.size();
   const std::size_t words = graph.words_per_row();
-  std::vector<std::vector<std::uint32_t>> complement(n);
-  for (std::size_t v = 0; v < n; ++v) {
+  const std::vector<std::uint64_t> mask = subset_mask(graph, vertices);
+  // Local index of each graph vertex in the subset: its rank among the subset's vertices.
+  std::vector<std::uint32_t> local(graph.num_vertices(), kNone);
+  for (std::size_t i = 0; i < m; ++i) local[vertices[i]] = static_cast<std::uint32_t>(i);
+  std::vector<std::vector<std::uint32_t>> complement(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t v = vertices[i];
     const std::uint64_t* row = graph.row(v);
     for (std::size_t k = 0; k < words; ++k) {
-      std::uint64_t missing = ~row[k];
-      if (k + 1 == words && n % 64 != 0) missing &= (std::uint64_t{1} << (n % 64)) - 1;
-      while (missing != 0) {
+      for (std::uint64_t missing = ~row[k] & mask[k]; missing != 0; missing &= missing - 1) {
         const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(missing));
-        missing &= missing - 1;
-        if (u != v) complement[v].push_back(static_cast<std::uint32_t>(u));
+        if (u != v) complement[i].push_back(local[u]);
       }
     }
   }
   IndependentSetSearch search(std::move(complement), lower_bound, options, clock);
   search.run();
   ComplementSearchResult out;
-  out.clique.assign(search.best().begin(), search.best().end());
+  for (const std::uint32_t i : search.best()) out.clique.push_back(vertices[i]);
   std::sort(out.clique.begin(), out.clique.end());
   out.timed_out = search.timed_out();
   out.nodes = search.nodes();

@@ -36,10 +36,14 @@ struct ComplementSearchResult {
   std::uint64_t nodes = 0;
 };
 
-// How `exact` uses this search on a graph, by the complement's average degree: skip it (dense
-// complement: colouring), probe it with a node budget of kComplementProbeNodes and fall back to
-// colouring if the probe does not settle the graph, or search with it alone (sparse complement).
+// How `exact` uses this search on the subgraph induced by `vertices` (ascending), by the
+// complement's average degree there: skip it (dense complement: colouring), probe it with a node
+// budget of kComplementProbeNodes and fall back to colouring if the probe does not settle the
+// graph, or search with it alone (sparse complement).
 enum class ComplementPlan { kSkip, kProbe, kSearch };
+ComplementPlan plan_complement_search(const ConsistencyGraph& graph,
+                                      const std::vector<std::size_t>& vertices);
+// The same for the whole graph.
 ComplementPlan plan_complement_search(const ConsistencyGraph& graph);
 inline constexpr std::uint64_t kComplementProbeNodes = 32;
 // The plan's bands in average complement degree: search up to kComplementSearchMaxDegree,
@@ -47,9 +51,12 @@ inline constexpr std::uint64_t kComplementProbeNodes = 32;
 inline constexpr std::size_t kComplementSearchMaxDegree = 8;
 inline constexpr std::size_t kComplementProbeMaxDegree = 32;
 
-// Searches for a clique larger than lower_bound until `clock` reaches options.time_limit_s or
-// options.node_limit nodes are explored (0: no limit).
+// Searches the subgraph induced by `vertices` (ascending; a clique larger than lower_bound
+// must lie inside it) for a clique larger than lower_bound until `clock` reaches
+// options.time_limit_s or options.node_limit nodes are explored (0: no limit). The clique is
+// in graph vertices, ascending.
 ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
+                                                const std::vector<std::size_t>& vertices,
                                                 std::size_t lower_bound,
                                                 const CliqueOptions& options,
                                                 const Stopwatch& clock);

@@ -39,6 +39,14 @@ std::vector<std::size_t> removal_by_degree(const ConsistencyGraph& graph,
   if (n % 64 != 0) present[words - 1] = (std::uint64_t{1} << (n % 64)) - 1;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t v = vert[i];
+    if (degree[v] + i + 1 == n) {
+      // The minimum degree among the n - i vertices left is n - i - 1 (degrees above the
+      // current core are exact, and none exceeds it): they form a clique, every later removal
+      // decrements nothing, and each keeps its degree as core number. Stopping here gives the
+      // same order and cores without visiting the clique's edges (PCM: most of the graph).
+      for (std::size_t j = i; j < n; ++j) core_number[vert[j]] = degree[vert[j]];
+      break;
+    }
     core_number[v] = degree[v];
     present[v >> 6] &= ~(std::uint64_t{1} << (v & 63));
     const std::uint64_t* row = graph.row(v);

@@ -686,10 +686,18 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
       result.proven_optimal = true;
       return;
     }
+    // A clique larger than the incumbent lies among the vertices of core number >= its size.
+    // Those are often near-complete where the whole graph is not (registration graphs: the
+    // inliers' clique and few outliers survive; N = 5000 at 50% outliers, density 0.28 overall,
+    // keeps about 2500 vertices at complement degree ~1), so the plan is made for them alone.
+    std::vector<std::size_t> candidates;
+    for (std::size_t v = 0; v < graph.num_vertices(); ++v) {
+      if (degeneracy.core_number[v] >= result.vertices.size()) candidates.push_back(v);
+    }
     const ComplementPlan plan = method_ == ExactMethod::kComplement ? ComplementPlan::kSearch
                                 : method_ == ExactMethod::kColouring
                                     ? ComplementPlan::kSkip
-                                    : plan_complement_search(graph);
+                                    : plan_complement_search(graph, candidates);
     if (plan != ComplementPlan::kSkip) {
       CliqueOptions probe = options;
       if (plan == ComplementPlan::kProbe) {
@@ -698,7 +706,7 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
                                : kComplementProbeNodes;
       }
       const ComplementSearchResult search =
-          max_clique_by_complement(graph, result.vertices.size(), probe, clock);
+          max_clique_by_complement(graph, candidates, result.vertices.size(), probe, clock);
       if (!search.clique.empty()) result.vertices = search.clique;
       result.nodes_explored = search.nodes;
       result.upper_bound = std::min(core_bound, search.upper_bound);

@@ -212,6 +212,42 @@ TEST(CliqueSolvers, ComplementProbeSettlesPlantedCliques) {
   }
 }
 
+// A registration graph with many outliers is sparse overall, but the vertices that can beat the
+// greedy incumbent (core number >= its size) are the inliers' near-clique: `exact` plans the
+// complement search for them alone. Planted clique of 300 among 800 vertices (outliers at density
+// 0.08, so none is adjacent to hundreds of inliers) with j disjoint groups of five inliers whose
+// consistency is a 5-cycle (omega 2, yet 3 colours): omega is 300 - 3j. A colouring bound
+// (300 - 2j) proves it only by branching over the groups (tens of thousands of nodes at j = 10),
+// and so would a complement search that branched across them (2^j nodes: the LP bound of a 5-cycle
+// is 2.5); searched component by component it takes 3 nodes per group.
+TEST(CliqueSolvers, ExactSearchesTheHighCoreNearCliqueByComplement) {
+  auto remove_edge = [](ConsistencyGraph& g, std::size_t u, std::size_t v) {
+    g.mutable_row(u)[v >> 6] &= ~(std::uint64_t{1} << (v & 63));
+    g.mutable_row(v)[u >> 6] &= ~(std::uint64_t{1} << (u & 63));
+  };
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    const std::size_t groups = 4 + 4 * seed;
+    ConsistencyGraph g = planted_clique(800, 300, 0.08, seed + 4200);
+    for (std::size_t group = 0; group < groups; ++group) {
+      const std::size_t first = 7 * group;  // spread over the clique, not only its front
+      for (std::size_t i = 0; i < 5; ++i) remove_edge(g, first + i, first + (i + 2) % 5);
+    }
+    ASSERT_EQ(plan_complement_search(g), ComplementPlan::kSkip);
+    const std::size_t omega = 300 - 3 * groups;
+    const CliqueResult r = solve_max_clique(g, "exact");
+    ASSERT_TRUE(r.status.ok()) << r.status.message();
+    EXPECT_TRUE(r.proven_optimal);
+    EXPECT_TRUE(g.is_clique(r.vertices));
+    EXPECT_EQ(r.vertices.size(), omega) << "seed " << seed;
+    EXPECT_LE(r.nodes_explored, 4 * groups) << "seed " << seed;  // a few nodes per part
+    if (groups == 8) {  // the colouring search's node count grows fast with the groups
+      const CliqueResult colour = solve_max_clique(g, "exact-colour");
+      EXPECT_EQ(colour.vertices.size(), omega) << "seed " << seed;
+      EXPECT_GT(colour.nodes_explored, 10 * r.nodes_explored) << "seed " << seed;
+    }
+  }
+}
+
 // Dense graphs (density 0.8-0.95) are where exact-colour prunes branches by MaxSAT reasoning
 // (unit propagation over the colour classes); the same independence oracle checks it. A wrong
 // unsatisfiable subset (for example, one not consumed, so two pruned vertices share clauses)

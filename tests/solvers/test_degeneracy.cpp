@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "concord/solvers/boost_graph_view.h"
 #include "concord/solvers/degeneracy.h"
@@ -36,9 +37,31 @@ TEST(Degeneracy, RemovalOrderIsSmallestLastPermutation) {
   }
 }
 
-// A core ordering, checked step by step by brute force on sparse graphs (degree bins) and dense
-// ones (complement bins): core numbers never decrease along the removal order, equal Boost's,
-// and each vertex has at most its core number of neighbours among those not yet removed.
+// A core ordering, checked step by step by brute force: core numbers equal Boost's, never
+// decrease along the removal order, and each vertex has at most its core number of neighbours
+// among those not yet removed.
+void expect_core_ordering(const ConsistencyGraph& g, const Degeneracy& d, const std::string& what) {
+  const std::size_t n = g.num_vertices();
+  ASSERT_EQ(d.removal_order.size(), n) << what;
+  EXPECT_EQ(d.core_number, boost_core_numbers(g)) << what;
+  std::vector<bool> left(n, true);
+  std::size_t previous_core = 0;
+  for (const std::size_t v : d.removal_order) {
+    ASSERT_TRUE(left[v]) << what;
+    std::size_t degree = 0;
+    for (const std::size_t x : g.neighbors(v)) degree += left[x];
+    EXPECT_LE(degree, d.core_number[v]) << what;
+    EXPECT_GE(d.core_number[v], previous_core) << what;
+    previous_core = d.core_number[v];
+    left[v] = false;
+  }
+}
+
+constexpr DegeneracyQueue kAllQueues[] = {DegeneracyQueue::kAuto, DegeneracyQueue::kByDegree,
+                                          DegeneracyQueue::kByComplementDegree};
+
+// Sparse graphs (degree bins) and dense ones (complement bins), each with either queue (the
+// exact solver runs both).
 TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
   int near_complete = 0;  // graphs ordered over the complement (average complement degree <= 32)
   for (std::uint64_t seed = 0; seed < 60; ++seed) {
@@ -49,26 +72,36 @@ TEST(Degeneracy, RemovalOrderIsACoreOrderingSparseAndDense) {
     EXPECT_EQ(default_degeneracy_queue(g), n * (n - 1) - 2 * g.num_edges() <= 32 * n
                                                ? DegeneracyQueue::kByComplementDegree
                                                : DegeneracyQueue::kByDegree);
-    // Either queue on any graph (the exact solver runs both).
-    for (const DegeneracyQueue queue : {DegeneracyQueue::kAuto, DegeneracyQueue::kByDegree,
-                                        DegeneracyQueue::kByComplementDegree}) {
-      const Degeneracy d = compute_degeneracy(g, queue);
-      ASSERT_EQ(d.removal_order.size(), n);
-      EXPECT_EQ(d.core_number, boost_core_numbers(g)) << "seed " << seed;
-      std::vector<bool> left(n, true);
-      std::size_t previous_core = 0;
-      for (const std::size_t v : d.removal_order) {
-        ASSERT_TRUE(left[v]) << "seed " << seed;
-        std::size_t degree = 0;
-        for (const std::size_t x : g.neighbors(v)) degree += left[x];
-        EXPECT_LE(degree, d.core_number[v]) << "seed " << seed;
-        EXPECT_GE(d.core_number[v], previous_core) << "seed " << seed;
-        previous_core = d.core_number[v];
-        left[v] = false;
-      }
+    for (const DegeneracyQueue queue : kAllQueues) {
+      expect_core_ordering(g, compute_degeneracy(g, queue), "seed " + std::to_string(seed));
     }
   }
   EXPECT_GE(near_complete, 15);
+}
+
+// PCM's graphs: a large clique of mutually consistent matches among sparser outliers. The
+// peeling stops once what is left is a clique; the order and cores must be those of a full
+// peeling. Most of these graphs end in the planted clique, so the stop is exercised.
+TEST(Degeneracy, PlantedCliqueEndsTheOrder) {
+  int ends_in_planted_clique = 0;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    const std::size_t n =
+        60 + 10 * (seed % 5);  // 11 is coprime with every n: 11 a % n is a bijection
+    const std::size_t clique_size = 10 + (seed * 7) % (n - 20);
+    ConsistencyGraph g = test::random_graph(n, 0.1 + 0.03 * (seed % 10), seed);
+    for (std::size_t a = 0; a < clique_size; ++a) {
+      for (std::size_t b = a + 1; b < clique_size; ++b) g.add_edge(11 * a % n, 11 * b % n);
+    }
+    for (const DegeneracyQueue queue : kAllQueues) {
+      const Degeneracy d = compute_degeneracy(g, queue);
+      expect_core_ordering(g, d, "seed " + std::to_string(seed));
+      const std::vector<std::size_t> tail(d.removal_order.begin() + d.clique_tail_start,
+                                          d.removal_order.end());
+      EXPECT_TRUE(g.is_clique(tail)) << "seed " << seed;
+      ends_in_planted_clique += tail.size() >= clique_size;
+    }
+  }
+  EXPECT_GE(ends_in_planted_clique, 36);  // of 72
 }
 
 // The two queues break ties differently (which is why the exact solver runs both): on a
