@@ -39,14 +39,22 @@ namespace {
 constexpr std::size_t kMaxRenumberClasses = 128;
 
 // MaxSAT reasoning (prune_by_unit_propagation) needs unit classes to appear after a few
-// choices, that is small colour classes, which dense graphs have (about 2-3 vertices per class
-// at density 0.9, 5-8 at 0.5-0.7). Measured on the DIMACS must tier: from density 0.9 it cuts
-// run time 2-4x (sanr200_0.9, san400_0.9_1, gen200_p0.9_55, C125.9); at 0.5-0.7 it slows the
-// search 1.3-2.6x (DSJC500_5, san1000, san400_0.7_*). Below this density the search uses
-// Re-NUMBER instead, which with MaxSAT reasoning on only adds cost (the reasoning refutes
-// what it would have moved). Also capped by kMaxRenumberClasses: large incumbents (registration
-// graphs) are proven by the plain colouring bound.
+// choices, that is small colour classes. The search uses it on dense graphs (from
+// kMaxSatMinDensity) and on any graph whose greedy colouring, in the search's vertex order, has
+// at most kMaxSatMaxClassSize vertices per class on average. Measured on the DIMACS must tier:
+// from density 0.9 it cuts run time 2-4x (sanr200_0.9, san400_0.9_1, gen200_p0.9_55, C125.9),
+// and these have 2.0-3.05 vertices per class; so do PCM graphs with a large clique at moderate
+// density (the radar Euclidean invariant: density 0.69, omega ~30% of the vertices, 2.8-3.5 per
+// class), where the colouring bound alone took up to 0.8 million nodes and 10 s and MaxSAT proves
+// them in 500-3000 nodes, 7-1000x faster (docs/benchmarks.md). At 5-9 per class and density below
+// 0.8 (DSJC500_5, keller4, san400_0.7_*, johnson16-2-4, hamming8-4) it gains little or costs up to
+// 1.5x, and the search uses Re-NUMBER instead, which with MaxSAT reasoning on only adds cost (the
+// reasoning refutes what it would have moved). The density rule stays because the class count
+// depends on the order: gen400_p0.9_75 has 3.05 per class in the degree queue's order and 4.8 in
+// the complement queue's, where MaxSAT is what proves it. Also capped by kMaxRenumberClasses:
+// large incumbents (registration graphs) are proven by the plain colouring bound.
 constexpr double kMaxSatMinDensity = 0.8;
+constexpr double kMaxSatMaxClassSize = 4.0;
 
 // The root branches by position (expand_root_by_position) from this density, by colour below.
 // Measured on the DIMACS must tier: from density 0.7 positions take 2-100x fewer nodes on the
@@ -112,8 +120,14 @@ class BranchAndBound {
       edges_twice += static_cast<std::size_t>(std::popcount(w));
     const double density =
         m_ >= 2 ? static_cast<double>(edges_twice) / static_cast<double>(m_ * (m_ - 1)) : 0.0;
-    use_maxsat_ = density >= kMaxSatMinDensity;
     position_root_ = density >= kPositionRootMinDensity;
+    use_maxsat_ = density >= kMaxSatMinDensity;
+    if (!use_maxsat_ && m_ > 0) {
+      std::vector<std::uint64_t> all(words_, 0);
+      for (std::size_t i = 0; i < m_; ++i) all[i >> 6] |= std::uint64_t{1} << (i & 63);
+      const std::size_t classes = colour(all, 1, order_stack_[0], colour_stack_[0]);
+      use_maxsat_ = static_cast<double>(m_) <= kMaxSatMaxClassSize * static_cast<double>(classes);
+    }
   }
 
   // Runs the search; returns local indices of the best clique found that beats the initial

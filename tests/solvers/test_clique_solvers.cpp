@@ -248,16 +248,20 @@ TEST(CliqueSolvers, ExactSearchesTheHighCoreNearCliqueByComplement) {
   }
 }
 
-// Dense graphs (density 0.8-0.95) are where exact-colour prunes branches by MaxSAT reasoning
-// (unit propagation over the colour classes); the same independence oracle checks it. A wrong
-// unsatisfiable subset (for example, one not consumed, so two pruned vertices share clauses)
-// makes it miss the maximum clique on some of these graphs.
+// Graphs of small colour classes (dense ones, density 0.8-0.95, and planted cliques of a third
+// of the vertices at density 0.5-0.75, as PCM's Euclidean graphs of radar matches) are where
+// exact-colour prunes branches by MaxSAT reasoning (unit propagation over the colour classes);
+// the same independence oracle checks it. A wrong unsatisfiable subset (for example, one not
+// consumed, so two pruned vertices share clauses) makes it miss the maximum clique on some of
+// these graphs.
 TEST(CliqueSolvers, ColouringSearchWithMaxSatPruningMatchesIndependenceOracle) {
-  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
     Rng rng(seed + 9000);
     const std::size_t n = 30 + rng.below(35);
-    const double density = 0.8 + 0.15 * rng.uniform();
-    const ConsistencyGraph g = test::random_graph(n, density, seed + 700000);
+    const ConsistencyGraph g =
+        seed % 4 == 3
+            ? planted_clique(n, n / 3 + rng.below(n / 6), 0.5 + 0.25 * rng.uniform(), seed)
+            : test::random_graph(n, 0.8 + 0.15 * rng.uniform(), seed + 700000);
     const std::size_t omega = omega_by_complement(g);
     const CliqueResult r = solve_max_clique(g, "exact-colour");
     ASSERT_TRUE(r.status.ok());
