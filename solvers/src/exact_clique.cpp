@@ -51,10 +51,19 @@ constexpr std::size_t kMaxRenumberClasses = 128;
 // 1.5x, and the search uses Re-NUMBER instead, which with MaxSAT reasoning on only adds cost (the
 // reasoning refutes what it would have moved). The density rule stays because the class count
 // depends on the order: gen400_p0.9_75 has 3.05 per class in the degree queue's order and 4.8 in
-// the complement queue's, where MaxSAT is what proves it. Also capped by kMaxRenumberClasses:
-// large incumbents (registration graphs) are proven by the plain colouring bound.
+// the complement queue's, where MaxSAT is what proves it.
 constexpr double kMaxSatMinDensity = 0.8;
 constexpr double kMaxSatMaxClassSize = 4.0;
+
+// MaxSAT reasoning runs while the incumbent needs at most this many kept classes: its unit
+// propagation costs O(kept classes x words) per branching vertex. PCM graphs of radar matches
+// have cliques of 100-210; two with cliques of 188 and 192 (docs/benchmarks.md) take 4333 and
+// 2002 nodes with the reasoning up to 512 classes against 51862 and 8619 capped at 128. Graphs
+// with cliques in the thousands (registration at 50% outliers) reach this many kept classes only
+// deep in a chain of one-node levels, where the reasoning prunes nothing: N = 5000 `exact-colour`
+// 1.10-1.13 s against 1.00-1.04 s capped at 128 (interleaved runs; `exact` solves it by the
+// complement in 10 ms).
+constexpr std::size_t kMaxSatMaxClasses = 512;
 
 // The root branches by position (expand_root_by_position) from this density, by colour below.
 // Measured on the DIMACS must tier: from density 0.7 positions take 2-100x fewer nodes on the
@@ -493,7 +502,7 @@ class BranchAndBound {
     // Pruned vertices stay in P (children may take them), so once the incumbent grows the
     // colour test must cover them too: the remaining P then spans colours up to this.
     std::size_t pruned_colour = 0;
-    if (use_maxsat_ && !order.empty() && kmin > 1 && kmin - 1 <= kMaxRenumberClasses) {
+    if (use_maxsat_ && !order.empty() && kmin > 1 && kmin - 1 <= kMaxSatMaxClasses) {
       pruned_colour = prune_by_unit_propagation(kmin - 1, order, colours);
     }
     for (std::size_t idx = order.size(); idx-- > 0;) {
