@@ -5,12 +5,19 @@
 file(RELATIVE_PATH concord_plugin_dir_from_bin
      ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/concord)
 
+# What both the module and the executable run (the command-line plumbing and `clique`), compiled
+# once, position-independent for the module.
+add_library(concord_cli_shared OBJECT cli_common.cpp table.cpp cmd_clique.cpp)
+target_link_libraries(concord_cli_shared PRIVATE concord_core concord_io concord_solvers
+                      CLI11::CLI11)
+set_target_properties(concord_cli_shared PROPERTIES
+  POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+concord_target_defaults(concord_cli_shared)
+
 add_library(concord_cli MODULE
   full_cli.cpp
-  cli_common.cpp
-  table.cpp
+  $<TARGET_OBJECTS:concord_cli_shared>
   cmd_info.cpp
-  cmd_clique.cpp
   cmd_bench_clique.cpp
   cmd_simulate.cpp
   cmd_eval.cpp
@@ -47,7 +54,7 @@ target_compile_definitions(concord_cli PRIVATE
 add_dependencies(concord_cli concord_pcl_gicp_plugin)
 install(TARGETS concord_cli LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/concord)
 
-add_executable(concord main.cpp cli_common.cpp table.cpp cmd_clique.cpp)
+add_executable(concord main.cpp $<TARGET_OBJECTS:concord_cli_shared>)
 target_link_libraries(concord PRIVATE concord_core concord_io concord_solvers CLI11::CLI11)
 concord_target_defaults(concord)
 target_compile_definitions(concord PRIVATE
