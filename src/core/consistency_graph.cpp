@@ -64,18 +64,45 @@ bool ConsistencyGraph::is_clique(const std::vector<std::size_t>& vertices) const
   return true;
 }
 
+namespace {
+
+// Transposes a 64 x 64 bit matrix in place (bit c of a[r] <-> bit r of a[c]) by swapping ever
+// smaller off-diagonal blocks: 32 x 32, then 16 x 16 inside each, down to single bits; six
+// rounds of 32 word operations instead of one scattered write per set bit.
+void transpose_64x64(std::uint64_t a[64]) {
+  std::uint64_t mask = 0x00000000FFFFFFFFull;  // the low half of each block's columns
+  for (unsigned width = 32; width != 0; width >>= 1, mask ^= mask << width) {
+    for (unsigned r = 0; r < 64; r = (r + width + 1) & ~width) {
+      // Rows r (top) and r + width (bottom) of a block pair: the top row's high columns trade
+      // places with the bottom row's low columns.
+      const std::uint64_t swap = ((a[r] >> width) ^ a[r + width]) & mask;
+      a[r + width] ^= swap;
+      a[r] ^= swap << width;
+    }
+  }
+}
+
+}  // namespace
+
 void ConsistencyGraph::symmetrize_from_upper() {
-  for (std::size_t i = 0; i < n_; ++i) {
-    const std::uint64_t* r = row(i);
-    const std::uint64_t bit_i = std::uint64_t{1} << (i & 63);
-    const std::size_t word_i = i >> 6;
-    // Only words at or after i's own word can hold bits j > i.
-    for (std::size_t k = word_i; k < words_; ++k) {
-      std::uint64_t w = r[k];
-      if (k == word_i) w &= ~((bit_i << 1) - 1);  // keep bits j > i
-      for (; w != 0; w &= w - 1) {
-        const std::size_t j = 64 * k + static_cast<std::size_t>(std::countr_zero(w));
-        bits_[j * words_ + word_i] |= bit_i;
+  // By 64 x 64 blocks: block (R, C) with R <= C holds the bits j > i of rows 64R.. in columns
+  // 64C..; its transpose is OR-ed into block (C, R). Rows past n_ stay zero (no columns there).
+  std::uint64_t block[64];
+  const std::size_t blocks = words_;
+  for (std::size_t br = 0; br < blocks; ++br) {
+    for (std::size_t bc = br; bc < blocks; ++bc) {
+      bool any = false;
+      for (std::size_t r = 0; r < 64; ++r) {
+        const std::size_t i = 64 * br + r;
+        std::uint64_t w = i < n_ ? bits_[i * words_ + bc] : 0;
+        if (bc == br) w &= ~((std::uint64_t{2} << r) - 1);  // bits j > i (none for r = 63)
+        block[r] = w;
+        any |= w != 0;
+      }
+      if (!any) continue;
+      transpose_64x64(block);
+      for (std::size_t c = 0; c < 64 && 64 * bc + c < n_; ++c) {
+        bits_[(64 * bc + c) * words_ + br] |= block[c];
       }
     }
   }

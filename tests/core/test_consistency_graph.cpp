@@ -24,6 +24,39 @@ TEST(ConsistencyGraph, EdgesAreSymmetric) {
   EXPECT_NEAR(g.density(), 2.0 / (70.0 * 69.0 / 2.0), 1e-15);
 }
 
+// symmetrize_from_upper (by 64 x 64 bit-block transposes) against the definition, bit by bit:
+// every set bit (i, j) with j > i is mirrored to (j, i), bits below the diagonal stay, nothing
+// else changes. Sizes across word boundaries (1-200 vertices), random densities, some bits set
+// below the diagonal beforehand.
+TEST(ConsistencyGraph, SymmetrizeFromUpperMirrorsEveryUpperBit) {
+  Rng rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = 1 + rng.below(200);
+    const double upper = rng.uniform(), lower = trial % 4 == 0 ? 0.1 : 0.0;
+    ConsistencyGraph g(n);
+    std::vector<std::vector<bool>> expected(n, std::vector<bool>(n, false));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (i == j || rng.uniform() >= (j > i ? upper : lower)) continue;
+        g.mutable_row(i)[j >> 6] |= std::uint64_t{1} << (j & 63);
+        expected[i][j] = true;
+        if (j > i) expected[j][i] = true;
+      }
+    }
+    g.symmetrize_from_upper();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        ASSERT_EQ(g.has_edge(i, j), expected[i][j]) << "trial " << trial << " n " << n;
+      }
+      // Padding bits past n stay clear.
+      const std::uint64_t last = g.row(i)[g.words_per_row() - 1];
+      if (n % 64 != 0) {
+        ASSERT_EQ(last >> (n % 64), 0u) << "trial " << trial;
+      }
+    }
+  }
+}
+
 TEST(ConsistencyGraph, IsClique) {
   ConsistencyGraph g(4);
   g.add_edge(0, 1);
