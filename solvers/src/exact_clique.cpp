@@ -132,9 +132,7 @@ class BranchAndBound {
     position_root_ = density >= kPositionRootMinDensity;
     use_maxsat_ = density >= kMaxSatMinDensity;
     if (!use_maxsat_ && m_ > 0) {
-      std::vector<std::uint64_t> all(words_, 0);
-      for (std::size_t i = 0; i < m_; ++i) all[i >> 6] |= std::uint64_t{1} << (i & 63);
-      const std::size_t classes = colour(all, 1, order_stack_[0], colour_stack_[0]);
+      const std::size_t classes = colour(all_vertices(), 1, order_stack_[0], colour_stack_[0]);
       use_maxsat_ = static_cast<double>(m_) <= kMaxSatMaxClassSize * static_cast<double>(classes);
     }
   }
@@ -142,8 +140,7 @@ class BranchAndBound {
   // Runs the search; returns local indices of the best clique found that beats the initial
   // best_size (empty if none does).
   void run() {
-    std::vector<std::uint64_t> root(words_, 0);
-    for (std::size_t i = 0; i < m_; ++i) root[i >> 6] |= std::uint64_t{1} << (i & 63);
+    std::vector<std::uint64_t> root = all_vertices();
     current_.reserve(m_);
     if (position_root_) {
       expand_root_by_position(root);
@@ -184,6 +181,13 @@ class BranchAndBound {
 
  private:
   const std::uint64_t* adj(std::size_t v) const { return adjacency_.data() + v * words_; }
+
+  // The candidate set of the root: every vertex of the search.
+  std::vector<std::uint64_t> all_vertices() const {
+    std::vector<std::uint64_t> all(words_, 0);
+    for (std::size_t i = 0; i < m_; ++i) all[i >> 6] |= std::uint64_t{1} << (i & 63);
+    return all;
+  }
 
   // Counts the node against the budget and the deadline. Returns whether the search is to stop.
   bool check_time() {
