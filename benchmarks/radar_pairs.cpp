@@ -4,6 +4,11 @@
 // M-estimator").
 //
 //   build/bin/radar_pairs [--seeds N] [--frames-apart K] [--strategies S1,S2,...] [--stages]
+//                         [--repeat R]
+//
+// --repeat R registers every pair R times and keeps each stage's fastest run (the result is the
+// same every time: registration is deterministic), which takes most of a shared machine's noise
+// out of the ms columns; the simulation, not the registration, is most of the run time otherwise.
 //
 // --stages adds a table of where each strategy's time goes (medians over the pairs): preparing
 // both clouds, association, consistency graph, clique, Ceres solves, ICP iterations.
@@ -66,7 +71,7 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int seeds = 5, apart = 3;
+  int seeds = 5, apart = 3, repeat = 1;
   bool stages = false;
   std::string strategy_list;
   for (int i = 1; i < argc; ++i) {
@@ -83,6 +88,8 @@ int main(int argc, char** argv) {
       seeds = std::atoi(argv[++i]);
     } else if (a == "--frames-apart") {
       apart = std::atoi(argv[++i]);
+    } else if (a == "--repeat") {
+      repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--strategies") {
       strategy_list = argv[++i];
     } else {
@@ -141,13 +148,20 @@ int main(int argc, char** argv) {
                                                  p.radar.sigma_elevation_deg);
       Rng rng(static_cast<std::uint64_t>(seed) * 7919);
       for (int k = 0; k + apart < p.frames; k += 10) {
-        const auto prepare_start = std::chrono::steady_clock::now();
-        const auto source =
-            radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
-        const auto target = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp);
-        const double prepare_ms = std::chrono::duration<double, std::milli>(
-                                      std::chrono::steady_clock::now() - prepare_start)
-                                      .count();
+        const auto prepare = [&] {
+          return std::pair{
+              radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp),
+              radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp)};
+        };
+        double prepare_ms = INFINITY;
+        for (int r = 0; r < repeat; ++r) {
+          const auto prepare_start = std::chrono::steady_clock::now();
+          const auto clouds = prepare();
+          prepare_ms = std::min(prepare_ms, std::chrono::duration<double, std::milli>(
+                                                std::chrono::steady_clock::now() - prepare_start)
+                                                .count());
+        }
+        const auto [source, target] = prepare();
         if (!source.ok() || !target.ok()) continue;
         const Eigen::Isometry3d truth =
             seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
@@ -161,7 +175,17 @@ int main(int argc, char** argv) {
           radar_gicp::GicpParams gp;
           gp.strategy = *RejectionStrategy::parse(s);
           gp.max_correspondence_distance_m = 2.0;
-          const radar_gicp::GicpResult res = radar_gicp::align(*source, *target, guess, gp);
+          radar_gicp::GicpResult res = radar_gicp::align(*source, *target, guess, gp);
+          for (int r = 1; r < repeat; ++r) {
+            const radar_gicp::GicpTimings again =
+                radar_gicp::align(*source, *target, guess, gp).timings;
+            radar_gicp::GicpTimings& best = res.timings;
+            best.total_s = std::min(best.total_s, again.total_s);
+            best.association_s = std::min(best.association_s, again.association_s);
+            best.graph_s = std::min(best.graph_s, again.graph_s);
+            best.clique_s = std::min(best.clique_s, again.clique_s);
+            best.solve_s = std::min(best.solve_s, again.solve_s);
+          }
           Errors& e = errors[s];
           if (!res.status.ok() && res.status.code() != StatusCode::kNotConverged) {
             ++e.failures;

@@ -13,6 +13,7 @@ constexpr std::uint32_t kMaxDominatorDegree = 16;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::size_t kChanged = static_cast<std::size_t>(-1);
+constexpr std::size_t kEnough = static_cast<std::size_t>(-2);
 
 class IndependentSetSearch {
  public:
@@ -141,7 +142,12 @@ class IndependentSetSearch {
   // value is |matching| / 2. Nemhauser-Trotter: some maximum independent set contains every
   // x = 0 vertex and no x = 1 vertex, so both are settled here; returns the LP value of what is
   // left (the x = 1/2 vertices), from which alive - LP bounds the independent set.
-  std::size_t lp_reduce() {
+  // With enough_matched > 0 it stops as soon as the matching reaches that size and returns
+  // kEnough, settling nothing: any matching M bounds the LP from below by |M| / 2, so the caller
+  // asking only whether alive - LP falls to its incumbent needs no more (the common case at the
+  // root of a warm-started PCM search, where the rest of Hopcroft-Karp and Koenig's cover cost
+  // as much again).
+  std::size_t lp_reduce(std::size_t enough_matched = 0) {
     const std::uint32_t none = kNone;
     const std::size_t n = adj_.size();
     mate_left_.assign(n, none);
@@ -159,9 +165,14 @@ class IndependentSetSearch {
         }
       }
     }
+    const auto enough = [&] { return enough_matched > 0 && matched >= enough_matched; };
+    if (enough()) return kEnough;
     while (bfs_layers()) {
       for (std::uint32_t v = 0; v < n; ++v) {
-        if (alive_[v] && mate_left_[v] == none && augment(v)) ++matched;
+        if (alive_[v] && mate_left_[v] == none && augment(v)) {
+          ++matched;
+          if (enough()) return kEnough;
+        }
       }
     }
     // Koenig: Z = vertices reachable from free left vertices by alternating paths.
@@ -217,21 +228,25 @@ class IndependentSetSearch {
         frontier.push_back(v);
       }
     }
-    bool found = false;
+    // Layers stop at the first that reaches a free right vertex: the augmenting paths of a
+    // phase are the shortest ones (Hopcroft-Karp), and exploring deeper layers cost most of the
+    // matching's time on PCM graphs.
+    std::uint32_t last_layer = kNone;
     for (std::size_t head = 0; head < frontier.size(); ++head) {
       const std::uint32_t v = frontier[head];
+      if (layer_[v] > last_layer) break;
       for (const std::uint32_t u : adj_[v]) {
         if (!alive_[u]) continue;
         const std::uint32_t w = mate_right_[u];
         if (w == kNone) {
-          found = true;
-        } else if (layer_[w] == kNone) {
+          last_layer = layer_[v];
+        } else if (layer_[w] == kNone && last_layer == kNone) {
           layer_[w] = layer_[v] + 1;
           frontier.push_back(w);
         }
       }
     }
-    return found;
+    return last_layer != kNone;
   }
 
   bool augment(std::uint32_t v) {
@@ -348,11 +363,15 @@ class IndependentSetSearch {
     const std::size_t entry_taken = taken_.size();
     // The LP bound first: it costs one matching, while the domination rules cost O(d^2 log d)
     // per vertex, and on a PCM graph with a good incumbent (a warm start) it alone proves that
-    // nothing larger exists.
+    // nothing larger exists. The bound taken + alive - ceil(|M| / 2) reaches the incumbent once
+    // the matching M has 2 (taken + alive - best) - 1 edges, where the matching may stop.
     if (alive_count_ > 0) {
-      const std::size_t lp = lp_reduce();
-      if (lp != kChanged && taken_.size() + alive_count_ - lp <= best_size_) {
-        if (root) root_bound_ = taken_.size() + alive_count_ - lp;
+      const std::size_t excess =
+          taken_.size() + alive_count_ > best_size_ ? taken_.size() + alive_count_ - best_size_ : 0;
+      const std::size_t lp = excess == 0 ? 0 : lp_reduce(2 * excess - 1);
+      if (excess == 0 || lp == kEnough ||
+          (lp != kChanged && taken_.size() + alive_count_ - lp <= best_size_)) {
+        if (root) root_bound_ = best_size_;
         undo(entry_trail);
         taken_.resize(entry_taken);
         return;

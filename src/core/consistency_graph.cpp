@@ -141,6 +141,44 @@ void test_upper_row(const PairwiseInvariant& invariant, ConsistencyGraph& graph,
   }
 }
 
+// Consecutive new vertices [begin, end) that persist as consecutive earlier vertices
+// [earlier_begin, earlier_begin + end - begin).
+struct PersistingRun {
+  std::size_t begin, end, earlier_begin;
+};
+
+std::vector<PersistingRun> persisting_runs(const std::vector<std::size_t>& previous_vertex) {
+  std::vector<PersistingRun> runs;
+  for (std::size_t i = 0; i < previous_vertex.size(); ++i) {
+    const std::size_t p = previous_vertex[i];
+    if (p == kNewVertex) continue;
+    if (!runs.empty() && runs.back().end == i &&
+        runs.back().earlier_begin + (i - runs.back().begin) == p) {
+      runs.back().end = i + 1;
+    } else {
+      runs.push_back({i, i + 1, p});
+    }
+  }
+  return runs;
+}
+
+// dst bits [dst_pos, dst_pos + length) |= src bits [src_pos, src_pos + length), at most 64 at a
+// time: each step fills dst up to its next word boundary.
+void or_bit_range(const std::uint64_t* src, std::size_t src_pos, std::uint64_t* dst,
+                  std::size_t dst_pos, std::size_t length) {
+  while (length > 0) {
+    const std::size_t take = std::min<std::size_t>(length, 64 - (dst_pos & 63));
+    const std::size_t shift = src_pos & 63;
+    std::uint64_t bits = src[src_pos >> 6] >> shift;
+    if (shift + take > 64) bits |= src[(src_pos >> 6) + 1] << (64 - shift);
+    if (take < 64) bits &= (std::uint64_t{1} << take) - 1;
+    dst[dst_pos >> 6] |= bits << (dst_pos & 63);
+    src_pos += take;
+    dst_pos += take;
+    length -= take;
+  }
+}
+
 // Calls fill_row(i, scratch) for every row, rows dealt out round-robin over the threads
 // (balanced over the triangle); each row's bits depend only on the inputs, so the graph is the
 // same for any thread count.
@@ -203,6 +241,11 @@ Result<ConsistencyGraph> update_consistency_graph(const PairwiseInvariant& invar
   // other persisting vertices. The pairs (persisting i, new j > i) come from testing the new
   // vertices' rows below the diagonal afterwards, one vectorised row each instead of one test
   // per pair, written serially since they land in other rows.
+  // Between ICP iterations a few matches change and the rest keep their order, so the persisting
+  // vertices form a few runs that map to consecutive earlier vertices; a row copies each run as
+  // a shifted bit range, a word at a time, instead of one bit lookup per pair (which took longer
+  // than testing the pairs anew).
+  const std::vector<PersistingRun> runs = persisting_runs(previous_vertex);
   ConsistencyGraph graph(n);
   fill_upper_rows(graph, options.threads, [&](std::size_t i, std::vector<std::uint8_t>& scratch) {
     const std::size_t pi = previous_vertex[i];
@@ -212,11 +255,12 @@ Result<ConsistencyGraph> update_consistency_graph(const PairwiseInvariant& invar
     }
     std::uint64_t* row = graph.mutable_row(i);
     const std::uint64_t* earlier = previous.row(pi);
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const std::size_t pj = previous_vertex[j];
-      if (pj != kNewVertex && ((earlier[pj >> 6] >> (pj & 63)) & 1u)) {
-        row[j >> 6] |= std::uint64_t{1} << (j & 63);
-      }
+    // The runs ending after i, from the first one that does (runs ascend in the new indices).
+    auto run = std::upper_bound(runs.begin(), runs.end(), i,
+                                [](std::size_t v, const PersistingRun& r) { return v < r.end; });
+    for (; run != runs.end(); ++run) {
+      const std::size_t from = std::max(run->begin, i + 1);
+      or_bit_range(earlier, run->earlier_begin + (from - run->begin), row, from, run->end - from);
     }
   });
   std::vector<std::uint8_t> consistent(n);

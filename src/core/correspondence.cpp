@@ -1,6 +1,6 @@
 #include "concord/core/correspondence.h"
 
-#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -14,12 +14,21 @@ bool is_psd_covariance(const Eigen::Matrix3d& c) {
   if (!c.allFinite()) return false;
   const double scale = std::max(1e-300, c.cwiseAbs().maxCoeff());
   if ((c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return false;
-  // No eigenvalue below -tolerance  <=>  C + tolerance I positive definite: one 3x3 Cholesky
-  // (backward stable) instead of an eigensolver, on every correspondence of every PCM stage.
-  // (The closed-form eigenvalues are no substitute: near repeated eigenvalues, as in a
-  // rank-one needle, their error is ~1e-8 of the scale.)
-  const Eigen::Matrix3d shifted = c + 1e-9 * scale * Eigen::Matrix3d::Identity();
-  return Eigen::LLT<Eigen::Matrix3d>(shifted).info() == Eigen::Success;
+  // No eigenvalue below -tolerance  <=>  C + tolerance I positive definite: positive pivots of
+  // its LDL^T factorisation (Cholesky without the square roots; backward stable) instead of an
+  // eigensolver, on every correspondence of every PCM stage, written out for 3x3 (Eigen's
+  // general LLT took most of these checks' time). (The closed-form eigenvalues are no
+  // substitute: near repeated eigenvalues, as in a rank-one needle, their error is ~1e-8 of the
+  // scale.)
+  const double shift = 1e-9 * scale;
+  const double d0 = c(0, 0) + shift;
+  if (!(d0 > 0.0)) return false;
+  const double l10 = c(1, 0) / d0, l20 = c(2, 0) / d0;
+  const double d1 = c(1, 1) + shift - l10 * c(1, 0);
+  if (!(d1 > 0.0)) return false;
+  const double e21 = c(2, 1) - l20 * c(1, 0);  // d1 * l21
+  const double d2 = c(2, 2) + shift - l20 * c(2, 0) - e21 * e21 / d1;
+  return d2 > 0.0;
 }
 
 }  // namespace

@@ -161,12 +161,13 @@ TEST(BuildConsistencyGraph, IdenticalForAnyThreadCount) {
 }
 
 // An ICP-like change of the set: some correspondences leave, new ones arrive, the rest persist
-// (in shuffled order too); the updated graph must equal a fresh build, for any thread count,
-// with the default test_row and with the Euclidean invariant's vectorised one.
+// (in shuffled order too, or in a few long runs as between ICP iterations); the updated graph must
+// equal a fresh build, for any thread count, with the default test_row and with the Euclidean
+// invariant's vectorised one.
 TEST(UpdateConsistencyGraph, EqualsAFreshBuild) {
   Rng rng(17);
   for (int trial = 0; trial < 40; ++trial) {
-    const std::size_t n = 1 + rng.below(190);
+    const std::size_t n = 1 + rng.below(trial % 2 ? 190 : 400);
     std::vector<Eigen::Vector3d> p, q;
     for (std::size_t i = 0; i < n; ++i) {
       p.emplace_back(rng.uniform(), rng.uniform(), rng.uniform());
@@ -174,7 +175,7 @@ TEST(UpdateConsistencyGraph, EqualsAFreshBuild) {
     }
     std::vector<std::size_t> keep;  // indices of the earlier set that persist
     for (std::size_t i = 0; i < n; ++i) {
-      if (rng.uniform() < 0.8) keep.push_back(i);
+      if (rng.uniform() < (trial % 2 ? 0.8 : 0.97)) keep.push_back(i);  // few long runs
     }
     if (trial % 3 == 0) {
       for (std::size_t i = keep.size(); i > 1; --i) std::swap(keep[i - 1], keep[rng.below(i)]);
@@ -187,7 +188,7 @@ TEST(UpdateConsistencyGraph, EqualsAFreshBuild) {
       values_before.push_back(p[i].x());
     }
     for (const std::size_t i : keep) {
-      while (rng.uniform() < 0.2) {  // a new correspondence
+      while (rng.uniform() < (trial % 2 ? 0.2 : 0.03)) {  // a new correspondence
         after.add({rng.uniform(), rng.uniform(), rng.uniform()},
                   {rng.uniform(), rng.uniform(), rng.uniform()});
         values_after.push_back(rng.uniform());
@@ -211,9 +212,17 @@ TEST(UpdateConsistencyGraph, EqualsAFreshBuild) {
         const Result<ConsistencyGraph> updated =
             update_consistency_graph(*now, *previous, previous_vertex, {threads});
         ASSERT_TRUE(updated.ok()) << updated.status().to_string();
+        // A persisting pair keeps its earlier verdict. The Euclidean invariant tests in float
+        // about the set's centroid, which moves with the set, so a fresh build may round a pair
+        // within ~1e-7 of the threshold the other way; anywhere else the two graphs are equal.
         for (std::size_t v = 0; v < now->size(); ++v) {
-          for (std::size_t k = 0; k < fresh->words_per_row(); ++k) {
-            ASSERT_EQ(updated->row(v)[k], fresh->row(v)[k]) << "trial " << trial << " v " << v;
+          for (std::size_t u = 0; u < now->size(); ++u) {
+            if (updated->has_edge(v, u) == fresh->has_edge(v, u)) continue;
+            const std::size_t pv = previous_vertex[v], pu = previous_vertex[u];
+            ASSERT_TRUE(pv != kNewVertex && pu != kNewVertex) << "trial " << trial << " v " << v;
+            EXPECT_EQ(updated->has_edge(v, u), previous->has_edge(pv, pu));
+            EXPECT_NEAR(now->score(v, u), now->threshold(), 1e-6)
+                << "trial " << trial << " pair " << v << ", " << u;
           }
         }
       }
