@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <span>
 
 namespace concord::solvers {
 namespace {
@@ -15,10 +16,25 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::size_t kChanged = static_cast<std::size_t>(-1);
 constexpr std::size_t kEnough = static_cast<std::size_t>(-2);
 
+// A graph as adjacency lists in one array (compressed sparse rows): row v is
+// items[start[v] .. start[v + 1]), ascending. One allocation per graph instead of one per vertex,
+// which was a third of a warm-started PCM call's time.
+struct Adjacency {
+  std::vector<std::uint32_t> start{0};
+  std::vector<std::uint32_t> items;
+
+  std::size_t size() const { return start.size() - 1; }
+  std::span<const std::uint32_t> operator[](std::size_t v) const {
+    return {items.data() + start[v], items.data() + start[v + 1]};
+  }
+  // Appends the next vertex's row: call once per vertex, in order, after pushing its items.
+  void end_row() { start.push_back(static_cast<std::uint32_t>(items.size())); }
+};
+
 class IndependentSetSearch {
  public:
-  IndependentSetSearch(std::vector<std::vector<std::uint32_t>> adjacency, std::size_t lower_bound,
-                       const CliqueOptions& options, const Stopwatch& clock)
+  IndependentSetSearch(Adjacency adjacency, std::size_t lower_bound, const CliqueOptions& options,
+                       const Stopwatch& clock)
       : adj_(std::move(adjacency)),
         alive_(adj_.size(), 1),
         degree_(adj_.size()),
@@ -85,7 +101,7 @@ class IndependentSetSearch {
   }
 
   bool adjacent(std::uint32_t a, std::uint32_t b) const {
-    const std::vector<std::uint32_t>& row = adj_[a].size() <= adj_[b].size() ? adj_[a] : adj_[b];
+    const std::span<const std::uint32_t> row = adj_[a].size() <= adj_[b].size() ? adj_[a] : adj_[b];
     const std::uint32_t other = adj_[a].size() <= adj_[b].size() ? b : a;
     return std::binary_search(row.begin(), row.end(), other);
   }
@@ -318,11 +334,13 @@ class IndependentSetSearch {
       for (std::size_t i = 0; i < component.size(); ++i) {
         local_[component[i]] = static_cast<std::uint32_t>(i);
       }
-      std::vector<std::vector<std::uint32_t>> induced(component.size());
+      Adjacency induced;
+      induced.start.reserve(component.size() + 1);
       for (std::size_t i = 0; i < component.size(); ++i) {
         for (const std::uint32_t u : adj_[component[i]]) {
-          if (alive_[u]) induced[i].push_back(local_[u]);  // ascending: ids keep their order
+          if (alive_[u]) induced.items.push_back(local_[u]);  // ascending: ids keep their order
         }
+        induced.end_row();
       }
       CliqueOptions options;
       options.time_limit_s = time_limit_s_;
@@ -409,7 +427,7 @@ class IndependentSetSearch {
     taken_.resize(entry_taken);
   }
 
-  std::vector<std::vector<std::uint32_t>> adj_;
+  Adjacency adj_;
   std::vector<char> alive_;
   std::vector<std::uint32_t> degree_;
   std::size_t alive_count_;
@@ -489,16 +507,19 @@ ComplementSearchResult max_clique_by_complement(const ConsistencyGraph& graph,
   // Local index of each graph vertex in the subset: its rank among the subset's vertices.
   std::vector<std::uint32_t> local(graph.num_vertices(), kNone);
   for (std::size_t i = 0; i < m; ++i) local[vertices[i]] = static_cast<std::uint32_t>(i);
-  std::vector<std::vector<std::uint32_t>> complement(m);
+  Adjacency complement;
+  complement.start.reserve(m + 1);
+  complement.items.reserve(twice_complement_edges(graph, vertices, mask));
   for (std::size_t i = 0; i < m; ++i) {
     const std::size_t v = vertices[i];
     const std::uint64_t* row = graph.row(v);
     for (std::size_t k = 0; k < words; ++k) {
       for (std::uint64_t missing = ~row[k] & mask[k]; missing != 0; missing &= missing - 1) {
         const std::size_t u = 64 * k + static_cast<std::size_t>(std::countr_zero(missing));
-        if (u != v) complement[i].push_back(local[u]);
+        if (u != v) complement.items.push_back(local[u]);
       }
     }
+    complement.end_row();
   }
   IndependentSetSearch search(std::move(complement), lower_bound, options, clock);
   search.run();

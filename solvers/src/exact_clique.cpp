@@ -705,7 +705,9 @@ class ExactCliqueSolver final : public TimedCliqueSolver {
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& clock,
            CliqueResult& result) const override {
     const Degeneracy degeneracy = compute_degeneracy(graph);
-    result.vertices = start_clique(greedy_max_clique(graph, degeneracy, kGreedyRestarts), options);
+    result.vertices = start_clique(
+        greedy_max_clique(graph, degeneracy, kGreedyRestarts, options.initial_clique.size()),
+        options);
     const std::size_t core_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.upper_bound = core_bound;
     if (result.vertices.size() >= core_bound) {

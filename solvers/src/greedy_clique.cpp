@@ -7,11 +7,19 @@
 namespace concord::solvers {
 
 std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
-                                           const Degeneracy& degeneracy, std::size_t restarts) {
+                                           const Degeneracy& degeneracy, std::size_t restarts,
+                                           std::size_t to_beat) {
   const std::size_t n = graph.num_vertices();
   if (n == 0) return {};
   const std::size_t words = graph.words_per_row();
   const std::vector<std::size_t>& core = degeneracy.core_number;
+  std::vector<std::size_t> best(
+      degeneracy.removal_order.begin() + static_cast<std::ptrdiff_t>(degeneracy.clique_tail_start),
+      degeneracy.removal_order.end());
+  if (degeneracy.max_core + 1 <= std::max(best.size(), to_beat)) {  // no seed can do better
+    std::sort(best.begin(), best.end());
+    return best;
+  }
 
   // by_rank: the vertices sorted by (core desc, degree desc, index asc).
   std::vector<std::size_t> by_rank(n), degree(n);
@@ -23,16 +31,14 @@ std::vector<std::size_t> greedy_max_clique(const ConsistencyGraph& graph,
     return a < b;
   });
 
-  std::vector<std::size_t> best(
-      degeneracy.removal_order.begin() + static_cast<std::ptrdiff_t>(degeneracy.clique_tail_start),
-      degeneracy.removal_order.end());
   std::vector<bool> used_as_member(n, false);
   std::vector<std::uint64_t> candidates(words);
   std::vector<std::size_t> clique;
   std::size_t tried = 0;
   for (std::size_t r = 0; r < n && tried < restarts; ++r) {
     const std::size_t seed = by_rank[r];
-    if (core[seed] + 1 <= best.size()) break;  // ranks are by core: no later seed can do better
+    // Ranks are by core: no later seed can do better.
+    if (core[seed] + 1 <= std::max(best.size(), to_beat)) break;
     if (used_as_member[seed]) continue;
     ++tried;
     clique.assign(1, seed);

@@ -15,7 +15,9 @@ class GreedyCliqueSolver final : public TimedCliqueSolver {
   void run(const ConsistencyGraph& graph, const CliqueOptions& options, const Stopwatch& /*clock*/,
            CliqueResult& result) const override {
     const Degeneracy degeneracy = compute_degeneracy(graph);
-    result.vertices = start_clique(greedy_max_clique(graph, degeneracy, kGreedyRestarts), options);
+    result.vertices = start_clique(
+        greedy_max_clique(graph, degeneracy, kGreedyRestarts, options.initial_clique.size()),
+        options);
     result.upper_bound = graph.num_vertices() == 0 ? 0 : degeneracy.max_core + 1;
     result.proven_optimal = result.vertices.size() == result.upper_bound;
     result.nodes_explored = kGreedyRestarts;
