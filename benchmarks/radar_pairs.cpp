@@ -11,11 +11,13 @@
 // out of the ms columns; the simulation, not the registration, is most of the run time otherwise.
 //
 // --stages adds a table of where each strategy's time goes (medians over the pairs): preparing
-// both clouds, association, consistency graph, clique, Ceres solves, ICP iterations.
+// both clouds, association, consistency graph, clique, Ceres solves, ICP iterations, with the
+// mean number of detections per scan.
 //
 // For each outlier level the simulator's ghost and clutter rates are set equal to
 // r = f / (2 (1 - f)), which makes the expected outlier fraction f with no trucks; the levels
-// with trucks add their moving detections on top. Pairs (k, k + K) every 10 frames of a 60-frame
+// with trucks add their moving detections on top. At 50% a scan has about 500 detections, the
+// size issue #5's speed target names. Pairs (k, k + K) every 10 frames of a 60-frame
 // drive per seed; initial guess = ground-truth relative pose perturbed by 0.5 m and 1 deg (an
 // odometry prediction); clouds get k-NN plane covariances plus the radar measurement covariance.
 // `ms median`: preparing both clouds (k-d trees, covariances) plus the registration, one thread
@@ -42,6 +44,7 @@ namespace {
 struct Errors {
   std::vector<double> trans, rot, ms;  // ms: both clouds' preparation + the registration
   std::vector<double> prepare_ms, association_ms, graph_ms, clique_ms, solve_ms, iterations;
+  std::vector<double> points;  // detections in the pair's two scans, mean
   int failures = 0;
 };
 
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
     int trucks;
   };
   const std::vector<Level> levels{
-      {"0%", 0.0, 0}, {"30%", 0.3, 0}, {"60%", 0.6, 0}, {"30%+trucks", 0.3, 6}};
+      {"0%", 0.0, 0}, {"30%", 0.3, 0}, {"50%", 0.5, 0}, {"60%", 0.6, 0}, {"30%+trucks", 0.3, 6}};
   std::printf(
       "| outliers | measured | strategy | pairs | failed | trans mean m | trans median m | "
       "rot mean deg | ms median |\n|---|---|---|---|---|---|---|---|---|\n");
@@ -200,6 +203,7 @@ int main(int argc, char** argv) {
           e.clique_ms.push_back(1e3 * res.timings.clique_s);
           e.solve_ms.push_back(1e3 * res.timings.solve_s);
           e.iterations.push_back(res.iterations);
+          e.points.push_back(0.5 * double(source->size() + target->size()));
           e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
         }
       }
@@ -211,16 +215,16 @@ int main(int argc, char** argv) {
                   mean(e.trans), median(e.trans), mean(e.rot), median(e.ms));
       char row[512];
       std::snprintf(
-          row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
-          level.name, s.c_str(), median(e.ms), median(e.prepare_ms), median(e.association_ms),
+          row, sizeof row, "| %s | %s | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+          level.name, s.c_str(), mean(e.points), median(e.ms), median(e.prepare_ms), median(e.association_ms),
           median(e.graph_ms), median(e.clique_ms), median(e.solve_ms), mean(e.iterations));
       stage_rows += row;
     }
   }
   if (stages) {
     std::printf(
-        "\n| outliers | strategy | ms | prepare | association | graph | clique | solve | "
-        "iterations |\n|---|---|---|---|---|---|---|---|---|\n%s",
+        "\n| outliers | strategy | points | ms | prepare | association | graph | clique | solve | "
+        "iterations |\n|---|---|---|---|---|---|---|---|---|---|\n%s",
         stage_rows.c_str());
   }
   return 0;
