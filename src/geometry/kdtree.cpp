@@ -50,6 +50,14 @@ KdTree::KdTree(const std::vector<Eigen::Vector3d>& points) {
   leaf_points_.reserve(points.size());
   for (const std::uint32_t i : order) leaf_points_.push_back(points[i]);
   leaf_index_ = std::move(order);
+  leaf_x_.reserve(points.size());
+  leaf_y_.reserve(points.size());
+  leaf_z_.reserve(points.size());
+  for (const Eigen::Vector3d& p : leaf_points_) {
+    leaf_x_.push_back(p.x());
+    leaf_y_.push_back(p.y());
+    leaf_z_.push_back(p.z());
+  }
   leaf_position_.resize(leaf_index_.size());
   for (std::uint32_t i = 0; i < leaf_index_.size(); ++i) leaf_position_[leaf_index_[i]] = i;
 }
@@ -97,9 +105,24 @@ void KdTree::descend(std::int32_t id, const Eigen::Vector3d& query, Visit& visit
                      double offset[3]) const {
   const Node& node = nodes_[static_cast<std::size_t>(id)];
   if (node.axis < 0) {
-    for (std::uint32_t i = node.begin; i < node.end; ++i) {
-      const double d2 = (leaf_points_[i] - query).squaredNorm();
-      if (d2 <= bound) visit(i, d2, bound);
+    // All of the leaf's distances first, from coordinate arrays: a loop the compiler
+    // vectorises, apart from the visits that depend on the bound. The same operations in the
+    // same order as (p - q).squaredNorm(), so the same bits.
+    // (A leaf of identical points may exceed kLeafSize: chunks.)
+    const double qx = query.x(), qy = query.y(), qz = query.z();
+    for (std::uint32_t first = node.begin; first < node.end; first += kLeafSize) {
+      double d2[kLeafSize];
+      const std::uint32_t count = std::min(kLeafSize, node.end - first);
+      const double* __restrict x = leaf_x_.data() + first;
+      const double* __restrict y = leaf_y_.data() + first;
+      const double* __restrict z = leaf_z_.data() + first;
+      for (std::uint32_t j = 0; j < count; ++j) {
+        const double dx = x[j] - qx, dy = y[j] - qy, dz = z[j] - qz;
+        d2[j] = dx * dx + dy * dy + dz * dz;
+      }
+      for (std::uint32_t j = 0; j < count; ++j) {
+        if (d2[j] <= bound) visit(first + j, d2[j], bound);
+      }
     }
     return;
   }

@@ -68,9 +68,10 @@ class KdTree {
   void knn_within(const Eigen::Vector3d& query, std::size_t k, double bound,
                   std::vector<Neighbor>& out) const;
 
-  std::vector<Eigen::Vector3d> leaf_points_;  // the points in leaf order
-  std::vector<std::uint32_t> leaf_index_;     // their indices in the input
-  std::vector<std::uint32_t> leaf_position_;  // inverse of leaf_index_
+  std::vector<Eigen::Vector3d> leaf_points_;      // the points in leaf order
+  std::vector<double> leaf_x_, leaf_y_, leaf_z_;  // the same as coordinate arrays
+  std::vector<std::uint32_t> leaf_index_;         // their indices in the input
+  std::vector<std::uint32_t> leaf_position_;      // inverse of leaf_index_
   std::vector<Node> nodes_;
 };
 
