@@ -9,9 +9,16 @@
 //     above chi^2_d(0.999), one it can absorb at little cost scores like a correct one.
 //
 //   ./build/bin/posegraph_surviving_outliers GRAPH FRACTION [STRATEGY] [--information-is-sqrt]
+//                                            [--window W]
+//
+// --window W adds the windowed statistic (leave_one_out.h: only the poses within W steps of the
+// closure's ends re-optimised) of every kept closure, and the distribution of the correct
+// closures' against the wrong ones'.
 //
 // FRACTION is the share of wrong closures among all closures (as benchmarks/posegraph_table.sh,
 // seed 1); STRATEGY defaults to the CLI's (pcm:loop:exact+mest:cauchy).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +26,7 @@
 #include <vector>
 
 #include "concord/io/g2o.h"
+#include "concord/pose_graph/leave_one_out.h"
 #include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/outliers.h"
 #include "concord/pose_graph/solve.h"
@@ -45,9 +53,12 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   io::PoseGraphReadOptions read_options;
+  std::size_t window = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--information-is-sqrt") {
+    if (arg == "--window" && i + 1 < argc) {
+      window = static_cast<std::size_t>(std::atol(argv[++i]));
+    } else if (arg == "--information-is-sqrt") {
       read_options.information_is_sqrt = true;
     } else {
       positional.push_back(arg);
@@ -104,6 +115,36 @@ int main(int argc, char** argv) {
       "chi2_%d(0.999) = %.2f\n",
       positional[0].c_str(), outliers.count, solution->kept.size(), wrong_kept, dof,
       pose_graph::chi2_999(dof));
+
+  if (window > 0) {
+    pose_graph::LeaveOneOutParams loo;
+    loo.window = window;
+    loo.loop_closure_loss = optimize.loop_closure_loss;
+    const auto start = std::chrono::steady_clock::now();
+    Result<std::vector<double>> statistic =
+        pose_graph::windowed_leave_one_out(*graph, with->poses, solution->kept, loo);
+    if (!statistic.ok()) return fail(statistic.status().message());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::vector<double> correct;
+    std::printf("windowed leave-one-out, window %zu, %.1f s for %zu closures\n", window, seconds,
+                solution->kept.size());
+    for (std::size_t i = 0; i < solution->kept.size(); ++i) {
+      if ((*injected)[solution->kept[i]]) {
+        std::printf("  wrong closure %zu -> %zu: %.3f\n", graph->edges[solution->kept[i]].from,
+                    graph->edges[solution->kept[i]].to, (*statistic)[i]);
+      } else {
+        correct.push_back((*statistic)[i]);
+      }
+    }
+    std::sort(correct.begin(), correct.end());
+    const auto at = [&](double q) {
+      return correct[std::min(correct.size() - 1, static_cast<std::size_t>(q * correct.size()))];
+    };
+    std::printf(
+        "  correct closures (%zu): median %.3f, 90%% %.3f, 99%% %.3f, 99.9%% %.3f, max %.3f\n",
+        correct.size(), at(0.5), at(0.9), at(0.99), at(0.999), correct.back());
+  }
 
   std::vector<std::size_t> examined;
   for (const std::size_t c : solution->kept) {

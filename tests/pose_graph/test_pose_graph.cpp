@@ -10,6 +10,7 @@
 #include "concord/geometry/se3.h"
 #include "concord/io/g2o.h"
 #include "concord/pose_graph/calibration.h"
+#include "concord/pose_graph/leave_one_out.h"
 #include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/optimizer.h"
 #include "concord/pose_graph/outliers.h"
@@ -450,6 +451,78 @@ TEST(Solve, StrategiesAreValidated) {
     p.strategy = *RejectionStrategy::parse(ok);
     EXPECT_TRUE(solve_pose_graph(g, p).ok()) << ok;
   }
+}
+
+}  // namespace
+}  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+namespace {
+
+// The global leave-one-out statistic of closure c: 2 (F - F without c), both optimised in full.
+double global_leave_one_out(const PoseGraph& g, const std::vector<Eigen::Isometry3d>& start,
+                            std::size_t c) {
+  OptimizeParams params;
+  params.max_iterations = 500;
+  std::vector<double> weights(g.edges.size(), 1.0);
+  const Result<OptimizeResult> with = optimize(g, start, weights, params);
+  weights[c] = 0.0;
+  const Result<OptimizeResult> without = optimize(g, with->poses, weights, params);
+  return 2.0 * (with->final_cost - without->final_cost);
+}
+
+// With a window over the whole trajectory the windowed statistic is the global one; with a short
+// window it is at most the global one (fewer poses to absorb the removal); a wrong closure scores
+// far above chi^2 while correct ones stay near it.
+TEST(LeaveOneOut, WindowedStatisticAgreesWithTheGlobalOne) {
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(60, 8, planar, 21);
+    PoseGraph g = *make_pose_graph(s.data);
+    OutlierParams p;
+    p.count = 1;
+    p.seed = 3;
+    const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+    OptimizeParams full;
+    full.max_iterations = 500;
+    const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
+    ASSERT_TRUE(solution.ok());
+    LeaveOneOutParams whole;
+    whole.window = g.num_poses();
+    whole.max_iterations = 500;
+    LeaveOneOutParams narrow = whole;
+    narrow.window = 5;
+    const Result<std::vector<double>> w_whole =
+        windowed_leave_one_out(g, solution->poses, g.loop_closures, whole);
+    const Result<std::vector<double>> w_narrow =
+        windowed_leave_one_out(g, solution->poses, g.loop_closures, narrow);
+    ASSERT_TRUE(w_whole.ok() && w_narrow.ok()) << w_whole.status().to_string();
+    ASSERT_EQ(w_whole->size(), g.loop_closures.size());
+    for (std::size_t i = 0; i < g.loop_closures.size(); ++i) {
+      const std::size_t c = g.loop_closures[i];
+      const double global = global_leave_one_out(g, solution->poses, c);
+      EXPECT_NEAR((*w_whole)[i], global, 1e-6 * std::max(1.0, global)) << "closure " << c;
+      EXPECT_LE((*w_narrow)[i], global * (1 + 1e-6) + 1e-9) << "closure " << c;
+      if (injected[c]) {
+        EXPECT_GT((*w_narrow)[i], 10.0 * chi2_999(g.residual_dof())) << "wrong closure " << c;
+      }
+    }
+  }
+}
+
+TEST(LeaveOneOut, BadInputIsAnError) {
+  const Synthetic s = make_synthetic(20, 3, true, 5);
+  const PoseGraph g = *make_pose_graph(s.data);
+  LeaveOneOutParams params;
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, {0}, params).status().code(),
+            StatusCode::kInvalidArgument);  // edge 0 is odometry
+  EXPECT_EQ(windowed_leave_one_out(g, {}, g.loop_closures, params).status().code(),
+            StatusCode::kInvalidArgument);
+  params.window = 0;
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, g.loop_closures, params).status().code(),
+            StatusCode::kInvalidArgument);
+  OptimizeParams bad;
+  bad.constant_poses = {g.num_poses()};
+  EXPECT_EQ(optimize(g, s.truth, {}, bad).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -175,14 +175,28 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
     if (!used[k]) continue;
     if (!planar) problem.SetManifold(&q[4 * k], new ceres::EigenQuaternionManifold);
   }
-  if (!used[0])
+  const std::vector<std::size_t> constant =
+      params.constant_poses.empty() ? std::vector<std::size_t>{0} : params.constant_poses;
+  bool anchored = false;
+  for (const std::size_t k : constant) {
+    if (k >= n) {
+      return invalid_argument("pose-graph optimise: constant pose " + std::to_string(k) + " of " +
+                              std::to_string(n));
+    }
+    if (!used[k]) continue;
+    anchored = true;
+    if (planar) {
+      problem.SetParameterBlockConstant(&p[3 * k]);
+    } else {
+      problem.SetParameterBlockConstant(&q[4 * k]);
+      problem.SetParameterBlockConstant(&t[3 * k]);
+    }
+  }
+  if (!anchored) {
     return Status(StatusCode::kDegenerate,
-                  "pose-graph optimise: the first pose has no active edge");
-  if (planar) {
-    problem.SetParameterBlockConstant(&p[0]);
-  } else {
-    problem.SetParameterBlockConstant(&q[0]);
-    problem.SetParameterBlockConstant(&t[0]);
+                  params.constant_poses.empty()
+                      ? "pose-graph optimise: the first pose has no active edge"
+                      : "pose-graph optimise: no constant pose has an active edge");
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

@@ -24,6 +24,9 @@ struct OptimizeParams {
   int max_iterations = 100;
   int threads = 1;  // Ceres' Jacobian evaluation; the solution does not depend on it
   std::optional<RobustLoss> loop_closure_loss;  // kernel on loop closures (odometry stays L2)
+  // Poses held at their initial values; empty: the first pose alone (the gauge). A local solve
+  // (a window of the trajectory with its boundary fixed) lists the boundary here.
+  std::vector<std::size_t> constant_poses;
   Status validate() const;
 };
 

@@ -1,0 +1,110 @@
+#include "concord/pose_graph/leave_one_out.h"
+
+#include <algorithm>
+#include <string>
+
+#include "concord/pose_graph/optimizer.h"
+
+namespace concord::pose_graph {
+
+Status LeaveOneOutParams::validate() const {
+  if (window < 1) return invalid_argument("leave-one-out window must be >= 1 pose");
+  if (max_iterations < 1) return invalid_argument("leave-one-out max_iterations must be >= 1");
+  if (loop_closure_loss) return loop_closure_loss->validate();
+  return ok_status();
+}
+
+Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
+                                                   const std::vector<Eigen::Isometry3d>& poses,
+                                                   const std::vector<std::size_t>& kept,
+                                                   const LeaveOneOutParams& params) {
+  if (Status s = params.validate(); !s.ok()) return s;
+  const std::size_t n = graph.num_poses();
+  if (poses.size() != n) {
+    return invalid_argument("leave-one-out: " + std::to_string(poses.size()) + " poses for " +
+                            std::to_string(n));
+  }
+  std::vector<bool> active(graph.edges.size(), false);
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) active[e] = graph.edges[e].odometry;
+  for (const std::size_t c : kept) {
+    if (c >= graph.edges.size() || graph.edges[c].odometry) {
+      return invalid_argument("leave-one-out: edge " + std::to_string(c) +
+                              " is not a loop closure");
+    }
+    active[c] = true;
+  }
+  // The active edges at each pose, to gather a window's edges without scanning all of them.
+  std::vector<std::vector<std::size_t>> edges_at(n);
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) {
+    if (!active[e]) continue;
+    edges_at[graph.edges[e].from].push_back(e);
+    if (graph.edges[e].to != graph.edges[e].from) edges_at[graph.edges[e].to].push_back(e);
+  }
+  OptimizeParams optimize_params;
+  optimize_params.max_iterations = params.max_iterations;
+  optimize_params.loop_closure_loss = params.loop_closure_loss;
+
+  std::vector<double> out;
+  out.reserve(kept.size());
+  std::vector<std::size_t> local(n, SIZE_MAX);
+  for (const std::size_t c : kept) {
+    const PoseGraph::Edge& closure = graph.edges[c];
+    // The free poses: within `window` of either endpoint, in index (trajectory) order.
+    std::vector<std::size_t> free;
+    for (const std::size_t end : {closure.from, closure.to}) {
+      const std::size_t lo = end >= params.window ? end - params.window : 0;
+      const std::size_t hi = std::min(n - 1, end + params.window);
+      for (std::size_t k = lo; k <= hi; ++k) free.push_back(k);
+    }
+    std::sort(free.begin(), free.end());
+    free.erase(std::unique(free.begin(), free.end()), free.end());
+    // The local problem: the free poses, then the fixed ends of their edges.
+    PoseGraph window;
+    window.dimension = graph.dimension;
+    std::vector<std::size_t> members = free;
+    for (std::size_t i = 0; i < free.size(); ++i) local[free[i]] = i;
+    std::vector<std::size_t> edges;
+    for (const std::size_t k : free) {
+      for (const std::size_t e : edges_at[k]) edges.push_back(e);
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const std::size_t e : edges) {
+      for (const std::size_t end : {graph.edges[e].from, graph.edges[e].to}) {
+        if (local[end] == SIZE_MAX) {
+          local[end] = members.size();
+          members.push_back(end);
+        }
+      }
+    }
+    std::size_t closure_position = SIZE_MAX;
+    for (const std::size_t e : edges) {
+      PoseGraph::Edge copy = graph.edges[e];
+      copy.from = local[copy.from];
+      copy.to = local[copy.to];
+      if (e == c) closure_position = window.edges.size();
+      window.edges.push_back(copy);
+    }
+    for (const std::size_t k : members) {
+      window.ids.push_back(static_cast<long long>(k));
+      window.initial.push_back(poses[k]);
+    }
+    optimize_params.constant_poses.clear();
+    for (std::size_t i = free.size(); i < members.size(); ++i) {
+      optimize_params.constant_poses.push_back(i);
+    }
+    if (optimize_params.constant_poses.empty()) optimize_params.constant_poses.push_back(0);
+    for (const std::size_t k : members) local[k] = SIZE_MAX;
+
+    std::vector<double> weights(window.edges.size(), 1.0);
+    Result<OptimizeResult> with = optimize(window, window.initial, weights, optimize_params);
+    if (!with.ok()) return with.status();
+    weights[closure_position] = 0.0;
+    Result<OptimizeResult> without = optimize(window, with->poses, weights, optimize_params);
+    if (!without.ok()) return without.status();
+    out.push_back(std::max(0.0, 2.0 * (with->final_cost - without->final_cost)));
+  }
+  return out;
+}
+
+}  // namespace concord::pose_graph
