@@ -1,5 +1,6 @@
 // `concord posegraph --g2o FILE --strategy STR [--inject-outliers K --outlier-mode M --seed S]
-//  [--out FILE.g2o] [--json]` — pose-graph optimisation with loop-closure rejection
+//  [--audit-closures] [--out FILE.g2o] [--json]` — pose-graph optimisation with loop-closure
+//  rejection
 // (DESIGN.md §6). FILE is g2o or TORO syntax, 2D or 3D.
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -25,6 +26,7 @@ struct PoseGraphArgs {
   int threads = 1, max_iterations = 100;
   bool information_is_sqrt = false;
   std::string information_scale = "1";
+  bool audit_closures = false;
   bool json = false;
 };
 
@@ -39,6 +41,7 @@ int run_posegraph(const PoseGraphArgs& args) {
   params.threads = args.threads;
   params.optimize.max_iterations = args.max_iterations;
   params.optimize.threads = args.threads;
+  if (args.audit_closures) params.audit = pose_graph::ClosureAuditParams{};
   if (Status s = params.validate(); !s.ok()) return report_error(s);
   Result<pose_graph::OutlierMode> mode = pose_graph::parse_outlier_mode(args.outlier_mode);
   if (!mode.ok()) return report_error(mode.status());
@@ -77,8 +80,8 @@ int run_posegraph(const PoseGraphArgs& args) {
       return report_error("--information-scale auto: " + estimate.status().message());
     information_scale = estimate->scale;
   } else {
-    if (!parse_number(args.information_scale, &information_scale) ||
-        !(information_scale > 0.0) || !std::isfinite(information_scale)) {
+    if (!parse_number(args.information_scale, &information_scale) || !(information_scale > 0.0) ||
+        !std::isfinite(information_scale)) {
       return report_error("--information-scale: expected a positive number or 'auto', got '" +
                           args.information_scale + "'");
     }
@@ -157,6 +160,11 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["clique_upper_bound"] = solution->clique_upper_bound;
       out["clique_nodes"] = solution->clique_nodes;
     }
+    if (params.audit) {
+      out["audit_candidates"] = solution->audit_candidates;
+      out["audit_rejected"] = io::Json::array_of(solution->audit_rejected);
+      out["audit_seconds"] = solution->audit_seconds;
+    }
     out["rejection_seconds"] = solution->rejection_seconds;
     out["seconds"] = seconds;
     print_json(out);
@@ -169,6 +177,11 @@ int run_posegraph(const PoseGraphArgs& args) {
             << " loop closures; " << opt.linear_solver << " (" << opt.sparse_library << "), "
             << opt.iterations << " iterations, cost " << opt.initial_cost << " -> "
             << opt.final_cost << ", " << fixed(seconds, 3) << " s\n";
+  if (params.audit) {
+    std::cout << "closure audit: " << solution->audit_candidates << " closures tested globally, "
+              << solution->audit_rejected.size() << " removed ("
+              << fixed(solution->audit_seconds, 1) << " s)\n";
+  }
   if (args.inject > 0) {
     std::cout << "precision " << fixed(precision, 3) << ", recall " << fixed(recall, 3)
               << ", trajectory RMSE to the outlier-free optimum " << fixed(ate, 4) << "\n";
@@ -210,6 +223,10 @@ void add_posegraph_command(CLI::App& app, Action& action) {
                   "closures' scores against the odometry (for files whose stated covariances "
                   "are off, as w100's)")
       ->capture_default_str();
+  cmd->add_flag("--audit-closures", args->audit_closures,
+                "After the strategy, remove kept closures that the graph absorbs by bending a "
+                "long stretch of the trajectory (windowed and global leave-one-out tests, "
+                "calibrated on the kept closures)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_posegraph(*args); }; });
 }

@@ -527,3 +527,54 @@ TEST(LeaveOneOut, BadInputIsAnError) {
 
 }  // namespace
 }  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+namespace {
+
+// A graph whose file states its noise 10x looser than it is (as w20000's), with one wrong
+// closure joining poses far apart that the stated model would admit: the audit removes it and
+// no correct closure. Without the wrong closure it removes nothing.
+TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
+  for (const bool planar : {true, false}) {
+    Synthetic s = make_synthetic(300, 40, planar, 31);
+    for (io::PoseGraphEdge& e : s.data.edges) e.information *= 0.01;  // stated sigma 10x
+    const std::size_t correct_closures = 40;
+    for (const bool add_wrong : {false, true}) {
+      io::PoseGraphData data = s.data;
+      if (add_wrong) {
+        io::PoseGraphEdge wrong = data.edges.back();
+        wrong.from = 10;
+        wrong.to = 290;
+        geometry::Vector6d offset = geometry::Vector6d::Zero();
+        offset << 2.0, -1.0, 0.0, 0.0, 0.0, 0.1;
+        wrong.measurement = s.truth[10].inverse() * s.truth[290] * geometry::se3_exp(offset);
+        data.edges.push_back(wrong);
+      }
+      const PoseGraph g = *make_pose_graph(data);
+      OptimizeParams full;
+      full.max_iterations = 500;
+      full.loop_closure_loss =
+          RobustLoss{RobustKernel::kCauchy, std::sqrt(chi2_999(g.residual_dof()))};
+      const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
+      ASSERT_TRUE(solution.ok());
+      ClosureAuditParams params;
+      params.loop_closure_loss = full.loop_closure_loss;
+      const Result<ClosureAudit> audit =
+          audit_closures(g, solution->poses, g.loop_closures, params);
+      ASSERT_TRUE(audit.ok()) << audit.status().to_string();
+      EXPECT_GT(audit->scale, 0.0);
+      EXPECT_LT(audit->scale, 0.1) << "the stated noise is 10x the real one";
+      if (!add_wrong) {
+        EXPECT_TRUE(audit->rejected.empty()) << (planar ? "2D" : "3D");
+        continue;
+      }
+      ASSERT_EQ(g.loop_closures.size(), correct_closures + 1);
+      const std::size_t wrong_edge = g.edges.size() - 1;
+      ASSERT_EQ(audit->rejected.size(), 1u) << (planar ? "2D" : "3D");
+      EXPECT_EQ(audit->rejected[0], wrong_edge);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace concord::pose_graph

@@ -1,8 +1,10 @@
 #include "concord/pose_graph/leave_one_out.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
+#include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/optimizer.h"
 
 namespace concord::pose_graph {
@@ -104,6 +106,95 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
     if (!without.ok()) return without.status();
     out.push_back(std::max(0.0, 2.0 * (with->final_cost - without->final_cost)));
   }
+  return out;
+}
+
+}  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+namespace {
+
+// The median of chi^2(d) for the two residual sizes a pose graph has.
+double chi2_median(int dof) { return dof == 3 ? 2.365974 : 5.348121; }
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+Status ClosureAuditParams::validate() const {
+  if (window < 1 || wide_window <= window) {
+    return invalid_argument("closure audit: need 1 <= window < wide_window");
+  }
+  if (max_iterations < 1) return invalid_argument("closure audit max_iterations must be >= 1");
+  if (loop_closure_loss) return loop_closure_loss->validate();
+  return ok_status();
+}
+
+Result<ClosureAudit> audit_closures(const PoseGraph& graph,
+                                    const std::vector<Eigen::Isometry3d>& poses,
+                                    const std::vector<std::size_t>& kept,
+                                    const ClosureAuditParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  if (Status s = params.validate(); !s.ok()) return s;
+  ClosureAudit out;
+  if (kept.empty()) return out;
+  LeaveOneOutParams local;
+  local.window = params.window;
+  local.max_iterations = params.max_iterations;
+  local.loop_closure_loss = params.loop_closure_loss;
+  Result<std::vector<double>> narrow = windowed_leave_one_out(graph, poses, kept, local);
+  if (!narrow.ok()) return narrow.status();
+  local.window = params.wide_window;
+  Result<std::vector<double>> wide = windowed_leave_one_out(graph, poses, kept, local);
+  if (!wide.ok()) return wide.status();
+  const double typical = median_of(*narrow);
+  out.scale = typical / chi2_median(graph.residual_dof());
+  out.threshold = out.scale * chi2_999(graph.residual_dof());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    if ((*wide)[i] - (*narrow)[i] > typical) out.candidates.push_back(kept[i]);
+  }
+  // One wrong closure distorts the closures near it, so several can exceed the threshold while
+  // only one is wrong: remove the worst, re-optimise, test the remaining candidates again (the
+  // classic one-at-a-time outlier deletion), until none exceeds it.
+  std::vector<std::size_t> remaining = out.candidates;
+  OptimizeParams full;
+  full.max_iterations = 10 * params.max_iterations;
+  full.loop_closure_loss = params.loop_closure_loss;
+  std::vector<double> weights(graph.edges.size(), 0.0);
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
+  for (const std::size_t c : kept) weights[c] = 1.0;
+  std::vector<Eigen::Isometry3d> at = poses;
+  while (!remaining.empty()) {
+    Result<OptimizeResult> with = optimize(graph, at, weights, full);
+    if (!with.ok()) return with.status();
+    std::size_t worst = 0;
+    double worst_statistic = -1.0;
+    for (std::size_t i = 0; i < remaining.size(); ++i) {
+      weights[remaining[i]] = 0.0;
+      Result<OptimizeResult> without = optimize(graph, with->poses, weights, full);
+      weights[remaining[i]] = 1.0;
+      if (!without.ok()) return without.status();
+      const double statistic = std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
+      if (out.global_statistic.size() < out.candidates.size()) {
+        out.global_statistic.push_back(statistic);  // the first round's, at the given solution
+      }
+      if (statistic > worst_statistic) {
+        worst_statistic = statistic;
+        worst = i;
+      }
+    }
+    if (worst_statistic <= out.threshold) break;
+    out.rejected.push_back(remaining[worst]);
+    weights[remaining[worst]] = 0.0;
+    remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(worst));
+    at = with->poses;
+  }
+  std::sort(out.rejected.begin(), out.rejected.end());
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "concord/pose_graph/solve.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -32,6 +33,9 @@ Status SolveParams::validate() const {
     }
   }
   if (!(clique_time_limit_s >= 0.0)) return invalid_argument("clique_time_limit_s must be >= 0");
+  if (audit) {
+    if (Status s = audit->validate(); !s.ok()) return s;
+  }
   return optimize.validate();
 }
 
@@ -114,20 +118,45 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     out.rejection_seconds += since(gnc_start);
   }
 
-  Result<OptimizeResult> final_result = pose_graph::optimize(graph, poses, weights, optimize);
-  if (!final_result.ok()) return final_result.status();
-  out.optimizer = *final_result;
-  out.poses = final_result->poses;
-  if (optimize.loop_closure_loss) {
-    // An M-estimator keeps every closure with some weight: report those it trusts at least half.
+  // The final optimisation; with an M-estimator, which keeps every closure with some weight,
+  // the closures it trusts at least half are the kept ones.
+  auto finish = [&]() -> Status {
+    Result<OptimizeResult> final_result = pose_graph::optimize(graph, poses, weights, optimize);
+    if (!final_result.ok()) return final_result.status();
+    out.optimizer = *final_result;
+    out.poses = final_result->poses;
+    out.kept.clear();
     const std::vector<double> errors = edge_errors(graph, out.poses);
-    std::vector<std::size_t> trusted;
     for (const std::size_t c : candidates) {
-      if (optimize.loop_closure_loss->weight(errors[c]) >= 0.5) trusted.push_back(c);
+      if (!optimize.loop_closure_loss || optimize.loop_closure_loss->weight(errors[c]) >= 0.5) {
+        out.kept.push_back(c);
+      }
     }
-    candidates = std::move(trusted);
+    return ok_status();
+  };
+  if (Status s = finish(); !s.ok()) return s;
+  if (params.audit && !out.kept.empty()) {
+    ClosureAuditParams audit = *params.audit;
+    audit.loop_closure_loss = optimize.loop_closure_loss;
+    Result<ClosureAudit> result = audit_closures(graph, out.poses, out.kept, audit);
+    if (!result.ok()) return result.status();
+    out.audit_candidates = result->candidates.size();
+    out.audit_rejected = result->rejected;
+    out.audit_seconds = result->seconds;
+    out.rejection_seconds += result->seconds;
+    if (!result->rejected.empty()) {
+      for (const std::size_t c : result->rejected) weights[c] = 0.0;
+      std::vector<std::size_t> left;
+      for (const std::size_t c : candidates) {
+        if (!std::binary_search(result->rejected.begin(), result->rejected.end(), c)) {
+          left.push_back(c);
+        }
+      }
+      candidates = std::move(left);
+      poses = out.poses;
+      if (Status s = finish(); !s.ok()) return s;
+    }
   }
-  out.kept = std::move(candidates);
   out.seconds = since(start);
   return out;
 }

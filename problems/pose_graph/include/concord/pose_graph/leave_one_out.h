@@ -38,3 +38,41 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
                                                    const LeaveOneOutParams& params);
 
 }  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+
+// The closure audit: finds kept closures that the graph absorbs by bending a long stretch of the
+// trajectory, which no test at the stated noise refutes (docs/results.md, w20000).
+//   1. the windowed statistic of every kept closure at `window` and at `wide_window`: a correct
+//      closure's is local (the same at both), an absorbed one's grows with the window;
+//   2. the correct closures' scale, calibrated from the data: s = median(statistic at `window`)
+//      / median of chi^2(d) (files state their noise loosely: w20000's closures are 10-20x more
+//      precise than stated);
+//   3. a closure whose statistic grows by more than the median statistic is a candidate; the
+//      candidates get the exact (global) leave-one-out statistic, and the worst is rejected when
+//      it exceeds s chi^2_d(0.999), the correct closures' 99.9% point on the calibrated scale;
+//      then the graph is re-optimised without it and the rest are tested again (a wrong closure
+//      raises the statistics of the correct ones near it), until none exceeds the threshold.
+struct ClosureAuditParams {
+  std::size_t window = 20;
+  std::size_t wide_window = 80;
+  int max_iterations = 100;  // per local solve; the global ones use 10x
+  std::optional<RobustLoss> loop_closure_loss;
+  Status validate() const;
+};
+
+struct ClosureAudit {
+  std::vector<std::size_t> candidates;   // edges whose statistic grew with the window
+  std::vector<double> global_statistic;  // of each candidate, at the given solution
+  std::vector<std::size_t> rejected;     // edges, ascending
+  double scale = 0.0;                    // s above
+  double threshold = 0.0;                // s chi^2_d(0.999)
+  double seconds = 0.0;
+};
+
+Result<ClosureAudit> audit_closures(const PoseGraph& graph,
+                                    const std::vector<Eigen::Isometry3d>& poses,
+                                    const std::vector<std::size_t>& kept,
+                                    const ClosureAuditParams& params);
+
+}  // namespace concord::pose_graph

@@ -16,6 +16,7 @@
 
 #include "concord/core/rejection.h"
 #include "concord/core/result.h"
+#include "concord/pose_graph/leave_one_out.h"
 #include "concord/pose_graph/optimizer.h"
 #include "concord/pose_graph/pose_graph.h"
 
@@ -33,6 +34,10 @@ struct SolveParams {
   std::uint64_t clique_node_limit = 200000;
   int threads = 1;
   OptimizeParams optimize;
+  // After the strategy: the closure audit (leave_one_out.h) on the kept closures, those it
+  // rejects removed and the graph re-optimised. Off by default (it costs two windowed
+  // re-optimisations per kept closure and one full one per candidate).
+  std::optional<ClosureAuditParams> audit;
   Status validate() const;
 };
 
@@ -46,6 +51,9 @@ struct Solution {
   std::size_t clique_upper_bound = 0;  // on the number of mutually consistent closures
   std::uint64_t clique_nodes = 0;
   int gnc_iterations = 0;
+  std::size_t audit_candidates = 0;         // closures the audit tested globally
+  std::vector<std::size_t> audit_rejected;  // closures it removed (edges, ascending)
+  double audit_seconds = 0.0;
   double rejection_seconds = 0.0, seconds = 0.0;
 };
 
