@@ -532,8 +532,8 @@ namespace concord::pose_graph {
 namespace {
 
 // A graph whose file states its noise 10x looser than it is (as w20000's), with one wrong
-// closure joining poses far apart that the stated model would admit: the audit removes it and
-// no correct closure. Without the wrong closure it removes nothing.
+// closure joining poses far apart that the stated model admits (PCM + Cauchy keep it): the audit
+// removes it and no correct closure. Without the wrong closure it removes nothing.
 TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
   for (const bool planar : {true, false}) {
     Synthetic s = make_synthetic(300, 40, planar, 31);
@@ -572,6 +572,22 @@ TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
       const std::size_t wrong_edge = g.edges.size() - 1;
       ASSERT_EQ(audit->rejected.size(), 1u) << (planar ? "2D" : "3D");
       EXPECT_EQ(audit->rejected[0], wrong_edge);
+      // Through solve_pose_graph: the default strategy with the audit keeps every correct
+      // closure it kept without it, and not the wrong one.
+      SolveParams solve;
+      solve.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+      const Result<Solution> plain = solve_pose_graph(g, solve);
+      solve.audit = ClosureAuditParams{};
+      const Result<Solution> audited = solve_pose_graph(g, solve);
+      ASSERT_TRUE(plain.ok() && audited.ok());
+      EXPECT_TRUE(std::binary_search(plain->kept.begin(), plain->kept.end(), wrong_edge))
+          << "the strategy alone keeps it: the case the audit is for";
+      EXPECT_FALSE(std::binary_search(audited->kept.begin(), audited->kept.end(), wrong_edge));
+      for (const std::size_t c : plain->kept) {
+        if (c != wrong_edge) {
+          EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c)) << c;
+        }
+      }
     }
   }
 }

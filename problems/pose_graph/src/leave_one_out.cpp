@@ -142,14 +142,24 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   if (Status s = params.validate(); !s.ok()) return s;
   ClosureAudit out;
   if (kept.empty()) return out;
+  // Everything is measured at a converged solution: an unconverged one leaves slack that the
+  // windowed solves take up, which reads as growth with the window.
+  OptimizeParams full;
+  full.max_iterations = 10 * params.max_iterations;
+  full.loop_closure_loss = params.loop_closure_loss;
+  std::vector<double> weights(graph.edges.size(), 0.0);
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
+  for (const std::size_t c : kept) weights[c] = 1.0;
+  Result<OptimizeResult> with = optimize(graph, poses, weights, full);
+  if (!with.ok()) return with.status();
   LeaveOneOutParams local;
   local.window = params.window;
   local.max_iterations = params.max_iterations;
   local.loop_closure_loss = params.loop_closure_loss;
-  Result<std::vector<double>> narrow = windowed_leave_one_out(graph, poses, kept, local);
+  Result<std::vector<double>> narrow = windowed_leave_one_out(graph, with->poses, kept, local);
   if (!narrow.ok()) return narrow.status();
   local.window = params.wide_window;
-  Result<std::vector<double>> wide = windowed_leave_one_out(graph, poses, kept, local);
+  Result<std::vector<double>> wide = windowed_leave_one_out(graph, with->poses, kept, local);
   if (!wide.ok()) return wide.status();
   const double typical = median_of(*narrow);
   out.scale = typical / chi2_median(graph.residual_dof());
@@ -161,16 +171,7 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   // only one is wrong: remove the worst, re-optimise, test the remaining candidates again (the
   // classic one-at-a-time outlier deletion), until none exceeds it.
   std::vector<std::size_t> remaining = out.candidates;
-  OptimizeParams full;
-  full.max_iterations = 10 * params.max_iterations;
-  full.loop_closure_loss = params.loop_closure_loss;
-  std::vector<double> weights(graph.edges.size(), 0.0);
-  for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
-  for (const std::size_t c : kept) weights[c] = 1.0;
-  std::vector<Eigen::Isometry3d> at = poses;
   while (!remaining.empty()) {
-    Result<OptimizeResult> with = optimize(graph, at, weights, full);
-    if (!with.ok()) return with.status();
     std::size_t worst = 0;
     double worst_statistic = -1.0;
     for (std::size_t i = 0; i < remaining.size(); ++i) {
@@ -180,7 +181,7 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
       if (!without.ok()) return without.status();
       const double statistic = std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
       if (out.global_statistic.size() < out.candidates.size()) {
-        out.global_statistic.push_back(statistic);  // the first round's, at the given solution
+        out.global_statistic.push_back(statistic);  // the first round's
       }
       if (statistic > worst_statistic) {
         worst_statistic = statistic;
@@ -191,7 +192,8 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
     out.rejected.push_back(remaining[worst]);
     weights[remaining[worst]] = 0.0;
     remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(worst));
-    at = with->poses;
+    with = optimize(graph, with->poses, weights, full);
+    if (!with.ok()) return with.status();
   }
   std::sort(out.rejected.begin(), out.rejected.end());
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

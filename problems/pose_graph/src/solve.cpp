@@ -145,15 +145,21 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     out.audit_seconds = result->seconds;
     out.rejection_seconds += result->seconds;
     if (!result->rejected.empty()) {
-      for (const std::size_t c : result->rejected) weights[c] = 0.0;
+      // The final optimisation again, from the initial guess as the strategy's own, on the
+      // closures kept minus the rejected ones. Not from the audited solution: the removed
+      // closures had bent stretches of it that the optimiser does not unbend from there (w20000
+      // at 10%: converged 109 m from the outlier-free optimum); and not with the closures the
+      // kernel distrusted put back (from there it let 16 wrong ones in again).
       std::vector<std::size_t> left;
-      for (const std::size_t c : candidates) {
+      for (const std::size_t c : out.kept) {
         if (!std::binary_search(result->rejected.begin(), result->rejected.end(), c)) {
           left.push_back(c);
         }
       }
+      for (const std::size_t c : graph.loop_closures) weights[c] = 0.0;
+      for (const std::size_t c : left) weights[c] = 1.0;
       candidates = std::move(left);
-      poses = out.poses;
+      poses = graph.initial;
       if (Status s = finish(); !s.ok()) return s;
     }
   }

@@ -43,6 +43,7 @@ namespace concord::pose_graph {
 
 // The closure audit: finds kept closures that the graph absorbs by bending a long stretch of the
 // trajectory, which no test at the stated noise refutes (docs/results.md, w20000).
+//   0. the solution is first optimised to convergence (odometry and kept closures);
 //   1. the windowed statistic of every kept closure at `window` and at `wide_window`: a correct
 //      closure's is local (the same at both), an absorbed one's grows with the window;
 //   2. the correct closures' scale, calibrated from the data: s = median(statistic at `window`)
