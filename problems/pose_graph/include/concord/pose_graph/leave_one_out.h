@@ -1,5 +1,5 @@
-// The windowed leave-one-out statistic of loop closures: how much the rest of the graph
-// disagrees with each closure.
+// The windowed leave-one-out statistic of loop closures (how much the rest of the graph
+// disagrees with each closure) and the closure audit built on it.
 //
 // For a closure c from pose a to pose b kept in a solution x*, the exact leave-one-out
 // likelihood-ratio statistic is 2 (F(x*) - min_x F_without_c(x)), F the total cost (odometry
@@ -36,10 +36,6 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
                                                    const std::vector<Eigen::Isometry3d>& poses,
                                                    const std::vector<std::size_t>& kept,
                                                    const LeaveOneOutParams& params);
-
-}  // namespace concord::pose_graph
-
-namespace concord::pose_graph {
 
 // The closure audit: finds kept closures that the graph absorbs by bending a long stretch of the
 // trajectory, which no test at the stated noise refutes (docs/results.md, w20000).
