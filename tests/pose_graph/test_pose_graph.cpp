@@ -520,6 +520,13 @@ TEST(LeaveOneOut, BadInputIsAnError) {
   params.window = 0;
   EXPECT_EQ(windowed_leave_one_out(g, s.truth, g.loop_closures, params).status().code(),
             StatusCode::kInvalidArgument);
+  const ClosureAuditParams audit;
+  EXPECT_EQ(audit_closures(g, s.truth, {0}, audit).status().code(),
+            StatusCode::kInvalidArgument);  // odometry
+  EXPECT_EQ(audit_closures(g, s.truth, {g.edges.size()}, audit).status().code(),
+            StatusCode::kInvalidArgument);  // past the edges
+  EXPECT_EQ(audit_closures(g, {}, g.loop_closures, audit).status().code(),
+            StatusCode::kInvalidArgument);
   OptimizeParams bad;
   bad.constant_poses = {g.num_poses()};
   EXPECT_EQ(optimize(g, s.truth, {}, bad).status().code(), StatusCode::kInvalidArgument);

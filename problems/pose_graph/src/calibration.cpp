@@ -8,9 +8,6 @@
 namespace concord::pose_graph {
 namespace {
 
-// Median of chi^2 with 3 and 6 degrees of freedom.
-double chi2_median(int dof) { return dof == 3 ? 2.3659738843753377 : 5.3481206274471802; }
-
 constexpr std::size_t kMinClosures = 8;
 constexpr int kMaxIterations = 50;
 // Pair scores sampled (deterministic stride) for the final factor.

@@ -8,6 +8,31 @@
 #include "concord/pose_graph/optimizer.h"
 
 namespace concord::pose_graph {
+namespace {
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The edges of the cost both functions measure: odometry and the kept loop closures, weight 1,
+// every other edge 0. Fails when `kept` names an edge that is not a loop closure.
+Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
+                                              const std::vector<std::size_t>& kept) {
+  std::vector<double> weights(graph.edges.size(), 0.0);
+  for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
+  for (const std::size_t c : kept) {
+    if (c >= graph.edges.size() || graph.edges[c].odometry) {
+      return invalid_argument("leave-one-out: edge " + std::to_string(c) +
+                              " is not a loop closure");
+    }
+    weights[c] = 1.0;
+  }
+  return weights;
+}
+
+}  // namespace
 
 Status LeaveOneOutParams::validate() const {
   if (window < 1) return invalid_argument("leave-one-out window must be >= 1 pose");
@@ -26,19 +51,12 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
     return invalid_argument("leave-one-out: " + std::to_string(poses.size()) + " poses for " +
                             std::to_string(n));
   }
-  std::vector<bool> active(graph.edges.size(), false);
-  for (std::size_t e = 0; e < graph.edges.size(); ++e) active[e] = graph.edges[e].odometry;
-  for (const std::size_t c : kept) {
-    if (c >= graph.edges.size() || graph.edges[c].odometry) {
-      return invalid_argument("leave-one-out: edge " + std::to_string(c) +
-                              " is not a loop closure");
-    }
-    active[c] = true;
-  }
+  const Result<std::vector<double>> active = kept_edge_weights(graph, kept);
+  if (!active.ok()) return active.status();
   // The active edges at each pose, to gather a window's edges without scanning all of them.
   std::vector<std::vector<std::size_t>> edges_at(n);
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
-    if (!active[e]) continue;
+    if ((*active)[e] == 0.0) continue;
     edges_at[graph.edges[e].from].push_back(e);
     if (graph.edges[e].to != graph.edges[e].from) edges_at[graph.edges[e].to].push_back(e);
   }
@@ -109,22 +127,6 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
   return out;
 }
 
-}  // namespace concord::pose_graph
-
-namespace concord::pose_graph {
-namespace {
-
-// The median of chi^2(d) for the two residual sizes a pose graph has.
-double chi2_median(int dof) { return dof == 3 ? 2.365974 : 5.348121; }
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
-
 Status ClosureAuditParams::validate() const {
   if (window < 1 || wide_window <= window) {
     return invalid_argument("closure audit: need 1 <= window < wide_window");
@@ -141,15 +143,19 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   const auto start = std::chrono::steady_clock::now();
   if (Status s = params.validate(); !s.ok()) return s;
   ClosureAudit out;
+  if (poses.size() != graph.num_poses()) {
+    return invalid_argument("closure audit: " + std::to_string(poses.size()) + " poses for " +
+                            std::to_string(graph.num_poses()));
+  }
+  Result<std::vector<double>> kept_weights = kept_edge_weights(graph, kept);
+  if (!kept_weights.ok()) return kept_weights.status();
   if (kept.empty()) return out;
   // Everything is measured at a converged solution: an unconverged one leaves slack that the
   // windowed solves take up, which reads as growth with the window.
   OptimizeParams full;
   full.max_iterations = 10 * params.max_iterations;
   full.loop_closure_loss = params.loop_closure_loss;
-  std::vector<double> weights(graph.edges.size(), 0.0);
-  for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
-  for (const std::size_t c : kept) weights[c] = 1.0;
+  std::vector<double>& weights = *kept_weights;
   Result<OptimizeResult> with = optimize(graph, poses, weights, full);
   if (!with.ok()) return with.status();
   LeaveOneOutParams local;

@@ -30,6 +30,8 @@ geometry::Matrix6d covariance_of(const io::Matrix6d& info, const std::vector<int
 
 double chi2_999(int dof) { return dof == 3 ? 16.266236196238129 : 22.457744484825323; }
 
+double chi2_median(int dof) { return dof == 3 ? 2.3659738843753377 : 5.3481206274471802; }
+
 Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph,
                                                           double threshold) {
   if (!(std::isfinite(threshold) && threshold > 0.0)) {

@@ -125,12 +125,14 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     if (!final_result.ok()) return final_result.status();
     out.optimizer = *final_result;
     out.poses = final_result->poses;
+    if (!optimize.loop_closure_loss) {
+      out.kept = candidates;
+      return ok_status();
+    }
     out.kept.clear();
     const std::vector<double> errors = edge_errors(graph, out.poses);
     for (const std::size_t c : candidates) {
-      if (!optimize.loop_closure_loss || optimize.loop_closure_loss->weight(errors[c]) >= 0.5) {
-        out.kept.push_back(c);
-      }
+      if (optimize.loop_closure_loss->weight(errors[c]) >= 0.5) out.kept.push_back(c);
     }
     return ok_status();
   };

@@ -26,6 +26,8 @@ namespace concord::pose_graph {
 
 // chi^2 quantile at probability 0.999 for d = 3 or 6 degrees of freedom.
 double chi2_999(int dof);
+// The median of chi^2 for d = 3 or 6 degrees of freedom.
+double chi2_median(int dof);
 
 class LoopClosureInvariant final : public PairwiseInvariant {
  public:
