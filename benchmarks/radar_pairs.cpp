@@ -151,20 +151,18 @@ int main(int argc, char** argv) {
                                                  p.radar.sigma_elevation_deg);
       Rng rng(static_cast<std::uint64_t>(seed) * 7919);
       for (int k = 0; k + apart < p.frames; k += 10) {
-        const auto prepare = [&] {
-          return std::pair{
-              radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp),
-              radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp)};
-        };
+        // Both clouds, `repeat` times, keeping the fastest time and the last clouds.
+        Result<radar_gicp::PreparedCloud> source = invalid_argument("not prepared");
+        Result<radar_gicp::PreparedCloud> target = invalid_argument("not prepared");
         double prepare_ms = INFINITY;
         for (int r = 0; r < repeat; ++r) {
           const auto prepare_start = std::chrono::steady_clock::now();
-          const auto clouds = prepare();
+          source = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
+          target = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp);
           prepare_ms = std::min(prepare_ms, std::chrono::duration<double, std::milli>(
                                                 std::chrono::steady_clock::now() - prepare_start)
                                                 .count());
         }
-        const auto [source, target] = prepare();
         if (!source.ok() || !target.ok()) continue;
         const Eigen::Isometry3d truth =
             seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
@@ -214,10 +212,11 @@ int main(int argc, char** argv) {
                   100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures, e.failures,
                   mean(e.trans), median(e.trans), mean(e.rot), median(e.ms));
       char row[512];
-      std::snprintf(
-          row, sizeof row, "| %s | %s | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
-          level.name, s.c_str(), mean(e.points), median(e.ms), median(e.prepare_ms), median(e.association_ms),
-          median(e.graph_ms), median(e.clique_ms), median(e.solve_ms), mean(e.iterations));
+      std::snprintf(row, sizeof row,
+                    "| %s | %s | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",
+                    level.name, s.c_str(), mean(e.points), median(e.ms), median(e.prepare_ms),
+                    median(e.association_ms), median(e.graph_ms), median(e.clique_ms),
+                    median(e.solve_ms), mean(e.iterations));
       stage_rows += row;
     }
   }
