@@ -9,11 +9,12 @@
 //     above chi^2_d(0.999), one it can absorb at little cost scores like a correct one.
 //
 //   ./build/bin/posegraph_surviving_outliers GRAPH FRACTION [STRATEGY] [--information-is-sqrt]
-//                                            [--window W]
+//                                            [--window W]...
 //
 // --window W adds the windowed statistic (leave_one_out.h: only the poses within W steps of the
 // closure's ends re-optimised) of every kept closure, and the distribution of the correct
-// closures' against the wrong ones'.
+// closures' against the wrong ones'. Given more than once, it also prints each closure's growth
+// from the first window to each later one (the closure audit's candidate signal).
 //
 // FRACTION is the share of wrong closures among all closures (as benchmarks/posegraph_table.sh,
 // seed 1); STRATEGY defaults to the CLI's (pcm:loop:exact+mest:cauchy).
@@ -53,11 +54,11 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   io::PoseGraphReadOptions read_options;
-  std::size_t window = 0;
+  std::vector<std::size_t> windows;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--window" && i + 1 < argc) {
-      window = static_cast<std::size_t>(std::atol(argv[++i]));
+      windows.push_back(static_cast<std::size_t>(std::atol(argv[++i])));
     } else if (arg == "--information-is-sqrt") {
       read_options.information_is_sqrt = true;
     } else {
@@ -98,9 +99,9 @@ int main(int argc, char** argv) {
   pose_graph::OptimizeParams optimize;
   optimize.max_iterations = kConvergedIterations;
   optimize.loop_closure_loss = pose_graph::loop_closure_loss(params.strategy, *graph);
-  std::vector<double> weights(graph->edges.size(), 0.0);
-  for (std::size_t e = 0; e < graph->edges.size(); ++e) weights[e] = graph->edges[e].odometry;
-  for (const std::size_t c : solution->kept) weights[c] = 1.0;
+  Result<std::vector<double>> kept_weights = pose_graph::kept_edge_weights(*graph, solution->kept);
+  if (!kept_weights.ok()) return fail(kept_weights.status().message());
+  const std::vector<double>& weights = *kept_weights;
   Result<pose_graph::OptimizeResult> with =
       pose_graph::optimize(*graph, solution->poses, weights, optimize);
   if (!with.ok()) return fail(with.status().message());
@@ -116,7 +117,18 @@ int main(int argc, char** argv) {
       positional[0].c_str(), outliers.count, solution->kept.size(), wrong_kept, dof,
       pose_graph::chi2_999(dof));
 
-  if (window > 0) {
+  // Quantiles of the correct closures' values.
+  const auto print_correct = [](std::vector<double> correct) {
+    std::sort(correct.begin(), correct.end());
+    const auto at = [&](double q) {
+      return correct[std::min(correct.size() - 1, static_cast<std::size_t>(q * correct.size()))];
+    };
+    std::printf(
+        "  correct closures (%zu): median %.3f, 90%% %.3f, 99%% %.3f, 99.9%% %.3f, max %.3f\n",
+        correct.size(), at(0.5), at(0.9), at(0.99), at(0.999), correct.back());
+  };
+  std::vector<std::vector<double>> statistics;
+  for (const std::size_t window : windows) {
     pose_graph::LeaveOneOutParams loo;
     loo.window = window;
     loo.loop_closure_loss = optimize.loop_closure_loss;
@@ -137,13 +149,22 @@ int main(int argc, char** argv) {
         correct.push_back((*statistic)[i]);
       }
     }
-    std::sort(correct.begin(), correct.end());
-    const auto at = [&](double q) {
-      return correct[std::min(correct.size() - 1, static_cast<std::size_t>(q * correct.size()))];
-    };
-    std::printf(
-        "  correct closures (%zu): median %.3f, 90%% %.3f, 99%% %.3f, 99.9%% %.3f, max %.3f\n",
-        correct.size(), at(0.5), at(0.9), at(0.99), at(0.999), correct.back());
+    print_correct(correct);
+    statistics.push_back(std::move(*statistic));
+  }
+  for (std::size_t w = 1; w < windows.size(); ++w) {
+    std::printf("growth from window %zu to %zu\n", windows[0], windows[w]);
+    std::vector<double> correct;
+    for (std::size_t i = 0; i < solution->kept.size(); ++i) {
+      const double growth = statistics[w][i] - statistics[0][i];
+      if ((*injected)[solution->kept[i]]) {
+        std::printf("  wrong closure %zu -> %zu: %.3f\n", graph->edges[solution->kept[i]].from,
+                    graph->edges[solution->kept[i]].to, growth);
+      } else {
+        correct.push_back(growth);
+      }
+    }
+    print_correct(correct);
   }
 
   std::vector<std::size_t> examined;

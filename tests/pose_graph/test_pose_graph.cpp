@@ -341,6 +341,31 @@ TEST(Calibration, RecoversAGlobalInformationFactor) {
             StatusCode::kTooFewCorrespondences);
 }
 
+// Against the published chi-square tables (and the fixed quantiles' full-precision values).
+TEST(LoopInvariant, ChiSquareUpperQuantilesMatchTheTables) {
+  const struct {
+    int dof;
+    double tail, value, tolerance;
+  } table[] = {{3, 0.05, 7.815, 1e-3},         {3, 0.01, 11.345, 1e-3},
+               {6, 0.05, 12.592, 1e-3},        {6, 0.01, 16.812, 1e-3},
+               {3, 0.001, chi2_999(3), 1e-9},  {6, 0.001, chi2_999(6), 1e-9},
+               {3, 0.5, chi2_median(3), 1e-9}, {6, 0.5, chi2_median(6), 1e-9}};
+  for (const auto& row : table) {
+    EXPECT_NEAR(chi2_upper_quantile(row.dof, row.tail), row.value, row.tolerance)
+        << row.dof << " dof, tail " << row.tail;
+  }
+  // Far tails (a family-wise level over thousands of tests) keep growing, finite.
+  for (const int dof : {3, 6}) {
+    double previous = chi2_999(dof);
+    for (const double tail : {1e-4, 1e-6, 1e-8, 1e-12}) {
+      const double x = chi2_upper_quantile(dof, tail);
+      EXPECT_GT(x, previous + 1.0) << dof << " " << tail;
+      EXPECT_TRUE(std::isfinite(x));
+      previous = x;
+    }
+  }
+}
+
 TEST(LoopInvariant, NeedsTheOdometryChain) {
   const std::string path = temp_path("gap.g2o");
   std::ofstream(path) << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 3 1 0 0 1 0 0 1 0 1\n"
@@ -527,6 +552,14 @@ TEST(LeaveOneOut, BadInputIsAnError) {
             StatusCode::kInvalidArgument);  // past the edges
   EXPECT_EQ(audit_closures(g, {}, g.loop_closures, audit).status().code(),
             StatusCode::kInvalidArgument);
+  ClosureAuditParams no_rounds;
+  no_rounds.max_rounds = 0;
+  EXPECT_EQ(audit_closures(g, s.truth, g.loop_closures, no_rounds).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, {g.loop_closures[1]}, params)
+                .status()
+                .code(),
+            StatusCode::kInvalidArgument);  // tested but not kept
   OptimizeParams bad;
   bad.constant_poses = {g.num_poses()};
   EXPECT_EQ(optimize(g, s.truth, {}, bad).status().code(), StatusCode::kInvalidArgument);
@@ -594,6 +627,61 @@ TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
         if (c != wrong_edge) {
           EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c)) << c;
         }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+namespace {
+
+// A wrong closure over a short loop, offset by ~18 real sigmas but inside the stated (10x too
+// loose) noise, so PCM + Cauchy keep it: the graph cannot absorb it far away, so its statistic
+// does not grow with the window, but it is large there. The audit removes it as a local
+// candidate and no correct closure.
+TEST(ClosureAudit, RemovesALocallyRefutedWrongClosure) {
+  for (const bool planar : {true, false}) {
+    Synthetic s = make_synthetic(300, 40, planar, 37);
+    for (io::PoseGraphEdge& e : s.data.edges) e.information *= 0.01;  // stated sigma 10x
+    io::PoseGraphEdge wrong = s.data.edges.back();
+    wrong.from = 150;
+    wrong.to = 156;
+    geometry::Vector6d offset = geometry::Vector6d::Zero();
+    offset << 0.8, 0.4, 0.0, 0.0, 0.0, 0.05;
+    wrong.measurement = s.truth[150].inverse() * s.truth[156] * geometry::se3_exp(offset);
+    s.data.edges.push_back(wrong);
+    const PoseGraph g = *make_pose_graph(s.data);
+    const std::size_t wrong_edge = g.edges.size() - 1;
+    SolveParams solve;
+    solve.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+    const Result<Solution> plain = solve_pose_graph(g, solve);
+    ASSERT_TRUE(plain.ok()) << plain.status().to_string();
+    ASSERT_TRUE(std::binary_search(plain->kept.begin(), plain->kept.end(), wrong_edge))
+        << "the strategy alone keeps it: the case the audit is for";
+
+    ClosureAuditParams params;
+    params.loop_closure_loss = loop_closure_loss(solve.strategy, g);
+    const Result<ClosureAudit> audit = audit_closures(g, plain->poses, plain->kept, params);
+    ASSERT_TRUE(audit.ok()) << audit.status().to_string();
+    ASSERT_EQ(audit->rejected, std::vector<std::size_t>{wrong_edge}) << (planar ? "2D" : "3D");
+    const auto at = std::find(audit->candidates.begin(), audit->candidates.end(), wrong_edge);
+    ASSERT_NE(at, audit->candidates.end());
+    EXPECT_GE(static_cast<std::size_t>(at - audit->candidates.begin()), audit->growing)
+        << "a local candidate, not one that grew with the window";
+    ASSERT_EQ(audit->statistic.size(), audit->candidates.size());
+    EXPECT_GT(audit->statistic[static_cast<std::size_t>(at - audit->candidates.begin())],
+              audit->threshold);
+
+    solve.audit = ClosureAuditParams{};
+    const Result<Solution> audited = solve_pose_graph(g, solve);
+    ASSERT_TRUE(audited.ok());
+    EXPECT_FALSE(std::binary_search(audited->kept.begin(), audited->kept.end(), wrong_edge));
+    for (const std::size_t c : plain->kept) {
+      if (c != wrong_edge) {
+        EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c)) << c;
       }
     }
   }

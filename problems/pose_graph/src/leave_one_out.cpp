@@ -10,29 +10,42 @@
 namespace concord::pose_graph {
 namespace {
 
+// The family-wise level of the local test: it runs over every kept closure (thousands on
+// w20000), so each is judged at 0.001 / N, and all the correct ones pass with probability 0.999
+// under the calibrated model (a per-closure 0.999 would reject about one in a thousand of them).
+constexpr double kFamilyWiseLevel = 0.001;
+
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
 
-// The edges of the cost both functions measure: odometry and the kept loop closures, weight 1,
-// every other edge 0. Fails when `kept` names an edge that is not a loop closure.
+// Whether the windows of `window` poses around the ends of two closures share no pose.
+bool windows_apart(const PoseGraph::Edge& a, const PoseGraph::Edge& b, std::size_t window) {
+  for (const std::size_t x : {a.from, a.to}) {
+    for (const std::size_t y : {b.from, b.to}) {
+      if ((x > y ? x - y : y - x) <= 2 * window) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
                                               const std::vector<std::size_t>& kept) {
   std::vector<double> weights(graph.edges.size(), 0.0);
   for (std::size_t e = 0; e < graph.edges.size(); ++e) weights[e] = graph.edges[e].odometry;
   for (const std::size_t c : kept) {
     if (c >= graph.edges.size() || graph.edges[c].odometry) {
-      return invalid_argument("leave-one-out: edge " + std::to_string(c) +
+      return invalid_argument("kept closures: edge " + std::to_string(c) +
                               " is not a loop closure");
     }
     weights[c] = 1.0;
   }
   return weights;
 }
-
-}  // namespace
 
 Status LeaveOneOutParams::validate() const {
   if (window < 1) return invalid_argument("leave-one-out window must be >= 1 pose");
@@ -45,6 +58,14 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
                                                    const std::vector<Eigen::Isometry3d>& poses,
                                                    const std::vector<std::size_t>& kept,
                                                    const LeaveOneOutParams& params) {
+  return windowed_leave_one_out(graph, poses, kept, kept, params);
+}
+
+Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
+                                                   const std::vector<Eigen::Isometry3d>& poses,
+                                                   const std::vector<std::size_t>& kept,
+                                                   const std::vector<std::size_t>& tested,
+                                                   const LeaveOneOutParams& params) {
   if (Status s = params.validate(); !s.ok()) return s;
   const std::size_t n = graph.num_poses();
   if (poses.size() != n) {
@@ -53,6 +74,12 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
   }
   const Result<std::vector<double>> active = kept_edge_weights(graph, kept);
   if (!active.ok()) return active.status();
+  for (const std::size_t c : tested) {
+    if (c >= graph.edges.size() || (*active)[c] == 0.0 || graph.edges[c].odometry) {
+      return invalid_argument("leave-one-out: tested edge " + std::to_string(c) +
+                              " is not a kept loop closure");
+    }
+  }
   // The active edges at each pose, to gather a window's edges without scanning all of them.
   std::vector<std::vector<std::size_t>> edges_at(n);
   for (std::size_t e = 0; e < graph.edges.size(); ++e) {
@@ -65,9 +92,9 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
   optimize_params.loop_closure_loss = params.loop_closure_loss;
 
   std::vector<double> out;
-  out.reserve(kept.size());
+  out.reserve(tested.size());
   std::vector<std::size_t> local(n, SIZE_MAX);
-  for (const std::size_t c : kept) {
+  for (const std::size_t c : tested) {
     const PoseGraph::Edge& closure = graph.edges[c];
     // The free poses: within `window` of either endpoint, in index (trajectory) order.
     std::vector<std::size_t> free;
@@ -132,6 +159,7 @@ Status ClosureAuditParams::validate() const {
     return invalid_argument("closure audit: need 1 <= window < wide_window");
   }
   if (max_iterations < 1) return invalid_argument("closure audit max_iterations must be >= 1");
+  if (max_rounds < 1) return invalid_argument("closure audit max_rounds must be >= 1");
   if (loop_closure_loss) return loop_closure_loss->validate();
   return ok_status();
 }
@@ -170,34 +198,89 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   const double typical = median_of(*narrow);
   out.scale = typical / chi2_median(graph.residual_dof());
   out.threshold = out.scale * chi2_999(graph.residual_dof());
+  out.local_threshold =
+      out.scale * chi2_upper_quantile(graph.residual_dof(),
+                                      kFamilyWiseLevel / static_cast<double>(kept.size()));
+  // Two kinds of candidates. A closure whose statistic grows with the window is absorbed by a
+  // long stretch of the graph: only the exact (global) statistic judges it. One that does not
+  // grow has its whole response inside the wide window, so the statistic there is the exact one
+  // already, and it is a candidate when that exceeds the local threshold.
+  std::vector<std::size_t> growing, local_candidates;
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    if ((*wide)[i] - (*narrow)[i] > typical) out.candidates.push_back(kept[i]);
+    if ((*wide)[i] - (*narrow)[i] > typical) {
+      growing.push_back(kept[i]);
+    } else if ((*wide)[i] > out.local_threshold) {
+      local_candidates.push_back(kept[i]);
+    }
   }
+  out.candidates = growing;
+  out.candidates.insert(out.candidates.end(), local_candidates.begin(), local_candidates.end());
+  out.growing = growing.size();
   // One wrong closure distorts the closures near it, so several can exceed the threshold while
   // only one is wrong: remove the worst, re-optimise, test the remaining candidates again (the
-  // classic one-at-a-time outlier deletion), until none exceeds it.
-  std::vector<std::size_t> remaining = out.candidates;
-  while (!remaining.empty()) {
-    std::size_t worst = 0;
-    double worst_statistic = -1.0;
-    for (std::size_t i = 0; i < remaining.size(); ++i) {
-      weights[remaining[i]] = 0.0;
+  // classic one-at-a-time outlier deletion), until none exceeds it. Local candidates whose wide
+  // windows are apart cannot distort each other, so one round removes the worst of each group.
+  std::vector<std::size_t> kept_now = kept;
+  while (!growing.empty() || !local_candidates.empty()) {
+    std::vector<double> statistic;  // growing, then local_candidates
+    for (const std::size_t c : growing) {
+      weights[c] = 0.0;
       Result<OptimizeResult> without = optimize(graph, with->poses, weights, full);
-      weights[remaining[i]] = 1.0;
+      weights[c] = 1.0;
       if (!without.ok()) return without.status();
-      const double statistic = std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
-      if (out.global_statistic.size() < out.candidates.size()) {
-        out.global_statistic.push_back(statistic);  // the first round's
-      }
-      if (statistic > worst_statistic) {
-        worst_statistic = statistic;
-        worst = i;
+      statistic.push_back(std::max(0.0, 2.0 * (with->final_cost - without->final_cost)));
+    }
+    Result<std::vector<double>> local_statistic =
+        windowed_leave_one_out(graph, with->poses, kept_now, local_candidates, local);
+    if (!local_statistic.ok()) return local_statistic.status();
+    statistic.insert(statistic.end(), local_statistic->begin(), local_statistic->end());
+    if (out.statistic.empty()) out.statistic = statistic;  // the first round's
+    // Each candidate against its own threshold; the worst is the farthest above it.
+    std::vector<double> excess(statistic.size());
+    for (std::size_t i = 0; i < statistic.size(); ++i) {
+      excess[i] = statistic[i] / (i < growing.size() ? out.threshold : out.local_threshold);
+    }
+    std::vector<std::size_t> order(statistic.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return excess[a] > excess[b]; });
+    if (order.empty() || excess[order[0]] <= 1.0) break;
+    std::vector<std::size_t> removed;  // positions in growing + local_candidates
+    if (order[0] < growing.size()) {
+      removed.push_back(order[0]);
+    } else {
+      for (const std::size_t i : order) {
+        if (excess[i] <= 1.0) break;
+        if (i < growing.size()) continue;
+        const std::size_t c = local_candidates[i - growing.size()];
+        bool apart = true;
+        for (const std::size_t r : removed) {
+          apart = apart &&
+                  windows_apart(graph.edges[c], graph.edges[local_candidates[r - growing.size()]],
+                                params.wide_window);
+        }
+        if (apart) removed.push_back(i);
       }
     }
-    if (worst_statistic <= out.threshold) break;
-    out.rejected.push_back(remaining[worst]);
-    weights[remaining[worst]] = 0.0;
-    remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(worst));
+    std::vector<bool> gone(statistic.size(), false);
+    for (const std::size_t i : removed) {
+      gone[i] = true;
+      const std::size_t c = i < growing.size() ? growing[i] : local_candidates[i - growing.size()];
+      out.rejected.push_back(c);
+      weights[c] = 0.0;
+      kept_now.erase(std::find(kept_now.begin(), kept_now.end(), c));
+    }
+    std::vector<std::size_t> still_growing, still_local;
+    for (std::size_t i = 0; i < statistic.size(); ++i) {
+      if (gone[i]) continue;
+      if (i < growing.size()) {
+        still_growing.push_back(growing[i]);
+      } else {
+        still_local.push_back(local_candidates[i - growing.size()]);
+      }
+    }
+    growing = std::move(still_growing);
+    local_candidates = std::move(still_local);
     with = optimize(graph, with->poses, weights, full);
     if (!with.ok()) return with.status();
   }

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 namespace concord::pose_graph {
@@ -31,6 +32,26 @@ geometry::Matrix6d covariance_of(const io::Matrix6d& info, const std::vector<int
 double chi2_999(int dof) { return dof == 3 ? 16.266236196238129 : 22.457744484825323; }
 
 double chi2_median(int dof) { return dof == 3 ? 2.3659738843753377 : 5.3481206274471802; }
+
+double chi2_upper_quantile(int dof, double tail) {
+  // Survival functions: d = 3: erfc(sqrt(x/2)) + sqrt(2x/pi) e^(-x/2); d = 6: e^(-x/2) (1 + x/2 +
+  // x^2/8). Both fall monotonically from 1 at x = 0; written without 1 - CDF, so tiny tails keep
+  // their precision.
+  const auto survival = [dof](double x) {
+    if (dof == 3) {
+      return std::erfc(std::sqrt(0.5 * x)) +
+             std::sqrt(2.0 * x / std::numbers::pi) * std::exp(-0.5 * x);
+    }
+    return std::exp(-0.5 * x) * (1.0 + 0.5 * x + 0.125 * x * x);
+  };
+  double lo = 0.0, hi = 1.0;
+  while (survival(hi) > tail && hi < 1e4) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (survival(mid) > tail ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph,
                                                           double threshold) {

@@ -23,6 +23,12 @@
 
 namespace concord::pose_graph {
 
+// The edge weights of the cost a solution was kept under: odometry and the kept loop closures 1,
+// every other edge 0 (optimize()'s `weights`). Fails when `kept` names an edge that is not a loop
+// closure.
+Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
+                                              const std::vector<std::size_t>& kept);
+
 struct LeaveOneOutParams {
   std::size_t window = 20;  // poses on each side of each endpoint re-optimised
   int max_iterations = 100;
@@ -36,8 +42,15 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
                                                    const std::vector<Eigen::Isometry3d>& poses,
                                                    const std::vector<std::size_t>& kept,
                                                    const LeaveOneOutParams& params);
+// The same for `tested` only (a subset of `kept`, which still defines the cost), in its order.
+Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
+                                                   const std::vector<Eigen::Isometry3d>& poses,
+                                                   const std::vector<std::size_t>& kept,
+                                                   const std::vector<std::size_t>& tested,
+                                                   const LeaveOneOutParams& params);
 
-// The closure audit: finds kept closures that the graph absorbs by bending a long stretch of the
+// The closure audit: finds kept closures that the rest of the graph refutes once its noise is
+// calibrated from the data, including those it absorbs by bending a long stretch of the
 // trajectory, which no test at the stated noise refutes (docs/results.md, w20000).
 //   0. the solution is first optimised to convergence (odometry and kept closures);
 //   1. the windowed statistic of every kept closure at `window` and at `wide_window`: a correct
@@ -45,25 +58,40 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
 //   2. the correct closures' scale, calibrated from the data: s = median(statistic at `window`)
 //      / median of chi^2(d) (files state their noise loosely: w20000's closures are 10-20x more
 //      precise than stated);
-//   3. a closure whose statistic grows by more than the median statistic is a candidate; the
-//      candidates get the exact (global) leave-one-out statistic, and the worst is rejected when
-//      it exceeds s chi^2_d(0.999), the correct closures' 99.9% point on the calibrated scale;
-//      then the graph is re-optimised without it and the rest are tested again (a wrong closure
-//      raises the statistics of the correct ones near it), until none exceeds the threshold.
+//   3. candidates: a closure whose statistic grows by more than the median statistic, judged
+//      by its exact (global) leave-one-out statistic against s chi^2_d(0.999), the correct
+//      closures' 99.9% point on the calibrated scale (few closures grow); and one that does not
+//      grow, judged by its statistic at `wide_window` (its response is local, so that is its
+//      exact statistic) against the family-wise threshold s chi^2_d(1 - 0.001 / N), N the kept
+//      closures (every one of them is tested this way);
+//   4. one-at-a-time deletion: the candidate farthest above its threshold is rejected, the
+//      graph re-optimised without it and the rest tested again (a wrong closure raises the
+//      statistics of the correct ones near it), until none exceeds its threshold. When the worst
+//      is local, every local candidate above the threshold whose wide windows are apart from
+//      those already taken in that round goes with it (they cannot distort each other).
 struct ClosureAuditParams {
   std::size_t window = 20;
   std::size_t wide_window = 80;
   int max_iterations = 100;  // per local solve; the global ones use 10x
+  // solve_pose_graph runs the audit again on the re-optimised solution while it removes
+  // closures, at most this many times in all.
+  int max_rounds = 3;
   std::optional<RobustLoss> loop_closure_loss;
   Status validate() const;
 };
 
 struct ClosureAudit {
-  std::vector<std::size_t> candidates;   // edges whose statistic grew with the window
-  std::vector<double> global_statistic;  // of each candidate, at the given solution
-  std::vector<std::size_t> rejected;     // edges, ascending
-  double scale = 0.0;                    // s above
-  double threshold = 0.0;                // s chi^2_d(0.999)
+  // Candidate edges: the `growing` ones whose statistic grew with the window first, then those
+  // whose wide-window statistic exceeded the threshold.
+  std::vector<std::size_t> candidates;
+  std::size_t growing = 0;
+  // Of each candidate at the given solution: the exact statistic of a growing one, the
+  // wide-window one of the others.
+  std::vector<double> statistic;
+  std::vector<std::size_t> rejected;  // edges, ascending
+  double scale = 0.0;                 // s above
+  double threshold = 0.0;             // s chi^2_d(0.999), for the growing candidates
+  double local_threshold = 0.0;       // s chi^2_d(1 - 0.001 / N), for the others
   double seconds = 0.0;
 };
 

@@ -28,6 +28,10 @@ namespace concord::pose_graph {
 double chi2_999(int dof);
 // The median of chi^2 for d = 3 or 6 degrees of freedom.
 double chi2_median(int dof);
+// The x with P(chi^2_d > x) = tail, d = 3 or 6, tail in (0, 1): from the closed-form survival
+// functions of those two degrees of freedom, solved by bisection (to far smaller tails than the
+// fixed quantiles above: a family-wise level over thousands of closures).
+double chi2_upper_quantile(int dof, double tail);
 
 class LoopClosureInvariant final : public PairwiseInvariant {
  public:
