@@ -161,7 +161,6 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["clique_nodes"] = solution->clique_nodes;
     }
     if (params.audit) {
-      out["audit_rounds"] = solution->audit_rounds;
       out["audit_candidates"] = solution->audit_candidates;
       out["audit_growing"] = solution->audit_growing;
       out["audit_rejected"] = io::Json::array_of(solution->audit_rejected);
@@ -180,10 +179,9 @@ int run_posegraph(const PoseGraphArgs& args) {
             << opt.iterations << " iterations, cost " << opt.initial_cost << " -> "
             << opt.final_cost << ", " << fixed(seconds, 3) << " s\n";
   if (params.audit) {
-    std::cout << "closure audit: " << solution->audit_rounds << " round(s), "
-              << solution->audit_candidates << " closures tested (" << solution->audit_growing
-              << " globally), " << solution->audit_rejected.size() << " removed ("
-              << fixed(solution->audit_seconds, 1) << " s)\n";
+    std::cout << "closure audit: " << solution->audit_candidates << " closures tested ("
+              << solution->audit_growing << " globally), " << solution->audit_rejected.size()
+              << " removed (" << fixed(solution->audit_seconds, 1) << " s)\n";
   }
   if (args.inject > 0) {
     std::cout << "precision " << fixed(precision, 3) << ", recall " << fixed(recall, 3)

@@ -552,10 +552,6 @@ TEST(LeaveOneOut, BadInputIsAnError) {
             StatusCode::kInvalidArgument);  // past the edges
   EXPECT_EQ(audit_closures(g, {}, g.loop_closures, audit).status().code(),
             StatusCode::kInvalidArgument);
-  ClosureAuditParams no_rounds;
-  no_rounds.max_rounds = 0;
-  EXPECT_EQ(audit_closures(g, s.truth, g.loop_closures, no_rounds).status().code(),
-            StatusCode::kInvalidArgument);
   EXPECT_EQ(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, {g.loop_closures[1]}, params)
                 .status()
                 .code(),

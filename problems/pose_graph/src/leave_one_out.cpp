@@ -159,7 +159,6 @@ Status ClosureAuditParams::validate() const {
     return invalid_argument("closure audit: need 1 <= window < wide_window");
   }
   if (max_iterations < 1) return invalid_argument("closure audit max_iterations must be >= 1");
-  if (max_rounds < 1) return invalid_argument("closure audit max_rounds must be >= 1");
   if (loop_closure_loss) return loop_closure_loss->validate();
   return ok_status();
 }

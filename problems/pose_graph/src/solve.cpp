@@ -137,40 +137,34 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     return ok_status();
   };
   if (Status s = finish(); !s.ok()) return s;
-  // The audit repeats on each re-optimised solution while it removes closures: a removed
-  // wrong closure unbends its stretch of the trajectory, which can raise the statistic of
-  // another that the two had absorbed together.
-  for (int round = 0; params.audit && round < params.audit->max_rounds && !out.kept.empty();
-       ++round) {
+  if (params.audit && !out.kept.empty()) {
     ClosureAuditParams audit = *params.audit;
     audit.loop_closure_loss = optimize.loop_closure_loss;
     Result<ClosureAudit> result = audit_closures(graph, out.poses, out.kept, audit);
     if (!result.ok()) return result.status();
-    out.audit_rounds = round + 1;
-    out.audit_candidates += result->candidates.size();
-    out.audit_growing += result->growing;
-    out.audit_rejected.insert(out.audit_rejected.end(), result->rejected.begin(),
-                              result->rejected.end());
-    std::sort(out.audit_rejected.begin(), out.audit_rejected.end());
-    out.audit_seconds += result->seconds;
+    out.audit_candidates = result->candidates.size();
+    out.audit_growing = result->growing;
+    out.audit_rejected = result->rejected;
+    out.audit_seconds = result->seconds;
     out.rejection_seconds += result->seconds;
-    if (result->rejected.empty()) break;
-    // The final optimisation again, from the initial guess as the strategy's own, on the
-    // closures kept minus the rejected ones. Not from the audited solution: the removed
-    // closures had bent stretches of it that the optimiser does not unbend from there (w20000
-    // at 10%: converged 109 m from the outlier-free optimum); and not with the closures the
-    // kernel distrusted put back (from there it let 16 wrong ones in again).
-    std::vector<std::size_t> left;
-    for (const std::size_t c : out.kept) {
-      if (!std::binary_search(result->rejected.begin(), result->rejected.end(), c)) {
-        left.push_back(c);
+    if (!result->rejected.empty()) {
+      // The final optimisation again, from the initial guess as the strategy's own, on the
+      // closures kept minus the rejected ones. Not from the audited solution: the removed
+      // closures had bent stretches of it that the optimiser does not unbend from there (w20000
+      // at 10%: converged 109 m from the outlier-free optimum); and not with the closures the
+      // kernel distrusted put back (from there it let 16 wrong ones in again).
+      std::vector<std::size_t> left;
+      for (const std::size_t c : out.kept) {
+        if (!std::binary_search(result->rejected.begin(), result->rejected.end(), c)) {
+          left.push_back(c);
+        }
       }
+      for (const std::size_t c : graph.loop_closures) weights[c] = 0.0;
+      for (const std::size_t c : left) weights[c] = 1.0;
+      candidates = std::move(left);
+      poses = graph.initial;
+      if (Status s = finish(); !s.ok()) return s;
     }
-    for (const std::size_t c : graph.loop_closures) weights[c] = 0.0;
-    for (const std::size_t c : left) weights[c] = 1.0;
-    candidates = std::move(left);
-    poses = graph.initial;
-    if (Status s = finish(); !s.ok()) return s;
   }
   out.seconds = since(start);
   return out;

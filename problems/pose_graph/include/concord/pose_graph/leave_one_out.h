@@ -73,9 +73,6 @@ struct ClosureAuditParams {
   std::size_t window = 20;
   std::size_t wide_window = 80;
   int max_iterations = 100;  // per local solve; the global ones use 10x
-  // solve_pose_graph runs the audit again on the re-optimised solution while it removes
-  // closures, at most this many times in all.
-  int max_rounds = 3;
   std::optional<RobustLoss> loop_closure_loss;
   Status validate() const;
 };

@@ -35,9 +35,8 @@ struct SolveParams {
   int threads = 1;
   OptimizeParams optimize;
   // After the strategy: the closure audit (leave_one_out.h) on the kept closures, those it
-  // rejects removed and the graph re-optimised, repeated on the new solution while it removes
-  // closures (ClosureAuditParams::max_rounds). Off by default (it costs two windowed
-  // re-optimisations per kept closure and one full one per growing candidate, per round).
+  // rejects removed and the graph re-optimised. Off by default (it costs two windowed
+  // re-optimisations per kept closure and one full one per growing candidate and round).
   std::optional<ClosureAuditParams> audit;
   Status validate() const;
 };
@@ -52,10 +51,9 @@ struct Solution {
   std::size_t clique_upper_bound = 0;  // on the number of mutually consistent closures
   std::uint64_t clique_nodes = 0;
   int gnc_iterations = 0;
-  int audit_rounds = 0;                     // audits run (SolveParams::audit max_rounds)
-  std::size_t audit_candidates = 0;         // closures the audits tested (ClosureAudit), summed
+  std::size_t audit_candidates = 0;         // closures the audit tested (ClosureAudit)
   std::size_t audit_growing = 0;            // of them, tested globally (grew with the window)
-  std::vector<std::size_t> audit_rejected;  // closures they removed (edges, ascending)
+  std::vector<std::size_t> audit_rejected;  // closures it removed (edges, ascending)
   double audit_seconds = 0.0;
   double rejection_seconds = 0.0, seconds = 0.0;
 };
