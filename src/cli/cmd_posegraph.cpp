@@ -225,9 +225,9 @@ void add_posegraph_command(CLI::App& app, Action& action) {
                   "are off, as w100's)")
       ->capture_default_str();
   cmd->add_flag("--audit-closures", args->audit_closures,
-                "After the strategy, remove kept closures that the graph absorbs by bending a "
-                "long stretch of the trajectory (windowed and global leave-one-out tests, "
-                "calibrated on the kept closures)");
+                "After the strategy, remove kept closures that the rest of the graph refutes, "
+                "including those it absorbs by bending a long stretch of the trajectory "
+                "(windowed and global leave-one-out tests, calibrated on the kept closures)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_posegraph(*args); }; });
 }
