@@ -4,11 +4,14 @@
 // M-estimator").
 //
 //   build/bin/radar_pairs [--seeds N] [--frames-apart K] [--strategies S1,S2,...] [--stages]
-//                         [--repeat R]
+//                         [--repeat R] [--association-sigma S]
 //
 // --repeat R registers every pair R times and keeps each stage's fastest run (the result is the
 // same every time: registration is deterministic), which takes most of a shared machine's noise
 // out of the ms columns; the simulation, not the registration, is most of the run time otherwise.
+//
+// --association-sigma S sets GicpParams::association_sigma_m (the mahalanobis invariant's
+// association term, default 0.25 m) for every strategy.
 //
 // --stages adds a table of where each strategy's time goes (medians over the pairs): preparing
 // both clouds, association, consistency graph, clique, Ceres solves, ICP iterations, with the
@@ -75,6 +78,7 @@ double mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   int seeds = 5, apart = 3, repeat = 1;
+  double association_sigma = radar_gicp::GicpParams{}.association_sigma_m;
   bool stages = false;
   std::string strategy_list;
   for (int i = 1; i < argc; ++i) {
@@ -93,6 +97,8 @@ int main(int argc, char** argv) {
       apart = std::atoi(argv[++i]);
     } else if (a == "--repeat") {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--association-sigma") {
+      association_sigma = std::atof(argv[++i]);
     } else if (a == "--strategies") {
       strategy_list = argv[++i];
     } else {
@@ -176,6 +182,7 @@ int main(int argc, char** argv) {
           radar_gicp::GicpParams gp;
           gp.strategy = *RejectionStrategy::parse(s);
           gp.max_correspondence_distance_m = 2.0;
+          gp.association_sigma_m = association_sigma;
           radar_gicp::GicpResult res = radar_gicp::align(*source, *target, guess, gp);
           for (int r = 1; r < repeat; ++r) {
             const radar_gicp::GicpTimings again =
