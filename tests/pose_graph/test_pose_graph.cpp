@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string>
 
 #include "concord/core/random.h"
 #include "concord/geometry/se3.h"
@@ -567,6 +568,37 @@ TEST(LeaveOneOut, BadInputIsAnError) {
 namespace concord::pose_graph {
 namespace {
 
+// The graph's closure from `from` to `to`, moved by `offset` (tangent space) from the truth.
+io::PoseGraphEdge wrong_closure(const Synthetic& s, std::size_t from, std::size_t to,
+                                const geometry::Vector6d& offset) {
+  io::PoseGraphEdge wrong = s.data.edges.back();
+  wrong.from = static_cast<long long>(from);
+  wrong.to = static_cast<long long>(to);
+  wrong.measurement = s.truth[from].inverse() * s.truth[to] * geometry::se3_exp(offset);
+  return wrong;
+}
+
+// Through solve_pose_graph: the default strategy keeps `wrong_edge`, with the audit it does not,
+// and it keeps every other closure it kept without the audit.
+void expect_audit_removes_only(const PoseGraph& g, std::size_t wrong_edge,
+                               const std::string& label) {
+  SolveParams solve;
+  solve.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+  const Result<Solution> plain = solve_pose_graph(g, solve);
+  solve.audit = ClosureAuditParams{};
+  const Result<Solution> audited = solve_pose_graph(g, solve);
+  ASSERT_TRUE(plain.ok() && audited.ok()) << label;
+  EXPECT_TRUE(std::binary_search(plain->kept.begin(), plain->kept.end(), wrong_edge))
+      << label << ": the strategy alone keeps it, the case the audit is for";
+  EXPECT_FALSE(std::binary_search(audited->kept.begin(), audited->kept.end(), wrong_edge)) << label;
+  for (const std::size_t c : plain->kept) {
+    if (c != wrong_edge) {
+      EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c))
+          << label << ": correct closure " << c;
+    }
+  }
+}
+
 // A graph whose file states its noise 10x looser than it is (as w20000's), with one wrong
 // closure joining poses far apart that the stated model admits (PCM + Cauchy keep it): the audit
 // removes it and no correct closure. Without the wrong closure it removes nothing.
@@ -578,13 +610,9 @@ TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
     for (const bool add_wrong : {false, true}) {
       io::PoseGraphData data = s.data;
       if (add_wrong) {
-        io::PoseGraphEdge wrong = data.edges.back();
-        wrong.from = 10;
-        wrong.to = 290;
         geometry::Vector6d offset = geometry::Vector6d::Zero();
         offset << 2.0, -1.0, 0.0, 0.0, 0.0, 0.1;
-        wrong.measurement = s.truth[10].inverse() * s.truth[290] * geometry::se3_exp(offset);
-        data.edges.push_back(wrong);
+        data.edges.push_back(wrong_closure(s, 10, 290, offset));
       }
       const PoseGraph g = *make_pose_graph(data);
       OptimizeParams full;
@@ -608,31 +636,10 @@ TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
       const std::size_t wrong_edge = g.edges.size() - 1;
       ASSERT_EQ(audit->rejected.size(), 1u) << (planar ? "2D" : "3D");
       EXPECT_EQ(audit->rejected[0], wrong_edge);
-      // Through solve_pose_graph: the default strategy with the audit keeps every correct
-      // closure it kept without it, and not the wrong one.
-      SolveParams solve;
-      solve.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
-      const Result<Solution> plain = solve_pose_graph(g, solve);
-      solve.audit = ClosureAuditParams{};
-      const Result<Solution> audited = solve_pose_graph(g, solve);
-      ASSERT_TRUE(plain.ok() && audited.ok());
-      EXPECT_TRUE(std::binary_search(plain->kept.begin(), plain->kept.end(), wrong_edge))
-          << "the strategy alone keeps it: the case the audit is for";
-      EXPECT_FALSE(std::binary_search(audited->kept.begin(), audited->kept.end(), wrong_edge));
-      for (const std::size_t c : plain->kept) {
-        if (c != wrong_edge) {
-          EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c)) << c;
-        }
-      }
+      expect_audit_removes_only(g, wrong_edge, planar ? "2D" : "3D");
     }
   }
 }
-
-}  // namespace
-}  // namespace concord::pose_graph
-
-namespace concord::pose_graph {
-namespace {
 
 // A wrong closure over a short loop, offset by ~18 real sigmas but inside the stated (10x too
 // loose) noise, so PCM + Cauchy keep it: the graph cannot absorb it far away, so its statistic
@@ -642,24 +649,19 @@ TEST(ClosureAudit, RemovesALocallyRefutedWrongClosure) {
   for (const bool planar : {true, false}) {
     Synthetic s = make_synthetic(300, 40, planar, 37);
     for (io::PoseGraphEdge& e : s.data.edges) e.information *= 0.01;  // stated sigma 10x
-    io::PoseGraphEdge wrong = s.data.edges.back();
-    wrong.from = 150;
-    wrong.to = 156;
     geometry::Vector6d offset = geometry::Vector6d::Zero();
     offset << 0.8, 0.4, 0.0, 0.0, 0.0, 0.05;
-    wrong.measurement = s.truth[150].inverse() * s.truth[156] * geometry::se3_exp(offset);
-    s.data.edges.push_back(wrong);
+    s.data.edges.push_back(wrong_closure(s, 150, 156, offset));
     const PoseGraph g = *make_pose_graph(s.data);
     const std::size_t wrong_edge = g.edges.size() - 1;
+    const RejectionStrategy strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
     SolveParams solve;
-    solve.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+    solve.strategy = strategy;
     const Result<Solution> plain = solve_pose_graph(g, solve);
     ASSERT_TRUE(plain.ok()) << plain.status().to_string();
-    ASSERT_TRUE(std::binary_search(plain->kept.begin(), plain->kept.end(), wrong_edge))
-        << "the strategy alone keeps it: the case the audit is for";
 
     ClosureAuditParams params;
-    params.loop_closure_loss = loop_closure_loss(solve.strategy, g);
+    params.loop_closure_loss = loop_closure_loss(strategy, g);
     const Result<ClosureAudit> audit = audit_closures(g, plain->poses, plain->kept, params);
     ASSERT_TRUE(audit.ok()) << audit.status().to_string();
     ASSERT_EQ(audit->rejected, std::vector<std::size_t>{wrong_edge}) << (planar ? "2D" : "3D");
@@ -669,17 +671,9 @@ TEST(ClosureAudit, RemovesALocallyRefutedWrongClosure) {
         << "a local candidate, not one that grew with the window";
     ASSERT_EQ(audit->statistic.size(), audit->candidates.size());
     EXPECT_GT(audit->statistic[static_cast<std::size_t>(at - audit->candidates.begin())],
-              audit->threshold);
-
-    solve.audit = ClosureAuditParams{};
-    const Result<Solution> audited = solve_pose_graph(g, solve);
-    ASSERT_TRUE(audited.ok());
-    EXPECT_FALSE(std::binary_search(audited->kept.begin(), audited->kept.end(), wrong_edge));
-    for (const std::size_t c : plain->kept) {
-      if (c != wrong_edge) {
-        EXPECT_TRUE(std::binary_search(audited->kept.begin(), audited->kept.end(), c)) << c;
-      }
-    }
+              audit->local_threshold);
+    EXPECT_GT(audit->local_threshold, audit->threshold) << "family-wise: above the per-closure";
+    expect_audit_removes_only(g, wrong_edge, planar ? "2D" : "3D");
   }
 }
 
