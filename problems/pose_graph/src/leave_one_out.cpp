@@ -204,82 +204,77 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   // long stretch of the graph: only the exact (global) statistic judges it. One that does not
   // grow has its whole response inside the wide window, so the statistic there is the exact one
   // already, and it is a candidate when that exceeds the local threshold.
-  std::vector<std::size_t> growing, local_candidates;
+  struct Candidate {
+    std::size_t edge;
+    bool grows;  // judged by the exact statistic against `threshold`, else locally
+  };
+  std::vector<Candidate> remaining;  // the growing ones first, as out.candidates
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    if ((*wide)[i] - (*narrow)[i] > typical) {
-      growing.push_back(kept[i]);
-    } else if ((*wide)[i] > out.local_threshold) {
-      local_candidates.push_back(kept[i]);
+    if ((*wide)[i] - (*narrow)[i] > typical) remaining.push_back({kept[i], true});
+  }
+  out.growing = remaining.size();
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    if ((*wide)[i] - (*narrow)[i] <= typical && (*wide)[i] > out.local_threshold) {
+      remaining.push_back({kept[i], false});
     }
   }
-  out.candidates = growing;
-  out.candidates.insert(out.candidates.end(), local_candidates.begin(), local_candidates.end());
-  out.growing = growing.size();
+  for (const Candidate& c : remaining) out.candidates.push_back(c.edge);
   // One wrong closure distorts the closures near it, so several can exceed the threshold while
   // only one is wrong: remove the worst, re-optimise, test the remaining candidates again (the
   // classic one-at-a-time outlier deletion), until none exceeds it. Local candidates whose wide
   // windows are apart cannot distort each other, so one round removes the worst of each group.
   std::vector<std::size_t> kept_now = kept;
-  while (!growing.empty() || !local_candidates.empty()) {
-    std::vector<double> statistic;  // growing, then local_candidates
-    for (const std::size_t c : growing) {
-      weights[c] = 0.0;
-      Result<OptimizeResult> without = optimize(graph, with->poses, weights, full);
-      weights[c] = 1.0;
-      if (!without.ok()) return without.status();
-      statistic.push_back(std::max(0.0, 2.0 * (with->final_cost - without->final_cost)));
+  while (!remaining.empty()) {
+    std::vector<std::size_t> local_edges;
+    for (const Candidate& c : remaining) {
+      if (!c.grows) local_edges.push_back(c.edge);
     }
     Result<std::vector<double>> local_statistic =
-        windowed_leave_one_out(graph, with->poses, kept_now, local_candidates, local);
+        windowed_leave_one_out(graph, with->poses, kept_now, local_edges, local);
     if (!local_statistic.ok()) return local_statistic.status();
-    statistic.insert(statistic.end(), local_statistic->begin(), local_statistic->end());
-    if (out.statistic.empty()) out.statistic = statistic;  // the first round's
-    // Each candidate against its own threshold; the worst is the farthest above it.
-    std::vector<double> excess(statistic.size());
-    for (std::size_t i = 0; i < statistic.size(); ++i) {
-      excess[i] = statistic[i] / (i < growing.size() ? out.threshold : out.local_threshold);
+    // Each candidate's statistic, and how far it is above its own threshold.
+    std::vector<double> statistic(remaining.size()), excess(remaining.size());
+    for (std::size_t i = 0, next_local = 0; i < remaining.size(); ++i) {
+      if (remaining[i].grows) {
+        weights[remaining[i].edge] = 0.0;
+        Result<OptimizeResult> without = optimize(graph, with->poses, weights, full);
+        weights[remaining[i].edge] = 1.0;
+        if (!without.ok()) return without.status();
+        statistic[i] = std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
+      } else {
+        statistic[i] = (*local_statistic)[next_local++];
+      }
+      excess[i] = statistic[i] / (remaining[i].grows ? out.threshold : out.local_threshold);
     }
-    std::vector<std::size_t> order(statistic.size());
+    if (out.statistic.empty()) out.statistic = statistic;  // the first round's
+    std::vector<std::size_t> order(remaining.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return excess[a] > excess[b]; });
-    if (order.empty() || excess[order[0]] <= 1.0) break;
-    std::vector<std::size_t> removed;  // positions in growing + local_candidates
-    if (order[0] < growing.size()) {
-      removed.push_back(order[0]);
+    if (excess[order[0]] <= 1.0) break;
+    std::vector<std::size_t> removed;  // edges
+    if (remaining[order[0]].grows) {
+      removed.push_back(remaining[order[0]].edge);
     } else {
       for (const std::size_t i : order) {
         if (excess[i] <= 1.0) break;
-        if (i < growing.size()) continue;
-        const std::size_t c = local_candidates[i - growing.size()];
+        if (remaining[i].grows) continue;
+        const std::size_t c = remaining[i].edge;
         bool apart = true;
         for (const std::size_t r : removed) {
-          apart = apart &&
-                  windows_apart(graph.edges[c], graph.edges[local_candidates[r - growing.size()]],
-                                params.wide_window);
+          apart = apart && windows_apart(graph.edges[c], graph.edges[r], params.wide_window);
         }
-        if (apart) removed.push_back(i);
+        if (apart) removed.push_back(c);
       }
     }
-    std::vector<bool> gone(statistic.size(), false);
-    for (const std::size_t i : removed) {
-      gone[i] = true;
-      const std::size_t c = i < growing.size() ? growing[i] : local_candidates[i - growing.size()];
+    for (const std::size_t c : removed) {
       out.rejected.push_back(c);
       weights[c] = 0.0;
       kept_now.erase(std::find(kept_now.begin(), kept_now.end(), c));
     }
-    std::vector<std::size_t> still_growing, still_local;
-    for (std::size_t i = 0; i < statistic.size(); ++i) {
-      if (gone[i]) continue;
-      if (i < growing.size()) {
-        still_growing.push_back(growing[i]);
-      } else {
-        still_local.push_back(local_candidates[i - growing.size()]);
-      }
-    }
-    growing = std::move(still_growing);
-    local_candidates = std::move(still_local);
+    std::erase_if(remaining, [&](const Candidate& c) {
+      return std::find(removed.begin(), removed.end(), c.edge) != removed.end();
+    });
     with = optimize(graph, with->poses, weights, full);
     if (!with.ok()) return with.status();
   }
