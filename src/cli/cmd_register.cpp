@@ -1,8 +1,10 @@
 // `concord register --source A --target B [--method gicp|gicp-pcm|pcl-gicp] [--strategy STR]
 //  [--cost gicp|point-to-plane|point-to-point]
-//  [--voxel LEAF_M] [--max-correspondence-distance M] [--neighbors K] [--initial FILE] [--json]`
+//  [--voxel LEAF_M] [--max-correspondence-distance M] [--neighbors K] [--initial FILE]
+//  [--export-graphs DIR] [--json]`
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +12,7 @@
 #include "cli_common.h"
 #include "concord/geometry/se3.h"
 #include "concord/geometry/voxel_grid.h"
+#include "concord/io/dimacs.h"
 #include "concord/io/pcd.h"
 #include "concord/io/scan_io.h"
 #include "concord/radar_gicp/gicp.h"
@@ -21,6 +24,7 @@ namespace {
 
 struct RegisterArgs {
   std::string source, target, method = "gicp", strategy, initial, cost = "gicp";
+  std::string export_graphs;  // folder for each ICP iteration's consistency graph (DIMACS)
   double voxel_m = 0.0;
   double max_distance_m = 1.0;
   int neighbors = 10;
@@ -36,6 +40,37 @@ Result<PointCloud> read_cloud(const std::string& path, bool drop_non_finite) {
   if (ext == ".csv") return io::read_csv_scan(path);
   return io::read_bin_scan(path, io::kitti_bin_fields());
 }
+
+// 1-based vertex list, as DIMACS numbers vertices.
+std::string one_based(const std::vector<std::size_t>& vertices) {
+  std::string out;
+  for (const std::size_t v : vertices) out += (out.empty() ? "" : " ") + std::to_string(v + 1);
+  return out;
+}
+
+// Writes each PCM iteration's graph to dir/iteration_NN.clq, with the warm start and the clique
+// found as comments, so that `concord bench-clique --dimacs DIR` or any DIMACS solver can be run
+// on the graphs of a real registration. The first write error is kept in `status`.
+struct GraphExporter {
+  std::string dir, header;
+  std::size_t written = 0;
+  Status status;
+
+  void operator()(const radar_gicp::PcmIterationView& view) {
+    if (!status.ok()) return;
+    char name[32];
+    std::snprintf(name, sizeof name, "iteration_%02d.clq", view.iteration);
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    status = io::write_dimacs(
+        *view.graph, path,
+        {header + ", ICP iteration " + std::to_string(view.iteration),
+         "warm start (" + std::to_string(view.warm_start->size()) +
+             " vertices): " + one_based(*view.warm_start),
+         std::string("clique found") + (view.proven_optimal ? " (proven maximum, " : " (") +
+             std::to_string(view.clique->size()) + " vertices): " + one_based(*view.clique)});
+    written += status.ok() ? 1 : 0;
+  }
+};
 
 Result<Eigen::Isometry3d> read_matrix(const std::string& path) {
   std::ifstream file(path);
@@ -68,6 +103,22 @@ int run_register(const RegisterArgs& args) {
   }
   params.cost = *cost;
   if (Status s = params.validate(); !s.ok()) return report_error(s);
+  auto exporter = std::make_shared<GraphExporter>();
+  if (!args.export_graphs.empty()) {
+    if (args.method == "pcl-gicp" || !params.strategy.pcm) {
+      return report_error(invalid_argument(
+          "--export-graphs needs a strategy with a PCM stage (e.g. --method gicp-pcm)"));
+    }
+    std::error_code error;
+    std::filesystem::create_directories(args.export_graphs, error);
+    if (error) return report_error(io_error(args.export_graphs + ": " + error.message()));
+    exporter->dir = args.export_graphs;
+    exporter->header = "concord register " + args.source + " -> " + args.target + ", " +
+                       params.strategy.to_string();
+    params.pcm_observer = [exporter](const radar_gicp::PcmIterationView& view) {
+      (*exporter)(view);
+    };
+  }
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
   if (!args.initial.empty()) {
     Result<Eigen::Isometry3d> m = read_matrix(args.initial);
@@ -110,6 +161,7 @@ int run_register(const RegisterArgs& args) {
       args.method == "pcl-gicp" ? std::string("pcl-gicp") : params.strategy.to_string();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!exporter->status.ok()) return report_error(exporter->status);
   if (!r.status.ok() && r.status.code() != StatusCode::kNotConverged) return report_error(r.status);
   if (!r.status.ok()) report_warning(r.status.message());
   if (r.degenerate) report_warning("the registration is degenerate: a direction is unconstrained");
@@ -131,6 +183,7 @@ int run_register(const RegisterArgs& args) {
     out["target_points"] = target_points;
     out["seconds"] = seconds;
     out["align_seconds"] = r.timings.total_s;
+    if (!args.export_graphs.empty()) out["exported_graphs"] = exporter->written;
     print_json(out);
     return kExitOk;
   }
@@ -143,6 +196,10 @@ int run_register(const RegisterArgs& args) {
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 4; ++col) std::cout << (col ? " " : "  ") << fixed(m(row, col), 6);
     std::cout << "\n";
+  }
+  if (!args.export_graphs.empty()) {
+    std::cout << exporter->written << " consistency graphs (one per ICP iteration) in "
+              << args.export_graphs << "/\n";
   }
   return kExitOk;
 }
@@ -177,6 +234,9 @@ void add_register_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_flag("--drop-non-finite", args->drop_non_finite,
                 "Drop NaN/Inf points of PCD files (organised clouds) instead of failing");
+  cmd->add_option("--export-graphs", args->export_graphs,
+                  "Write each ICP iteration's consistency graph to DIR/iteration_NN.clq (DIMACS; "
+                  "warm start and clique as comments)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_register(*args); }; });
 }

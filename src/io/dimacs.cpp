@@ -2,9 +2,9 @@
 
 #include <charconv>
 #include <cstring>
-#include <string_view>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace concord::io {
 namespace {
@@ -115,9 +115,11 @@ Result<DimacsGraph> read_dimacs(const std::string& path) {
   return parse_dimacs(buffer.str(), path);
 }
 
-Status write_dimacs(const ConsistencyGraph& graph, const std::string& path) {
+Status write_dimacs(const ConsistencyGraph& graph, const std::string& path,
+                    const std::vector<std::string>& comments) {
   std::ofstream file(path);
   if (!file) return io_error(path + ": cannot open for writing");
+  for (const std::string& comment : comments) file << "c " << comment << '\n';
   file << "p edge " << graph.num_vertices() << ' ' << graph.num_edges() << '\n';
   for (std::size_t u = 0; u < graph.num_vertices(); ++u) {
     for (const std::size_t v : graph.neighbors(u)) {

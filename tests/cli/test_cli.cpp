@@ -13,6 +13,7 @@
 #include <sstream>
 #include <utility>
 
+#include "concord/io/dimacs.h"
 #include "concord/io/json.h"
 #include "concord/io/trajectory.h"
 #include "support/test_support.h"
@@ -303,6 +304,62 @@ TEST(Cli, RegisterTheVelodynePair) {
               "251370668.pcd --cost plane");
   EXPECT_EQ(r.code, 1);
   expect_one_line_error(r, "valid: gicp, point-to-plane, point-to-point");
+}
+
+// The vertices listed after the colon of the exported file's `c <label> ... :` line, 0-based.
+std::vector<std::size_t> listed_vertices(const std::string& text, const std::string& label) {
+  const std::size_t line = text.find("c " + label);
+  EXPECT_NE(line, std::string::npos) << label;
+  if (line == std::string::npos) return {};
+  const std::size_t colon = text.find(':', line);
+  std::istringstream list(text.substr(colon + 1, text.find('\n', line) - colon - 1));
+  std::vector<std::size_t> out;
+  for (std::size_t v; list >> v;) out.push_back(v - 1);
+  return out;
+}
+
+TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
+  const std::string pair = test::shared_data("velodyne_pair/");
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("concord_cli_graphs_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  CliRun r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+                     "251370668.pcd --voxel 0.25 --neighbors 20 --method gicp-pcm --json "
+                     "--export-graphs " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const auto iterations = static_cast<int>(field(j, "iterations").as_number());
+  EXPECT_EQ(field(j, "exported_graphs").as_number(), iterations);
+  for (int it = 0; it < iterations; ++it) {
+    char name[32];
+    std::snprintf(name, sizeof name, "iteration_%02d.clq", it);
+    const std::filesystem::path path = dir / name;
+    Result<io::DimacsGraph> graph = io::read_dimacs(path.string());
+    ASSERT_TRUE(graph.ok()) << graph.status().message();
+    EXPECT_TRUE(graph->warnings.empty());
+    const std::string text = read_file(path);
+    const std::vector<std::size_t> clique = listed_vertices(text, "clique found");
+    EXPECT_TRUE(graph->graph.is_clique(clique)) << name;
+    EXPECT_TRUE(graph->graph.is_clique(listed_vertices(text, "warm start"))) << name;
+    // The exact solver on the file alone, without the registration's warm start, finds a clique
+    // as large: the registration's was maximum.
+    const CliRun solved = run_cli("clique --dimacs " + path.string() + " --json");
+    ASSERT_EQ(solved.code, 0) << solved.err;
+    EXPECT_EQ(field(parse_json_line(solved.out), "omega").as_number(),
+              static_cast<double>(clique.size()))
+        << name;
+    // The last iteration's clique is the registration's inlier set.
+    if (it + 1 == iterations) {
+      EXPECT_EQ(static_cast<double>(clique.size()), field(j, "inliers").as_number());
+    }
+  }
+  std::filesystem::remove_all(dir);
+
+  r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +
+              "251370668.pcd --method gicp --export-graphs " + dir.string());
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "--export-graphs needs a strategy with a PCM stage");
 }
 
 TEST(Cli, PclGicpBaselineOnTheVelodynePair) {

@@ -22,7 +22,8 @@ struct DimacsGraph {
 Result<DimacsGraph> read_dimacs(const std::string& path);
 // Parses DIMACS text; `name` is used in messages in place of a path.
 Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& name);
-// Writes the graph as DIMACS (edges u < v, 1-based).
-Status write_dimacs(const ConsistencyGraph& graph, const std::string& path);
+// Writes the graph as DIMACS (edges u < v, 1-based), each of `comments` first as a `c` line.
+Status write_dimacs(const ConsistencyGraph& graph, const std::string& path,
+                    const std::vector<std::string>& comments = {});
 
 }  // namespace concord::io

@@ -187,6 +187,10 @@ Result<std::vector<Match>> pcm_filter(const std::vector<Match>& matches,
   result.timings.graph_s += selection->graph_seconds;
   result.timings.clique_s += selection->clique_seconds;
   result.clique_time_limits_hit += selection->time_limit_hit ? 1 : 0;
+  if (params.pcm_observer) {
+    params.pcm_observer({result.iterations - 1, &selection->graph, &options.initial_clique,
+                         &selection->kept, selection->proven_optimal});
+  }
   std::vector<Match> kept;
   for (const std::size_t v : selection->kept) kept.push_back(tested[v]);
   memory.tested = std::move(tested);

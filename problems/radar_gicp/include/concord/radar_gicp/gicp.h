@@ -7,9 +7,11 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <vector>
 
+#include "concord/core/consistency_graph.h"
 #include "concord/core/rejection.h"
 #include "concord/core/result.h"
 #include "concord/geometry/kdtree.h"
@@ -69,6 +71,17 @@ struct MotionPrior {
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L, with L^T L = Sigma^-1
 };
 
+// What one ICP iteration's PCM stage saw and chose (GicpParams::pcm_observer): the consistency
+// graph over the tested matches, the warm start handed to the clique solver and the clique it
+// returned (vertex indices of `graph`, ascending). Valid only during the call.
+struct PcmIterationView {
+  int iteration = 0;  // 0-based ICP iteration
+  const ConsistencyGraph* graph = nullptr;
+  const std::vector<std::size_t>* warm_start = nullptr;
+  const std::vector<std::size_t>* clique = nullptr;
+  bool proven_optimal = false;  // the solver proved the clique maximum
+};
+
 struct GicpParams {
   int max_iterations = 30;
   double max_correspondence_distance_m = 1.0;  // association gate
@@ -98,6 +111,9 @@ struct GicpParams {
   bool pcm_warm_start = true;
   double clique_time_limit_s = 0.05;        // per iteration; the best clique so far is used
   std::optional<MotionPrior> motion_prior;  // unset: geometry only (the paper configuration)
+  // Called after every ICP iteration's PCM stage, e.g. to export the graphs for benchmarking
+  // clique solvers on them (`concord register --export-graphs`); unset: nothing is called.
+  std::function<void(const PcmIterationView&)> pcm_observer;
   Status validate() const;
 };
 
