@@ -2,6 +2,8 @@
 // OMEGA.tsv when the folder has one) and on synthetic 3D-registration consistency graphs; prints
 // a table of clique size found, proven?, bound and seconds (and inlier precision/recall for the
 // synthetic graphs, whose inliers are known).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
@@ -9,8 +11,6 @@
 #include <iostream>
 #include <map>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "cli_common.h"
 #include "concord/core/euclidean_invariant.h"
@@ -33,7 +33,8 @@ struct BenchArgs {
   std::vector<std::string> solvers{"exact", "greedy", "kcore"};
   double time_limit_s = 10.0;
   std::uint64_t seed = 1;
-  std::string export_dir;  // write each synthetic graph as DIMACS here (for peer solvers)
+  std::string export_dir;   // write each synthetic graph as DIMACS here (for peer solvers)
+  bool warm_start = false;  // start from each file's `c warm start ...: v1 v2 ...` line
   bool json = false;
 };
 
@@ -69,6 +70,35 @@ std::string check_against(const std::string& known, std::size_t found, bool prov
   if (proven && !lower_bound_only && found != omega) return "BUG:wrong-proof";
   if (found == omega) return "ok";
   return found > omega ? "improves-bound" : "below-omega";
+}
+
+// The 0-based vertices of a file's `c warm start (K vertices): v1 v2 ...` line (1-based, as
+// `concord register --export-graphs` writes it); empty when the file has none.
+Result<std::vector<std::size_t>> warm_start_of(const io::DimacsGraph& graph,
+                                               const std::string& file) {
+  std::vector<std::size_t> out;
+  for (const std::string& comment : graph.comments) {
+    if (comment.rfind("warm start", 0) != 0) continue;
+    const std::size_t colon = comment.find(':');
+    std::istringstream list(colon == std::string::npos ? "" : comment.substr(colon + 1));
+    for (std::string token; list >> token;) {
+      std::size_t v = 0, used = 0;
+      try {
+        v = std::stoul(token, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != token.size() || v < 1 || v > graph.graph.num_vertices()) {
+        return invalid_input(file + ": warm start vertex '" + token + "' is not in 1.." +
+                             std::to_string(graph.graph.num_vertices()));
+      }
+      out.push_back(v - 1);
+    }
+    if (!graph.graph.is_clique(out))
+      return invalid_input(file + ": the warm start is not a clique");
+    return out;
+  }
+  return out;
 }
 
 struct Row {
@@ -113,9 +143,15 @@ int run_bench(const BenchArgs& args) {
       if (args.tier != "all" && tier != args.tier) continue;
       Result<io::DimacsGraph> graph = io::read_dimacs(file.string());
       if (!graph.ok()) return report_error(graph.status());
+      CliqueOptions file_options = options;
+      if (args.warm_start) {
+        Result<std::vector<std::size_t>> start = warm_start_of(*graph, file.string());
+        if (!start.ok()) return report_error(start.status());
+        file_options.initial_clique = std::move(*start);
+      }
       for (const std::string& solver : args.solvers) {
         if (progress) std::cerr << "  " << instance << " / " << solver << " ...\r" << std::flush;
-        const CliqueResult r = solvers::solve_max_clique(graph->graph, solver, options);
+        const CliqueResult r = solvers::solve_max_clique(graph->graph, solver, file_options);
         Row row{instance, tier, it == known.end() ? "" : it->second.omega, solver, ""};
         row.vertices = graph->graph.num_vertices();
         row.edges = graph->graph.num_edges();
@@ -123,9 +159,9 @@ int run_bench(const BenchArgs& args) {
         row.upper_bound = r.upper_bound;
         row.proven = r.proven_optimal;
         row.seconds = r.seconds;
-        row.check = !graph->graph.is_clique(r.vertices) ? "BUG:not-a-clique"
-                                                        : check_against(row.known, row.found,
-                                                                        row.proven);
+        row.check = !graph->graph.is_clique(r.vertices)
+                        ? "BUG:not-a-clique"
+                        : check_against(row.known, row.found, row.proven);
         rows.push_back(row);
       }
     }
@@ -220,9 +256,8 @@ int run_bench(const BenchArgs& args) {
       std::cout << "total " << solver << ": " << fixed(seconds, 3) << " s\n";
     }
   }
-  const bool any_bug = std::any_of(rows.begin(), rows.end(), [](const Row& r) {
-    return r.check.rfind("BUG", 0) == 0;
-  });
+  const bool any_bug = std::any_of(rows.begin(), rows.end(),
+                                   [](const Row& r) { return r.check.rfind("BUG", 0) == 0; });
   return any_bug ? report_error("a solver returned an invalid or wrong result (see 'check')")
                  : kExitOk;
 }
@@ -239,21 +274,27 @@ void add_bench_clique_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_flag("--synthetic", args->synthetic,
                 "Also run synthetic registration graphs (N x outlier ratio)");
-  cmd->add_option("--sizes", args->sizes, "Synthetic N values")->delimiter(',')
+  cmd->add_option("--sizes", args->sizes, "Synthetic N values")
+      ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--outliers", args->outliers, "Synthetic outlier ratios")->delimiter(',')
+  cmd->add_option("--outliers", args->outliers, "Synthetic outlier ratios")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--epsilon", args->epsilon_m, "Euclidean invariant epsilon (m)")
       ->capture_default_str();
   cmd->add_option("--noise", args->noise_sigma_m, "Synthetic inlier noise sigma (m)")
       ->capture_default_str();
-  cmd->add_option("--solvers", args->solvers, "Solvers to run")->delimiter(',')
+  cmd->add_option("--solvers", args->solvers, "Solvers to run")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "Seconds per solve (0 = none)")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the synthetic graphs")->capture_default_str();
   cmd->add_option("--export-dir", args->export_dir,
                   "Write each synthetic graph to DIR/<instance>.clq (to run peer solvers on)");
+  cmd->add_flag("--warm-start", args->warm_start,
+                "Start each solver from the file's 'c warm start ...: v1 v2 ...' line, as "
+                "`concord register --export-graphs` writes it (replays the ICP loop's calls)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_bench(*args); }; });
 }

@@ -13,6 +13,13 @@ namespace {
 class LineTokens {
  public:
   LineTokens(const char* begin, const char* end) : p_(begin), end_(end) {}
+  // The rest of the line after the blanks that follow the last token (no trailing '\r').
+  std::string_view rest() {
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
+    const char* stop = end_;
+    if (stop > p_ && stop[-1] == '\r') --stop;
+    return {p_, static_cast<std::size_t>(stop - p_)};
+  }
   // Next token, or an empty view at the end of the line.
   std::string_view next() {
     while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
@@ -50,7 +57,12 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
     LineTokens tokens(p, line_end);
     p = line_end + 1;
     const std::string_view kind = tokens.next();
-    if (kind.empty() || kind == "c") continue;
+    if (kind.empty()) continue;
+    if (kind == "c") {
+      const std::string_view rest = tokens.rest();
+      out.comments.emplace_back(rest);
+      continue;
+    }
     if (kind == "e") {
       if (!have_problem) return error("edge line before the 'p edge' line");
       std::size_t u = 0, v = 0;

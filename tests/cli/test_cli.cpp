@@ -354,6 +354,28 @@ TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
       EXPECT_EQ(static_cast<double>(clique.size()), field(j, "inliers").as_number());
     }
   }
+  // bench-clique replays the calls from the files' warm starts and finds the same sizes.
+  const CliRun replay =
+      run_cli("bench-clique --dimacs-dir " + dir.string() + " --solvers exact --warm-start --json");
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  const io::Json replayed = parse_json_line(replay.out);
+  const io::Json::Array& rows = field(replayed, "rows").as_array();
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(iterations));
+  for (const io::Json& row : rows) {
+    const std::string text = read_file(dir / (field(row, "instance").as_string() + ".clq"));
+    EXPECT_EQ(field(row, "omega").as_number(),
+              static_cast<double>(listed_vertices(text, "clique found").size()));
+    EXPECT_TRUE(field(row, "proven_optimal").as_bool());
+  }
+  // A warm start naming a vertex the graph does not have is an error naming the file.
+  {
+    std::ofstream bad(dir / "bad.clq");
+    bad << "c warm start (1 vertices): 9\np edge 2 1\ne 1 2\n";
+  }
+  const CliRun bad =
+      run_cli("bench-clique --dimacs-dir " + dir.string() + " --solvers exact --warm-start");
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "bad.clq: warm start vertex '9' is not in 1..2");
   std::filesystem::remove_all(dir);
 
   r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +

@@ -18,6 +18,23 @@ TEST(Dimacs, ParsesEdgesAndComments) {
   EXPECT_TRUE(g->graph.has_edge(0, 2));
   EXPECT_TRUE(g->graph.has_edge(3, 2));
   EXPECT_TRUE(g->warnings.empty());
+  EXPECT_EQ(g->comments, std::vector<std::string>{"a triangle and a pendant"});
+}
+
+TEST(Dimacs, KeepsCommentTextAndWritesComments) {
+  const Result<DimacsGraph> g = parse_dimacs(
+      "c\t  warm start (2 vertices): 1 2  \r\nc\np edge 2 1\nc after the p line\ne 1 2\n", "t");
+  ASSERT_TRUE(g.ok()) << g.status().message();
+  EXPECT_EQ(g->comments,
+            (std::vector<std::string>{"warm start (2 vertices): 1 2  ", "", "after the p line"}));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "concord_comments.clq").string();
+  ASSERT_TRUE(write_dimacs(g->graph, path, {"first", "second: 1 2"}).ok());
+  const Result<DimacsGraph> back = read_dimacs(path);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->comments, (std::vector<std::string>{"first", "second: 1 2"}));
+  EXPECT_EQ(back->graph.num_edges(), 1u);
+  std::remove(path.c_str());
 }
 
 TEST(Dimacs, AcceptsColProblemLine) {

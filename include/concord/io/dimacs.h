@@ -17,6 +17,8 @@ struct DimacsGraph {
   ConsistencyGraph graph;
   std::size_t declared_edges = 0;
   std::vector<std::string> warnings;
+  // The text of each `c` line after the `c` (leading blanks removed), in file order.
+  std::vector<std::string> comments;
 };
 
 Result<DimacsGraph> read_dimacs(const std::string& path);
