@@ -49,8 +49,8 @@ std::string one_based(const std::vector<std::size_t>& vertices) {
 }
 
 // Writes each PCM iteration's graph to dir/iteration_NN.clq, with the warm start and the clique
-// found as comments, so that `concord bench-clique --dimacs DIR` or any DIMACS solver can be run
-// on the graphs of a real registration. The first write error is kept in `status`.
+// found as comments, so that `concord bench-clique --dimacs-dir DIR` or any DIMACS solver can be
+// run on the graphs of a real registration. The first write error is kept in `status`.
 struct GraphExporter {
   std::string dir, header;
   std::size_t written = 0;
