@@ -306,16 +306,18 @@ TEST(Cli, RegisterTheVelodynePair) {
   expect_one_line_error(r, "valid: gicp, point-to-plane, point-to-point");
 }
 
-// The vertices listed after the colon of the exported file's `c <label> ... :` line, 0-based.
-std::vector<std::size_t> listed_vertices(const std::string& text, const std::string& label) {
-  const std::size_t line = text.find("c " + label);
-  EXPECT_NE(line, std::string::npos) << label;
-  if (line == std::string::npos) return {};
-  const std::size_t colon = text.find(':', line);
-  std::istringstream list(text.substr(colon + 1, text.find('\n', line) - colon - 1));
-  std::vector<std::size_t> out;
-  for (std::size_t v; list >> v;) out.push_back(v - 1);
-  return out;
+// The vertices listed after the colon of the exported file's `c <label> ...: v1 v2 ...` line,
+// 0-based.
+std::vector<std::size_t> listed_vertices(const io::DimacsGraph& graph, const std::string& label) {
+  for (const std::string& comment : graph.comments) {
+    if (comment.rfind(label, 0) != 0) continue;
+    std::istringstream list(comment.substr(comment.find(':') + 1));
+    std::vector<std::size_t> out;
+    for (std::size_t v; list >> v;) out.push_back(v - 1);
+    return out;
+  }
+  ADD_FAILURE() << "no '" << label << "' comment";
+  return {};
 }
 
 TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
@@ -338,10 +340,9 @@ TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
     Result<io::DimacsGraph> graph = io::read_dimacs(path.string());
     ASSERT_TRUE(graph.ok()) << graph.status().message();
     EXPECT_TRUE(graph->warnings.empty());
-    const std::string text = read_file(path);
-    const std::vector<std::size_t> clique = listed_vertices(text, "clique found");
+    const std::vector<std::size_t> clique = listed_vertices(*graph, "clique found");
     EXPECT_TRUE(graph->graph.is_clique(clique)) << name;
-    EXPECT_TRUE(graph->graph.is_clique(listed_vertices(text, "warm start"))) << name;
+    EXPECT_TRUE(graph->graph.is_clique(listed_vertices(*graph, "warm start"))) << name;
     // The exact solver on the file alone, without the registration's warm start, finds a clique
     // as large: the registration's was maximum.
     const CliRun solved = run_cli("clique --dimacs " + path.string() + " --json");
@@ -362,9 +363,11 @@ TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
   const io::Json::Array& rows = field(replayed, "rows").as_array();
   ASSERT_EQ(rows.size(), static_cast<std::size_t>(iterations));
   for (const io::Json& row : rows) {
-    const std::string text = read_file(dir / (field(row, "instance").as_string() + ".clq"));
+    Result<io::DimacsGraph> graph =
+        io::read_dimacs((dir / (field(row, "instance").as_string() + ".clq")).string());
+    ASSERT_TRUE(graph.ok()) << graph.status().message();
     EXPECT_EQ(field(row, "omega").as_number(),
-              static_cast<double>(listed_vertices(text, "clique found").size()));
+              static_cast<double>(listed_vertices(*graph, "clique found").size()));
     EXPECT_TRUE(field(row, "proven_optimal").as_bool());
   }
   // A warm start naming a vertex the graph does not have is an error naming the file.
