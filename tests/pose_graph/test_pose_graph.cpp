@@ -497,17 +497,34 @@ double global_leave_one_out(const PoseGraph& g, const std::vector<Eigen::Isometr
   return 2.0 * (with->final_cost - without->final_cost);
 }
 
+// The synthetic graph with one seeded wrong closure injected (its flags in `injected`).
+PoseGraph with_one_wrong_closure(const Synthetic& s, std::uint64_t seed,
+                                 std::vector<bool>* injected) {
+  PoseGraph g = *make_pose_graph(s.data);
+  OutlierParams p;
+  p.count = 1;
+  p.seed = seed;
+  *injected = *inject_outliers(g, p, &s.truth);
+  return g;
+}
+
+// Optimisation to convergence with the default strategy's kernel, Cauchy at sqrt(chi^2_0.999(d)).
+OptimizeParams cauchy_to_convergence(const PoseGraph& g) {
+  OptimizeParams params;
+  params.max_iterations = 500;
+  params.loop_closure_loss =
+      RobustLoss{RobustKernel::kCauchy, std::sqrt(chi2_999(g.residual_dof()))};
+  return params;
+}
+
 // With a window over the whole trajectory the windowed statistic is the global one; with a short
 // window it is at most the global one (fewer poses to absorb the removal); a wrong closure scores
 // far above chi^2 while correct ones stay near it.
 TEST(LeaveOneOut, WindowedStatisticAgreesWithTheGlobalOne) {
   for (const bool planar : {true, false}) {
     const Synthetic s = make_synthetic(60, 8, planar, 21);
-    PoseGraph g = *make_pose_graph(s.data);
-    OutlierParams p;
-    p.count = 1;
-    p.seed = 3;
-    const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+    std::vector<bool> injected;
+    const PoseGraph g = with_one_wrong_closure(s, 3, &injected);
     OptimizeParams full;
     full.max_iterations = 500;
     const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
@@ -535,6 +552,55 @@ TEST(LeaveOneOut, WindowedStatisticAgreesWithTheGlobalOne) {
   }
 }
 
+// A rejected closure enters a window's cost only with both ends among its free poses: for a
+// short window it changes no statistic of a closure whose window holds one of its ends only, and
+// for a window over the whole trajectory it enters every one.
+TEST(LeaveOneOut, RejectedClosuresEnterOnlyInsideTheWindow) {
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(60, 8, planar, 23);
+    std::vector<bool> injected;
+    const PoseGraph g = with_one_wrong_closure(s, 5, &injected);
+    const std::size_t wrong = g.loop_closures.back();
+    ASSERT_TRUE(injected[wrong]);
+    std::vector<std::size_t> kept(g.loop_closures.begin(), g.loop_closures.end() - 1);
+    const OptimizeParams full = cauchy_to_convergence(g);
+    const RobustLoss cauchy = *full.loop_closure_loss;
+    const Result<OptimizeResult> solution = optimize(g, s.truth, *kept_edge_weights(g, kept), full);
+    ASSERT_TRUE(solution.ok());
+    for (const std::size_t window : {std::size_t{3}, g.num_poses()}) {
+      LeaveOneOutParams without_rejected;
+      without_rejected.window = window;
+      without_rejected.max_iterations = 500;
+      without_rejected.loop_closure_loss = cauchy;
+      LeaveOneOutParams with_rejected = without_rejected;
+      with_rejected.rejected_in_cost = {wrong};
+      const Result<std::vector<double>> a =
+          windowed_leave_one_out(g, solution->poses, kept, without_rejected);
+      const Result<std::vector<double>> b =
+          windowed_leave_one_out(g, solution->poses, kept, with_rejected);
+      ASSERT_TRUE(a.ok() && b.ok());
+      std::size_t changed = 0;
+      for (std::size_t i = 0; i < kept.size(); ++i) {
+        const PoseGraph::Edge& c = g.edges[kept[i]];
+        auto free = [&](std::size_t x) {
+          for (const std::size_t end : {c.from, c.to}) {
+            if ((x > end ? x - end : end - x) <= window) return true;
+          }
+          return false;
+        };
+        const bool inside = free(g.edges[wrong].from) && free(g.edges[wrong].to);
+        if (!inside) {
+          EXPECT_EQ((*a)[i], (*b)[i]) << "closure " << kept[i] << ", window " << window;
+        }
+        changed += (*a)[i] != (*b)[i];
+      }
+      if (window == g.num_poses()) {
+        EXPECT_GT(changed, 0u) << "inside every window, it changes the statistics";
+      }
+    }
+  }
+}
+
 TEST(LeaveOneOut, BadInputIsAnError) {
   const Synthetic s = make_synthetic(20, 3, true, 5);
   const PoseGraph g = *make_pose_graph(s.data);
@@ -557,6 +623,18 @@ TEST(LeaveOneOut, BadInputIsAnError) {
                 .status()
                 .code(),
             StatusCode::kInvalidArgument);  // tested but not kept
+  params.window = 5;
+  params.rejected_in_cost = {g.loop_closures[1]};
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, params).status().code(),
+            StatusCode::kInvalidArgument);  // rejected closures in the cost need a kernel
+  params.loop_closure_loss = RobustLoss{RobustKernel::kCauchy, 4.0};
+  EXPECT_TRUE(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, params).ok());
+  params.rejected_in_cost = {g.loop_closures[0]};
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, params).status().code(),
+            StatusCode::kInvalidArgument);  // kept and rejected at once
+  params.rejected_in_cost = {0};
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, {g.loop_closures[0]}, params).status().code(),
+            StatusCode::kInvalidArgument);  // odometry
   OptimizeParams bad;
   bad.constant_poses = {g.num_poses()};
   EXPECT_EQ(optimize(g, s.truth, {}, bad).status().code(), StatusCode::kInvalidArgument);
@@ -674,6 +752,86 @@ TEST(ClosureAudit, RemovesALocallyRefutedWrongClosure) {
               audit->local_threshold);
     EXPECT_GT(audit->local_threshold, audit->threshold) << "family-wise: above the per-closure";
     expect_audit_removes_only(g, wrong_edge, planar ? "2D" : "3D");
+  }
+}
+
+}  // namespace
+}  // namespace concord::pose_graph
+
+namespace concord::pose_graph {
+namespace {
+
+// A wrong closure into the free end of a trajectory (no closure among its last 50 poses, and
+// their odometry stated 100x looser still, as w20000's 0.2 rad), which the kept-closure optimum
+// satisfies by swinging that end. That breaks the correct closure into the same end, which the
+// strategy then rejected (given here as the kept set), and nothing kept resists the swing: the
+// wrong closure's leave-one-out statistic over the kept closures is tiny and the audit keeps it.
+// With the rejected closures in the cost under the kernel, removing the wrong one pays (the
+// other closes again): the audit removes it and no other closure.
+TEST(ClosureAudit, RejectedClosuresInTheCostExposeASwingingWrongClosure) {
+  for (const bool planar : {true, false}) {
+    Synthetic s = make_synthetic(300, 40, planar, 41);
+    const long long tail = 250, last = 299;
+    std::erase_if(s.data.edges, [&](const io::PoseGraphEdge& e) {
+      return e.to != e.from + 1 && (e.from >= tail || e.to >= tail);
+    });
+    for (io::PoseGraphEdge& e : s.data.edges) {
+      e.information *= 0.01;  // stated sigma 10x
+      if (e.to == e.from + 1 && e.from >= tail) e.information *= 0.01;
+    }
+    io::PoseGraphEdge correct = s.data.edges.back();
+    correct.from = 240;
+    correct.to = last;
+    correct.measurement = s.truth[240].inverse() * s.truth[last];
+    s.data.edges.push_back(correct);
+    geometry::Vector6d offset = geometry::Vector6d::Zero();
+    offset << 3.0, 2.0, 0.0, 0.0, 0.0, 0.6;
+    s.data.edges.push_back(wrong_closure(s, 20, last, offset));
+    const PoseGraph g = *make_pose_graph(s.data);
+    const std::size_t wrong_edge = g.edges.size() - 1, rejected_edge = g.edges.size() - 2;
+    std::vector<std::size_t> kept;
+    for (const std::size_t c : g.loop_closures) {
+      if (c != rejected_edge) kept.push_back(c);
+    }
+    const OptimizeParams full = cauchy_to_convergence(g);
+    const RobustLoss cauchy = *full.loop_closure_loss;
+    const Result<OptimizeResult> solution = optimize(g, s.truth, *kept_edge_weights(g, kept), full);
+    ASSERT_TRUE(solution.ok());
+    const std::vector<double> errors = edge_errors(g, solution->poses);
+    ASSERT_LT(errors[wrong_edge], 0.1) << "the kept optimum satisfies the wrong closure";
+    ASSERT_LT(cauchy.weight(errors[rejected_edge]), 0.5)
+        << "and breaks the correct one: the strategy's rule would not keep it";
+
+    ClosureAuditParams params;
+    params.loop_closure_loss = cauchy;
+    params.rejected_in_cost = false;
+    const Result<ClosureAudit> kept_only = audit_closures(g, solution->poses, kept, params);
+    ASSERT_TRUE(kept_only.ok()) << kept_only.status().to_string();
+    EXPECT_TRUE(kept_only->rejected.empty()) << "the case the rejected closures are for";
+    params.rejected_in_cost = true;
+    const Result<ClosureAudit> audit = audit_closures(g, solution->poses, kept, params);
+    ASSERT_TRUE(audit.ok()) << audit.status().to_string();
+    EXPECT_EQ(audit->rejected, std::vector<std::size_t>{wrong_edge}) << (planar ? "2D" : "3D");
+
+    // The windowed statistic in the larger cost, with a window over the whole trajectory, is
+    // the global one of that cost (brute force: both sides optimised in full).
+    LeaveOneOutParams whole;
+    whole.window = g.num_poses();
+    whole.max_iterations = 500;
+    whole.loop_closure_loss = cauchy;
+    whole.rejected_in_cost = {rejected_edge};
+    const Result<std::vector<double>> windowed =
+        windowed_leave_one_out(g, solution->poses, kept, {wrong_edge}, whole);
+    ASSERT_TRUE(windowed.ok()) << windowed.status().to_string();
+    std::vector<double> weights = *kept_edge_weights(g, kept);
+    weights[rejected_edge] = 1.0;
+    const Result<OptimizeResult> with = optimize(g, solution->poses, weights, full);
+    weights[wrong_edge] = 0.0;
+    const Result<OptimizeResult> without = optimize(g, with->poses, weights, full);
+    ASSERT_TRUE(with.ok() && without.ok());
+    const double global = 2.0 * (with->final_cost - without->final_cost);
+    EXPECT_NEAR((*windowed)[0], global, 1e-6 * std::max(1.0, global));
+    EXPECT_GT(global, 10.0 * audit->threshold);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "concord/pose_graph/loop_invariant.h"
@@ -21,14 +22,17 @@ double median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Whether pose `x` lies within `distance` poses of an endpoint of `edge`.
+bool pose_near_ends(std::size_t x, const PoseGraph::Edge& edge, std::size_t distance) {
+  for (const std::size_t y : {edge.from, edge.to}) {
+    if ((x > y ? x - y : y - x) <= distance) return true;
+  }
+  return false;
+}
+
 // Whether the windows of `window` poses around the ends of two closures share no pose.
 bool windows_apart(const PoseGraph::Edge& a, const PoseGraph::Edge& b, std::size_t window) {
-  for (const std::size_t x : {a.from, a.to}) {
-    for (const std::size_t y : {b.from, b.to}) {
-      if ((x > y ? x - y : y - x) <= 2 * window) return false;
-    }
-  }
-  return true;
+  return !pose_near_ends(a.from, b, 2 * window) && !pose_near_ends(a.to, b, 2 * window);
 }
 
 }  // namespace
@@ -50,6 +54,9 @@ Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
 Status LeaveOneOutParams::validate() const {
   if (window < 1) return invalid_argument("leave-one-out window must be >= 1 pose");
   if (max_iterations < 1) return invalid_argument("leave-one-out max_iterations must be >= 1");
+  if (!rejected_in_cost.empty() && !loop_closure_loss) {
+    return invalid_argument("leave-one-out: rejected closures enter the cost only under a kernel");
+  }
   if (loop_closure_loss) return loop_closure_loss->validate();
   return ok_status();
 }
@@ -72,13 +79,22 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
     return invalid_argument("leave-one-out: " + std::to_string(poses.size()) + " poses for " +
                             std::to_string(n));
   }
-  const Result<std::vector<double>> active = kept_edge_weights(graph, kept);
+  Result<std::vector<double>> active = kept_edge_weights(graph, kept);
   if (!active.ok()) return active.status();
   for (const std::size_t c : tested) {
     if (c >= graph.edges.size() || (*active)[c] == 0.0 || graph.edges[c].odometry) {
       return invalid_argument("leave-one-out: tested edge " + std::to_string(c) +
                               " is not a kept loop closure");
     }
+  }
+  std::vector<bool> rejected(graph.edges.size(), false);
+  for (const std::size_t c : params.rejected_in_cost) {
+    if (c >= graph.edges.size() || graph.edges[c].odometry || (*active)[c] != 0.0) {
+      return invalid_argument("leave-one-out: rejected edge " + std::to_string(c) +
+                              " is not a loop closure outside the kept ones");
+    }
+    (*active)[c] = 1.0;
+    rejected[c] = true;
   }
   // The active edges at each pose, to gather a window's edges without scanning all of them.
   std::vector<std::vector<std::size_t>> edges_at(n);
@@ -111,8 +127,15 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
     std::vector<std::size_t> members = free;
     for (std::size_t i = 0; i < free.size(); ++i) local[free[i]] = i;
     std::vector<std::size_t> edges;
+    // A rejected closure enters only inside the window (both ends free): one with a fixed far
+    // end is a pull toward one place, and the wrong ones' pulls (random far ends, in the kernel's
+    // tail at the stated noise) read as signal on the correct closures' calibrated scale.
     for (const std::size_t k : free) {
-      for (const std::size_t e : edges_at[k]) edges.push_back(e);
+      for (const std::size_t e : edges_at[k]) {
+        const bool inside =
+            local[graph.edges[e].from] != SIZE_MAX && local[graph.edges[e].to] != SIZE_MAX;
+        if (!rejected[e] || inside) edges.push_back(e);
+      }
     }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -189,6 +212,11 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   local.window = params.window;
   local.max_iterations = params.max_iterations;
   local.loop_closure_loss = params.loop_closure_loss;
+  if (params.rejected_in_cost && params.loop_closure_loss) {
+    for (const std::size_t c : graph.loop_closures) {
+      if (weights[c] == 0.0) local.rejected_in_cost.push_back(c);
+    }
+  }
   Result<std::vector<double>> narrow = windowed_leave_one_out(graph, with->poses, kept, local);
   if (!narrow.ok()) return narrow.status();
   local.window = params.wide_window;
@@ -232,15 +260,37 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
     Result<std::vector<double>> local_statistic =
         windowed_leave_one_out(graph, with->poses, kept_now, local_edges, local);
     if (!local_statistic.ok()) return local_statistic.status();
+    // The global cost of the growing candidates' exact statistic: the kept closures and the
+    // rejected ones with both ends near a candidate's ends (those with a far end would add
+    // random long links, whose fill-in makes each solve minutes long on w20000).
+    std::vector<double> global_weights = weights;
+    bool rejected_added = false;
+    for (const Candidate& c : remaining) {
+      if (!c.grows) continue;
+      for (const std::size_t r : local.rejected_in_cost) {
+        const PoseGraph::Edge& e = graph.edges[r];
+        if (pose_near_ends(e.from, graph.edges[c.edge], params.wide_window) &&
+            pose_near_ends(e.to, graph.edges[c.edge], params.wide_window)) {
+          global_weights[r] = 1.0;
+          rejected_added = true;
+        }
+      }
+    }
+    std::optional<Result<OptimizeResult>> global_with;
+    if (rejected_added) {
+      global_with = optimize(graph, with->poses, global_weights, full);
+      if (!global_with->ok()) return global_with->status();
+    }
+    const OptimizeResult& global_from = global_with ? **global_with : *with;
     // Each candidate's statistic, and how far it is above its own threshold.
     std::vector<double> statistic(remaining.size()), excess(remaining.size());
     for (std::size_t i = 0, next_local = 0; i < remaining.size(); ++i) {
       if (remaining[i].grows) {
-        weights[remaining[i].edge] = 0.0;
-        Result<OptimizeResult> without = optimize(graph, with->poses, weights, full);
-        weights[remaining[i].edge] = 1.0;
+        global_weights[remaining[i].edge] = 0.0;
+        Result<OptimizeResult> without = optimize(graph, global_from.poses, global_weights, full);
+        global_weights[remaining[i].edge] = 1.0;
         if (!without.ok()) return without.status();
-        statistic[i] = std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
+        statistic[i] = std::max(0.0, 2.0 * (global_from.final_cost - without->final_cost));
       } else {
         statistic[i] = (*local_statistic)[next_local++];
       }

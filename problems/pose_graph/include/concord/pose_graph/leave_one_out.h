@@ -33,6 +33,10 @@ struct LeaveOneOutParams {
   std::size_t window = 20;  // poses on each side of each endpoint re-optimised
   int max_iterations = 100;
   std::optional<RobustLoss> loop_closure_loss;  // the kernel the solution used on closures
+  // Loop closures outside `kept` that still enter the cost, under loop_closure_loss (required
+  // with them): those the strategy rejected. A window takes those with both ends among its free
+  // poses. A correct one that a tested closure displaced then resists it. Never tested.
+  std::vector<std::size_t> rejected_in_cost;
   Status validate() const;
 };
 
@@ -69,11 +73,25 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
 //      statistics of the correct ones near it), until none exceeds its threshold. When the worst
 //      is local, every local candidate above the threshold whose wide windows are apart from
 //      those already taken in that round goes with it (they cannot distort each other).
+// With `rejected_in_cost` (the default) and a kernel, the statistics of 1-4 are taken in a cost
+// that also holds the closures the strategy did not keep, under the kernel, those with both ends
+// among the re-optimised poses: of a windowed solve, both ends free (LeaveOneOutParams); of a
+// global one, both within `wide_window` poses of a growing candidate's ends. A wrong closure
+// absorbed by swinging a stretch of the trajectory breaks the correct closures there, which the
+// strategy then rejected; with them in the cost its removal pays (they close again), where over
+// the kept closures alone it is free. Rejected closures with a far end are left out: held fixed
+// there, a wrong one's pull (in the kernel's tail at the stated noise) reads as signal on the
+// calibrated scale (w20000: 92 correct closures removed with them), and in a global solve they
+// are random long links whose fill-in makes each solve minutes long. On a graph hardly longer
+// than the wide window most rejected closures are inside, wrong ones too, and the same happens
+// (w100 read with its information 1400x too loose: results.md). The closures the audit removes
+// leave the cost entirely.
 struct ClosureAuditParams {
   std::size_t window = 20;
   std::size_t wide_window = 80;
   int max_iterations = 100;  // per local solve; the global ones use 10x
   std::optional<RobustLoss> loop_closure_loss;
+  bool rejected_in_cost = true;  // with loop_closure_loss: see above
   Status validate() const;
 };
 
