@@ -33,7 +33,9 @@ struct PoseGraph {
 
 // Maps ids, classifies edges and fills the initial guess: the file's vertices when it has them,
 // otherwise the composition of edge measurements along a breadth-first spanning tree from the
-// smallest id (odometry first, so edge-only files like sphere2500 start from dead reckoning).
+// smallest id: fewest edges from it, odometry first among a pose's edges. So loop closures are
+// shortcuts (sphere2500: pose 50 comes from pose 0 through the closure 0 -> 50, not 50 odometry
+// steps); the CLI injects its wrong closures after this, so they never shape the guess.
 // Fails with kInvalidInput (naming the parts) when the graph is disconnected.
 Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data);
 
