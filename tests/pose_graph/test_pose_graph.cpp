@@ -487,13 +487,14 @@ namespace {
 
 // The global leave-one-out statistic of closure c: 2 (F - F without c), both optimised in full.
 double global_leave_one_out(const PoseGraph& g, const std::vector<Eigen::Isometry3d>& start,
-                            std::size_t c) {
-  OptimizeParams params;
+                            std::size_t c, std::vector<double> weights = {},
+                            OptimizeParams params = {}) {
+  if (weights.empty()) weights.assign(g.edges.size(), 1.0);
   params.max_iterations = 500;
-  std::vector<double> weights(g.edges.size(), 1.0);
   const Result<OptimizeResult> with = optimize(g, start, weights, params);
   weights[c] = 0.0;
   const Result<OptimizeResult> without = optimize(g, with->poses, weights, params);
+  EXPECT_TRUE(with.ok() && without.ok());
   return 2.0 * (with->final_cost - without->final_cost);
 }
 
@@ -825,11 +826,7 @@ TEST(ClosureAudit, RejectedClosuresInTheCostExposeASwingingWrongClosure) {
     ASSERT_TRUE(windowed.ok()) << windowed.status().to_string();
     std::vector<double> weights = *kept_edge_weights(g, kept);
     weights[rejected_edge] = 1.0;
-    const Result<OptimizeResult> with = optimize(g, solution->poses, weights, full);
-    weights[wrong_edge] = 0.0;
-    const Result<OptimizeResult> without = optimize(g, with->poses, weights, full);
-    ASSERT_TRUE(with.ok() && without.ok());
-    const double global = 2.0 * (with->final_cost - without->final_cost);
+    const double global = global_leave_one_out(g, solution->poses, wrong_edge, weights, full);
     EXPECT_NEAR((*windowed)[0], global, 1e-6 * std::max(1.0, global));
     EXPECT_GT(global, 10.0 * audit->threshold);
   }
