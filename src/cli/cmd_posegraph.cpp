@@ -1,7 +1,7 @@
 // `concord posegraph --g2o FILE --strategy STR [--inject-outliers K --outlier-mode M --seed S]
-//  [--audit-closures] [--out FILE.g2o] [--json]` — pose-graph optimisation with loop-closure
-//  rejection
-// (DESIGN.md §6). FILE is g2o or TORO syntax, 2D or 3D.
+//  [--initial-guess file|spanning-tree|odometry] [--audit-closures] [--out FILE.g2o] [--json]`
+//  — pose-graph optimisation with loop-closure rejection (DESIGN.md §6). FILE is g2o or TORO
+//  syntax, 2D or 3D.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -26,6 +26,7 @@ struct PoseGraphArgs {
   int threads = 1, max_iterations = 100;
   bool information_is_sqrt = false;
   std::string information_scale = "1";
+  std::string initial_guess = "file";
   bool audit_closures = false;
   bool json = false;
 };
@@ -51,6 +52,14 @@ int run_posegraph(const PoseGraphArgs& args) {
   for (const std::string& w : data->warnings) report_warning(args.g2o + ": " + w);
   Result<pose_graph::PoseGraph> graph = pose_graph::make_pose_graph(*data);
   if (!graph.ok()) return report_error(args.g2o + ": " + graph.status().message());
+  if (args.initial_guess != "file") {
+    const pose_graph::GuessTree tree = args.initial_guess == "odometry"
+                                           ? pose_graph::GuessTree::kOdometryFirst
+                                           : pose_graph::GuessTree::kFewestEdges;
+    Result<std::vector<Eigen::Isometry3d>> guess = pose_graph::compose_along_tree(*graph, tree);
+    if (!guess.ok()) return report_error(args.g2o + ": " + guess.status().message());
+    graph->initial = std::move(*guess);
+  }
   const pose_graph::PoseGraph clean = *graph;
   std::vector<bool> injected(graph->edges.size(), false);
   // The outlier-free least-squares optimum: what injected closures must disagree with, and the
@@ -146,6 +155,7 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["ate_to_outlier_free_m"] = ate;
     }
     out["strategy"] = params.strategy.to_string();
+    out["initial_guess"] = args.initial_guess;
     out["information_scale"] = information_scale;
     if (estimate.ok()) out["information_scale_estimate"] = estimate->scale;
     out["linear_solver"] = opt.linear_solver;
@@ -223,6 +233,12 @@ void add_posegraph_command(CLI::App& app, Action& action) {
                   "Multiply every information matrix by this, or 'auto': estimated from the "
                   "closures' scores against the odometry (for files whose stated covariances "
                   "are off, as w100's)")
+      ->capture_default_str();
+  cmd->add_option("--initial-guess", args->initial_guess,
+                  "Start of the optimisation: file (its vertices; without vertex lines the "
+                  "spanning tree), spanning-tree (edge composition by fewest edges from the "
+                  "first pose, closures as shortcuts) or odometry (along the odometry chain)")
+      ->check(CLI::IsMember({"file", "spanning-tree", "odometry"}))
       ->capture_default_str();
   cmd->add_flag("--audit-closures", args->audit_closures,
                 "After the strategy, remove kept closures that the rest of the graph refutes, "

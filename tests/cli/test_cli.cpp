@@ -668,6 +668,29 @@ TEST(Cli, PosegraphCalibratesW100sInformation) {
       << bad.err;
 }
 
+// The three starts of pose3example-grid (its vertices, the odometry chain, the fewest-edges tree)
+// differ, and least squares reaches the same optimum from each.
+TEST(Cli, PosegraphInitialGuessesReachTheSameOptimum) {
+  const std::string common =
+      "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt --strategy none --json "
+      "--initial-guess ";
+  std::vector<double> initial_costs, final_costs;
+  for (const std::string guess : {"file", "odometry", "spanning-tree"}) {
+    const CliRun r = run_cli(common + guess);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const io::Json j = parse_json_line(r.out);
+    EXPECT_EQ(field(j, "initial_guess").as_string(), guess);
+    initial_costs.push_back(field(j, "initial_cost").as_number());
+    final_costs.push_back(field(j, "final_cost").as_number());
+  }
+  EXPECT_GT(std::abs(initial_costs[1] - initial_costs[0]), 1.0);
+  EXPECT_GT(std::abs(initial_costs[2] - initial_costs[1]), 1.0);
+  for (const double f : final_costs) EXPECT_NEAR(f, final_costs[0], 1e-4 * final_costs[0]);
+  const CliRun bad = run_cli(common + "gps");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("{file,spanning-tree,odometry}"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, PosegraphErrorsNameTheProblem) {
   const std::filesystem::path bad = std::filesystem::temp_directory_path() /
                                     ("concord_pg_bad_" + std::to_string(getpid()) + ".g2o");

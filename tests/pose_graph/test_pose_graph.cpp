@@ -189,6 +189,68 @@ TEST(PoseGraph, EdgeOnlyFilesStartFromComposedOdometry) {
   EXPECT_TRUE(g->initial[1].isApprox(data.edges[0].measurement, 1e-12));
 }
 
+// The two spanning trees on hand-built graphs whose closures disagree with the odometry, so each
+// pose's guess shows which edges it was composed along.
+TEST(PoseGraph, InitialGuessesComposeAlongTheChosenTree) {
+  auto step = [](double x, double yaw) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(x, 0.0, 0.0);
+    t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return t;
+  };
+  auto edge = [](long long from, long long to, const Eigen::Isometry3d& m) {
+    io::PoseGraphEdge e;
+    e.from = from;
+    e.to = to;
+    e.measurement = m;
+    return e;
+  };
+  // Chain 0-1-2-3-4 of 1 m / 0.1 rad steps plus a closure 0 -> 3 that says 5 m straight ahead,
+  // and (stored backwards) 4 -> 1.
+  io::PoseGraphData data;
+  for (int k = 0; k < 4; ++k) data.edges.push_back(edge(k, k + 1, step(1.0, 0.1)));
+  data.edges.push_back(edge(0, 3, step(5.0, 0.0)));
+  data.edges.push_back(edge(4, 1, step(-2.0, 0.0)));
+  PoseGraph g = *make_pose_graph(data);
+  const Result<std::vector<Eigen::Isometry3d>> odometry =
+      compose_along_tree(g, GuessTree::kOdometryFirst);
+  const Result<std::vector<Eigen::Isometry3d>> fewest =
+      compose_along_tree(g, GuessTree::kFewestEdges);
+  ASSERT_TRUE(odometry.ok() && fewest.ok());
+  Eigen::Isometry3d chain = Eigen::Isometry3d::Identity();
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_TRUE((*odometry)[k].isApprox(chain, 1e-12)) << k;
+    chain = chain * step(1.0, 0.1);
+  }
+  // Fewest edges, breadth-first from 0 (odometry explored first at each pose): 1 by odometry, 3
+  // through the closure, then from 1: 2 by odometry and 4 back through the closure 4 -> 1.
+  EXPECT_TRUE((*fewest)[3].isApprox(step(5.0, 0.0), 1e-12));
+  EXPECT_TRUE((*fewest)[4].isApprox(step(1.0, 0.1) * step(-2.0, 0.0).inverse(), 1e-12));
+  EXPECT_TRUE((*fewest)[2].isApprox(step(1.0, 0.1) * step(1.0, 0.1), 1e-12));
+  // The file without vertices starts from the fewest-edges tree.
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_TRUE(g.initial[k].isApprox((*fewest)[k], 1e-12));
+
+  // A broken chain (0-1-2, 3-4-5) is bridged by the fewest closures: 5 -> 1 (stored backwards)
+  // is the only bridge; the closure 0 -> 2 inside the first part stays unused.
+  io::PoseGraphData broken;
+  broken.edges = {edge(0, 1, step(1.0, 0.1)), edge(1, 2, step(1.0, 0.1)),
+                  edge(3, 4, step(1.0, 0.1)), edge(4, 5, step(1.0, 0.1)),
+                  edge(0, 2, step(7.0, 0.0)), edge(5, 1, step(0.0, 0.5))};
+  g = *make_pose_graph(broken);
+  const std::vector<Eigen::Isometry3d> bridged = *compose_along_tree(g, GuessTree::kOdometryFirst);
+  EXPECT_TRUE(bridged[2].isApprox(step(1.0, 0.1) * step(1.0, 0.1), 1e-12));
+  const Eigen::Isometry3d five = step(1.0, 0.1) * step(0.0, 0.5).inverse();
+  EXPECT_TRUE(bridged[5].isApprox(five, 1e-12));
+  EXPECT_TRUE(bridged[3].isApprox(five * (step(1.0, 0.1) * step(1.0, 0.1)).inverse(), 1e-12));
+
+  // Disconnected: the error names a pose without a path.
+  g.edges.pop_back();
+  const Result<std::vector<Eigen::Isometry3d>> split =
+      compose_along_tree(g, GuessTree::kOdometryFirst);
+  ASSERT_FALSE(split.ok());
+  EXPECT_NE(split.status().message().find("id 3"), std::string::npos) << split.status().message();
+}
+
 TEST(PoseGraph, DisconnectedGraphsAreRejected) {
   const std::string path = temp_path("split.g2o");
   std::ofstream(path) << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 5 6 1 0 0 1 0 0 1 0 1\n";

@@ -1,11 +1,94 @@
 #include "concord/pose_graph/pose_graph.h"
 
 #include <algorithm>
+#include <deque>
+#include <limits>
 #include <map>
-#include <queue>
 #include <string>
 
 namespace concord::pose_graph {
+
+namespace {
+
+// The spanning tree of `tree` from pose 0, as each pose's parent edge, and the poses in the order
+// their parent became final (a parent always comes before its children). A 0-1 breadth-first
+// search: odometry edges cost 0 (odometry-first) or 1 (fewest edges), loop closures 1; among a
+// pose's edges the odometry ones are explored first, so ties prefer odometry. With all costs 1
+// this is the plain breadth-first search, the first pose to reach another being its parent.
+struct SpanningTree {
+  std::vector<std::size_t> parent_edge;  // edges.size() for pose 0 and unreached poses
+  std::vector<std::size_t> order;        // reached poses, pose 0 first
+};
+
+SpanningTree spanning_tree(const PoseGraph& g, GuessTree tree) {
+  const std::size_t n = g.num_poses(), none = g.edges.size();
+  std::vector<std::vector<std::size_t>> incident(n);
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    incident[g.edges[e].from].push_back(e);
+    incident[g.edges[e].to].push_back(e);
+  }
+  for (auto& list : incident) {
+    std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
+      return g.edges[a].odometry > g.edges[b].odometry;
+    });
+  }
+  const std::size_t odometry_cost = tree == GuessTree::kOdometryFirst ? 0 : 1;
+  constexpr std::size_t kUnreached = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> cost(n, kUnreached);
+  std::vector<bool> done(n, false);
+  SpanningTree out;
+  out.parent_edge.assign(n, none);
+  std::deque<std::size_t> queue;
+  cost[0] = 0;
+  queue.push_back(0);
+  while (!queue.empty()) {
+    const std::size_t u = queue.front();
+    queue.pop_front();
+    if (done[u]) continue;  // a stale entry: u was reached again more cheaply
+    done[u] = true;
+    out.order.push_back(u);
+    for (const std::size_t e : incident[u]) {
+      const PoseGraph::Edge& edge = g.edges[e];
+      const std::size_t v = edge.from == u ? edge.to : edge.from;
+      const std::size_t step = edge.odometry ? odometry_cost : 1;
+      if (done[v] || cost[u] + step >= cost[v]) continue;
+      cost[v] = cost[u] + step;
+      out.parent_edge[v] = e;
+      if (step == 0) {
+        queue.push_front(v);
+      } else {
+        queue.push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<Eigen::Isometry3d>> compose_along_tree(const PoseGraph& g, GuessTree tree) {
+  const std::size_t n = g.num_poses();
+  if (n == 0) return invalid_input("pose graph has no poses");
+  const SpanningTree t = spanning_tree(g, tree);
+  if (t.order.size() != n) {
+    std::vector<bool> reached(n, false);
+    for (const std::size_t k : t.order) reached[k] = true;
+    std::size_t first_missing = 0;
+    while (reached[first_missing]) ++first_missing;
+    return invalid_input("pose graph is disconnected: " + std::to_string(n - t.order.size()) +
+                         " of " + std::to_string(n) + " poses (e.g. id " +
+                         std::to_string(g.ids[first_missing]) + ") have no path of edges to id " +
+                         std::to_string(g.ids[0]));
+  }
+  std::vector<Eigen::Isometry3d> poses(n, Eigen::Isometry3d::Identity());
+  for (const std::size_t v : t.order) {
+    if (v == 0) continue;
+    const PoseGraph::Edge& edge = g.edges[t.parent_edge[v]];
+    poses[v] = edge.to == v ? poses[edge.from] * edge.measurement
+                            : poses[edge.to] * edge.measurement.inverse();
+  }
+  return poses;
+}
 
 Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data) {
   PoseGraph g;
@@ -45,48 +128,10 @@ Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data) {
       g.initial[k] = it->second;
     }
   }
-  // Connectivity (and the spanning-tree guess): breadth-first from pose 0, odometry edges
-  // explored before loop closures.
-  std::vector<std::vector<std::size_t>> incident(n);
-  for (std::size_t e = 0; e < g.edges.size(); ++e) {
-    incident[g.edges[e].from].push_back(e);
-    incident[g.edges[e].to].push_back(e);
-  }
-  for (auto& list : incident) {
-    std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
-      return g.edges[a].odometry > g.edges[b].odometry;
-    });
-  }
-  std::vector<bool> reached(n, false);
-  std::queue<std::size_t> queue;
-  reached[0] = true;
-  queue.push(0);
-  std::size_t count = 1;
-  while (!queue.empty()) {
-    const std::size_t u = queue.front();
-    queue.pop();
-    for (const std::size_t e : incident[u]) {
-      const PoseGraph::Edge& edge = g.edges[e];
-      const bool forward = edge.from == u;
-      const std::size_t v = forward ? edge.to : edge.from;
-      if (reached[v]) continue;
-      reached[v] = true;
-      ++count;
-      if (data.vertices.empty()) {
-        g.initial[v] =
-            forward ? g.initial[u] * edge.measurement : g.initial[u] * edge.measurement.inverse();
-      }
-      queue.push(v);
-    }
-  }
-  if (count != n) {
-    std::size_t first_missing = 0;
-    while (reached[first_missing]) ++first_missing;
-    return invalid_input("pose graph is disconnected: " + std::to_string(n - count) + " of " +
-                         std::to_string(n) + " poses (e.g. id " +
-                         std::to_string(g.ids[first_missing]) + ") have no path of edges to id " +
-                         std::to_string(g.ids[0]));
-  }
+  const Result<std::vector<Eigen::Isometry3d>> tree =
+      compose_along_tree(g, GuessTree::kFewestEdges);
+  if (!tree.ok()) return tree.status();
+  if (data.vertices.empty()) g.initial = *tree;
   return g;
 }
 

@@ -31,12 +31,24 @@ struct PoseGraph {
   int residual_dof() const { return dimension == 2 ? 3 : 6; }
 };
 
+// Which spanning tree an initial guess composes the edge measurements along (from pose 0).
+enum class GuessTree {
+  // Fewest edges from pose 0, odometry first among a pose's edges: loop closures are shortcuts
+  // (sphere2500: pose 50 comes from pose 0 through the closure 0 -> 50, not 50 odometry steps).
+  kFewestEdges,
+  // Fewest loop closures from pose 0: the odometry chain, closures only to bridge where it is
+  // broken. The choice for graphs whose closures may be wrong (a wrong shortcut bends the guess).
+  kOdometryFirst,
+};
+
+// The poses obtained by composing edge measurements along `tree`. Fails with kInvalidInput
+// (naming a pose without a path to pose 0) when the graph is disconnected.
+Result<std::vector<Eigen::Isometry3d>> compose_along_tree(const PoseGraph& graph, GuessTree tree);
+
 // Maps ids, classifies edges and fills the initial guess: the file's vertices when it has them,
-// otherwise the composition of edge measurements along a breadth-first spanning tree from the
-// smallest id: fewest edges from it, odometry first among a pose's edges. So loop closures are
-// shortcuts (sphere2500: pose 50 comes from pose 0 through the closure 0 -> 50, not 50 odometry
-// steps); the CLI injects its wrong closures after this, so they never shape the guess.
-// Fails with kInvalidInput (naming the parts) when the graph is disconnected.
+// otherwise compose_along_tree(kFewestEdges); the CLI injects its wrong closures after this, so
+// they never shape the guess. Fails with kInvalidInput (naming the parts) when the graph is
+// disconnected.
 Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data);
 
 // Back to the file layout with the given poses (same ids, same edges), for writing.
