@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "cli_common.h"
 #include "concord/io/g2o.h"
@@ -84,15 +85,21 @@ int run_posegraph(const PoseGraphArgs& args) {
   double information_scale = 1.0;
   const Result<pose_graph::InformationScale> estimate =
       pose_graph::estimate_information_scale(*graph);
+  std::optional<pose_graph::InformationBlocks> blocks;
   if (args.information_scale == "auto") {
     if (!estimate.ok())
       return report_error("--information-scale auto: " + estimate.status().message());
     information_scale = estimate->scale;
+  } else if (args.information_scale == "blocks") {
+    Result<pose_graph::InformationBlocks> b = pose_graph::estimate_information_blocks(*graph);
+    if (!b.ok()) return report_error("--information-scale blocks: " + b.status().message());
+    blocks = *b;
   } else {
     if (!parse_number(args.information_scale, &information_scale) || !(information_scale > 0.0) ||
         !std::isfinite(information_scale)) {
-      return report_error("--information-scale: expected a positive number or 'auto', got '" +
-                          args.information_scale + "'");
+      return report_error(
+          "--information-scale: expected a positive number, 'auto' or 'blocks', got '" +
+          args.information_scale + "'");
     }
     if (estimate.ok() && (estimate->scale > 10.0 || estimate->scale < 0.1)) {
       report_warning(
@@ -102,6 +109,21 @@ int run_posegraph(const PoseGraphArgs& args) {
     }
   }
   if (information_scale != 1.0) pose_graph::scale_information(*graph, information_scale);
+  if (blocks) {
+    pose_graph::scale_information(*graph, *blocks);
+    // Per-block factors change the information's shape and so the least-squares optimum: the
+    // outlier-free reference is re-optimised under the same information the solver uses.
+    if (args.inject > 0) {
+      pose_graph::PoseGraph calibrated_clean = clean;
+      pose_graph::scale_information(calibrated_clean, *blocks);
+      pose_graph::SolveParams reference_params;
+      reference_params.optimize = params.optimize;
+      Result<pose_graph::Solution> r =
+          pose_graph::solve_pose_graph(calibrated_clean, reference_params);
+      if (!r.ok()) return report_error("outlier-free reference: " + r.status().message());
+      reference = r->poses;
+    }
+  }
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
   if (solution->clique_stopped) {
@@ -158,6 +180,21 @@ int run_posegraph(const PoseGraphArgs& args) {
     out["initial_guess"] = args.initial_guess;
     out["information_scale"] = information_scale;
     if (estimate.ok()) out["information_scale_estimate"] = estimate->scale;
+    if (blocks) {
+      io::Json b = io::Json::object();
+      b["odometry_translation"] = blocks->odometry_translation;
+      b["odometry_rotation"] = blocks->odometry_rotation;
+      b["closure_translation"] = blocks->closure_translation;
+      b["closure_rotation"] = blocks->closure_rotation;
+      b["single"] = blocks->single;
+      b["log_error"] = io::Json::array_of(std::vector<double>(
+          blocks->log_error.data(), blocks->log_error.data() + blocks->log_error.size()));
+      b["closures"] = blocks->closures;
+      b["pairs"] = blocks->pairs;
+      b["iterations"] = blocks->iterations;
+      b["converged"] = blocks->converged;
+      out["information_blocks"] = b;
+    }
     out["linear_solver"] = opt.linear_solver;
     out["sparse_library"] = opt.sparse_library;
     out["iterations"] = opt.iterations;
@@ -230,9 +267,11 @@ void add_posegraph_command(CLI::App& app, Action& action) {
   cmd->add_flag("--information-is-sqrt", args->information_is_sqrt,
                 "The file stores square-root information (1/sigma), as sphere2500 does");
   cmd->add_option("--information-scale", args->information_scale,
-                  "Multiply every information matrix by this, or 'auto': estimated from the "
-                  "closures' scores against the odometry (for files whose stated covariances "
-                  "are off, as w100's)")
+                  "Multiply every information matrix by this, or 'auto': one factor estimated "
+                  "from the closures' scores against the odometry (for files whose stated "
+                  "covariances are off, as w100's), or 'blocks': four, for the odometry's and the "
+                  "closures' translation and rotation blocks (for files whose stated shape is off "
+                  "too, as sphere_smallnoise's identity)")
       ->capture_default_str();
   cmd->add_option("--initial-guess", args->initial_guess,
                   "Start of the optimisation: file (its vertices; without vertex lines the "

@@ -663,8 +663,9 @@ TEST(Cli, PosegraphCalibratesW100sInformation) {
   EXPECT_GE(field(j, "recall").as_number(), 0.95);
   const CliRun bad = run_cli(common + " --information-scale -2");
   EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.err.find("error: --information-scale: expected a positive number or 'auto'"),
-            std::string::npos)
+  EXPECT_NE(
+      bad.err.find("error: --information-scale: expected a positive number, 'auto' or 'blocks'"),
+      std::string::npos)
       << bad.err;
 }
 
@@ -689,6 +690,25 @@ TEST(Cli, PosegraphInitialGuessesReachTheSameOptimum) {
   const CliRun bad = run_cli(common + "gps");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("{file,spanning-tree,odometry}"), std::string::npos) << bad.err;
+}
+
+// The per-block calibration on w100 (a file whose stated information is off in scale and shape):
+// the JSON reports the four factors, and the default strategy is exact in precision.
+TEST(Cli, PosegraphCalibratesPerBlock) {
+  const CliRun r = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/w100.graph --inject-outliers 86 --seed 1 "
+      "--information-scale blocks --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const io::Json& b = field(j, "information_blocks");
+  EXPECT_TRUE(field(b, "converged").as_bool());
+  for (const char* name :
+       {"odometry_translation", "odometry_rotation", "closure_translation", "closure_rotation"}) {
+    EXPECT_GT(field(b, name).as_number(), 10.0) << name;  // w100 states ~1000x too little
+  }
+  EXPECT_EQ(field(b, "log_error").as_array().size(), 4u);
+  EXPECT_EQ(field(j, "precision").as_number(), 1.0);
+  EXPECT_GE(field(j, "recall").as_number(), 0.95);
 }
 
 TEST(Cli, PosegraphErrorsNameTheProblem) {

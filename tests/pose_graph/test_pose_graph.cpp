@@ -33,8 +33,14 @@ struct Synthetic {
   io::PoseGraphData data;
   std::vector<Eigen::Isometry3d> truth;
 };
+// The closures' noise is sigma_t / sigma_r too unless closure_sigma_t / closure_sigma_r (> 0) say
+// otherwise; the stated information is the odometry's for every edge. Closures join random pose
+// pairs, or with `revisit` the trajectory's second half drives the first half again (within
+// 0.3 m / 0.05 rad) and each closure joins a pose of the first half to one of its neighbours on
+// the second pass, as a robot's loop closures do.
 Synthetic make_synthetic(int n, int closures, bool planar, std::uint64_t seed,
-                         double sigma_t = 0.05, double sigma_r = 0.01) {
+                         double sigma_t = 0.05, double sigma_r = 0.01, double closure_sigma_t = 0.0,
+                         double closure_sigma_r = 0.0, bool revisit = false) {
   Rng rng(seed);
   Synthetic s;
   s.data.dimension = planar ? 2 : 3;
@@ -45,18 +51,30 @@ Synthetic make_synthetic(int n, int closures, bool planar, std::uint64_t seed,
         planar ? 0.0 : 0.05 * rng.normal(), planar ? 0.0 : 0.05 * rng.normal(), 0.3 * rng.normal();
     return geometry::se3_exp(xi);
   };
-  for (int k = 1; k < n; ++k)
-    s.truth[static_cast<std::size_t>(k)] = s.truth[static_cast<std::size_t>(k - 1)] * step();
+  const int half = n / 2;
+  for (int k = 1; k < n; ++k) {
+    if (revisit && k >= half) {
+      geometry::Vector6d offset = geometry::Vector6d::Zero();
+      offset[1] = 0.3 * rng.normal();
+      offset[5] = 0.05 * rng.normal();
+      s.truth[static_cast<std::size_t>(k)] =
+          s.truth[static_cast<std::size_t>(k - half)] * geometry::se3_exp(offset);
+    } else {
+      s.truth[static_cast<std::size_t>(k)] = s.truth[static_cast<std::size_t>(k - 1)] * step();
+    }
+  }
   io::Matrix6d info = io::Matrix6d::Zero();
   info.diagonal() << 1 / (sigma_t * sigma_t), 1 / (sigma_t * sigma_t), 1 / (sigma_t * sigma_t),
       1 / (sigma_r * sigma_r), 1 / (sigma_r * sigma_r), 1 / (sigma_r * sigma_r);
   if (planar) {
     for (const int k : {2, 3, 4}) info(k, k) = 0.0;
   }
-  auto noisy = [&](const Eigen::Isometry3d& t) {
+  auto noisy = [&](const Eigen::Isometry3d& t, bool closure) {
+    const double st = closure && closure_sigma_t > 0.0 ? closure_sigma_t : sigma_t;
+    const double sr = closure && closure_sigma_r > 0.0 ? closure_sigma_r : sigma_r;
     geometry::Vector6d xi = geometry::Vector6d::Zero();
-    for (int a = 0; a < 3; ++a) xi[a] = sigma_t * rng.normal();
-    for (int a = 3; a < 6; ++a) xi[a] = sigma_r * rng.normal();
+    for (int a = 0; a < 3; ++a) xi[a] = st * rng.normal();
+    for (int a = 3; a < 6; ++a) xi[a] = sr * rng.normal();
     if (planar) xi[2] = xi[3] = xi[4] = 0.0;
     return t * geometry::se3_exp(xi);
   };
@@ -64,15 +82,22 @@ Synthetic make_synthetic(int n, int closures, bool planar, std::uint64_t seed,
     io::PoseGraphEdge e;
     e.from = i;
     e.to = j;
-    e.measurement = noisy(s.truth[static_cast<std::size_t>(i)].inverse() *
-                          s.truth[static_cast<std::size_t>(j)]);
+    e.measurement =
+        noisy(s.truth[static_cast<std::size_t>(i)].inverse() * s.truth[static_cast<std::size_t>(j)],
+              std::abs(i - j) > 1);
     e.information = info;
     s.data.edges.push_back(e);
   };
   for (int k = 0; k + 1 < n; ++k) add(k, k + 1);
   for (int c = 0; c < closures;) {
-    const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-    const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    int i = 0, j = 0;
+    if (revisit) {
+      i = static_cast<int>(rng.below(static_cast<std::uint64_t>(half)));
+      j = std::clamp(i + half + static_cast<int>(rng.below(3)) - 1, half, n - 1);
+    } else {
+      i = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+      j = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+    }
     if (std::abs(i - j) <= 1) continue;
     add(i, j);
     ++c;
@@ -402,6 +427,98 @@ TEST(Calibration, RecoversAGlobalInformationFactor) {
   const Synthetic tiny = make_synthetic(30, 4, true, 1);
   EXPECT_EQ(estimate_information_scale(*make_pose_graph(tiny.data)).status().code(),
             StatusCode::kTooFewCorrespondences);
+}
+
+// Per-block calibration against the generator's noise on a trajectory driven twice, closures
+// between the passes (each closure's neighbours a step away, as a robot's): the odometry at
+// sigma 0.05 m / 0.01 rad (stated), the closures at 0.1 m / 0.005 rad, every information stated
+// 100x too small, 30% wrong closures. True factors 100, 100, 100 (0.05/0.1)^2 = 25 and
+// 100 (0.01/0.005)^2 = 400. The single factor cannot fit both shapes; with the four, PCM keeps
+// the correct closures the single factor costs it.
+TEST(Calibration, PerBlockFactorsFitTheNoiseShape) {
+  for (const bool planar : {true, false}) {
+    const std::string where = planar ? "2D" : "3D";
+    const Synthetic s = make_synthetic(1000, 500, planar, 2, 0.05, 0.01, 0.1, 0.005, true);
+    PoseGraph g = *make_pose_graph(s.data);
+    scale_information(g, 1e-2);
+    OutlierParams p;
+    p.count = 214;  // 30% of the closures
+    p.seed = 3;
+    const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+    const Result<InformationBlocks> b = estimate_information_blocks(g);
+    ASSERT_TRUE(b.ok()) << b.status().to_string();
+    EXPECT_TRUE(b->converged) << where;
+    const double truth[4] = {100.0, 100.0, 25.0, 400.0};
+    const double found[4] = {b->odometry_translation, b->odometry_rotation, b->closure_translation,
+                             b->closure_rotation};
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_GT(found[k], truth[k] / 2.5) << where << " block " << k;
+      EXPECT_LT(found[k], truth[k] * 2.5) << where << " block " << k;
+    }
+    EXPECT_NEAR(static_cast<double>(b->closures), 500.0, 25.0) << where;
+    SolveParams params;
+    params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");  // the CLI's default
+    auto recall = [&](PoseGraph graph, bool blocks) {
+      if (blocks) {
+        scale_information(graph, *b);
+      } else {
+        scale_information(graph, estimate_information_scale(graph)->scale);
+      }
+      const Solution r = *solve_pose_graph(graph, params);
+      std::size_t true_kept = 0;
+      for (const std::size_t c : r.kept) true_kept += !injected[c];
+      EXPECT_EQ(true_kept, r.kept.size()) << where << (blocks ? " blocks" : " single");
+      return static_cast<double>(true_kept) / 500.0;
+    };
+    const double with_blocks = recall(g, true), with_single = recall(g, false);
+    EXPECT_GE(with_blocks, 0.95) << where;
+    EXPECT_GT(with_blocks, with_single) << where;
+  }
+}
+
+// Bounded where the loops do not constrain a block: a short trajectory (150 closures).
+TEST(Calibration, PerBlockFactorsStayWithinTheSpread) {
+  for (const bool planar : {true, false}) {
+    const Synthetic s = make_synthetic(200, 150, planar, 23, 0.05, 0.01, 0.1, 0.005, true);
+    PoseGraph g = *make_pose_graph(s.data);
+    const Result<InformationBlocks> b = estimate_information_blocks(g);
+    ASSERT_TRUE(b.ok());
+    for (const double f : {b->odometry_translation, b->odometry_rotation, b->closure_translation,
+                           b->closure_rotation}) {
+      EXPECT_GE(f, b->single / 100.0 * (1 - 1e-9));
+      EXPECT_LE(f, b->single * 100.0 * (1 + 1e-9));
+      EXPECT_TRUE(std::isfinite(f) && f > 0.0);
+    }
+  }
+}
+
+// sphere2500 states its information right (method.md): the four factors come out near 1; with
+// the blocks scaled by known factors (within the 100x spread) they come out divided by those.
+TEST(Calibration, PerBlockFactorsOnSphere2500) {
+  PoseGraph g = *make_pose_graph(*io::read_pose_graph(kData + "sphere2500.txt", {true}));
+  const Result<InformationBlocks> right = estimate_information_blocks(g);
+  ASSERT_TRUE(right.ok()) << right.status().to_string();
+  for (const double f : {right->odometry_translation, right->odometry_rotation,
+                         right->closure_translation, right->closure_rotation}) {
+    EXPECT_NEAR(f, 1.0, 0.2);
+  }
+  InformationBlocks applied;
+  applied.odometry_translation = 0.1;
+  applied.odometry_rotation = 3.0;
+  applied.closure_translation = 10.0;
+  applied.closure_rotation = 0.3;
+  scale_information(g, applied);
+  const Result<InformationBlocks> off = estimate_information_blocks(g);
+  ASSERT_TRUE(off.ok());
+  // Not exactly: the pairs are drawn among the closures presumed correct at the start, which the
+  // scaling moves; within two standard errors.
+  const double ratio[4] = {off->odometry_translation * 0.1 / right->odometry_translation,
+                           off->odometry_rotation * 3.0 / right->odometry_rotation,
+                           off->closure_translation * 10.0 / right->closure_translation,
+                           off->closure_rotation * 0.3 / right->closure_rotation};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_LE(std::abs(std::log(ratio[k])), 2.0 * right->log_error[k] + 0.02) << "block " << k;
+  }
 }
 
 // Against the published chi-square tables (and the fixed quantiles' full-precision values).

@@ -8,9 +8,6 @@
 #include <string>
 
 namespace concord::pose_graph {
-namespace {
-
-// Covariance (6x6, zero outside the active dimensions) from an information matrix.
 geometry::Matrix6d covariance_of(const io::Matrix6d& info, const std::vector<int>& active) {
   const int d = static_cast<int>(active.size());
   Eigen::MatrixXd block(d, d);
@@ -26,8 +23,6 @@ geometry::Matrix6d covariance_of(const io::Matrix6d& info, const std::vector<int
   }
   return out;
 }
-
-}  // namespace
 
 double chi2_999(int dof) { return dof == 3 ? 16.266236196238129 : 22.457744484825323; }
 
@@ -55,22 +50,41 @@ double chi2_upper_quantile(int dof, double tail) {
 
 Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph,
                                                           double threshold) {
+  std::vector<geometry::Matrix6d> covariances;
+  covariances.reserve(graph.edges.size());
+  const std::vector<int> active = io::active_dimensions(graph.dimension);
+  for (const PoseGraph::Edge& e : graph.edges) {
+    covariances.push_back(covariance_of(e.information, active));
+  }
+  return create(graph, threshold, covariances);
+}
+
+Result<LoopClosureInvariant> LoopClosureInvariant::create(
+    const PoseGraph& graph, double threshold,
+    const std::vector<geometry::Matrix6d>& edge_covariances) {
   if (!(std::isfinite(threshold) && threshold > 0.0)) {
     return invalid_argument("loop invariant threshold must be > 0");
+  }
+  if (edge_covariances.size() != graph.edges.size()) {
+    return invalid_argument("loop invariant: " + std::to_string(edge_covariances.size()) +
+                            " edge covariances for " + std::to_string(graph.edges.size()) +
+                            " edges");
   }
   LoopClosureInvariant inv;
   inv.threshold_ = threshold;
   inv.active_ = io::active_dimensions(graph.dimension);
   const std::size_t n = graph.num_poses();
   // The odometry edge of each step k -> k + 1 (the first in file order).
-  std::vector<const PoseGraph::Edge*> step(n > 0 ? n - 1 : 0, nullptr);
-  for (const PoseGraph::Edge& e : graph.edges) {
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> step(n > 0 ? n - 1 : 0, kNone);
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    const PoseGraph::Edge& e = graph.edges[i];
     if (!e.odometry) continue;
     const std::size_t k = std::min(e.from, e.to);
-    if (k + 1 < n && !step[k]) step[k] = &e;
+    if (k + 1 < n && step[k] == kNone) step[k] = i;
   }
   for (std::size_t k = 0; k + 1 < n; ++k) {
-    if (!step[k]) {
+    if (step[k] == kNone) {
       return invalid_input("loop invariant: no odometry edge between ids " +
                            std::to_string(graph.ids[k]) + " and " +
                            std::to_string(graph.ids[k + 1]) +
@@ -80,10 +94,10 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph
   inv.dead_reckoning_.assign(n, Eigen::Isometry3d::Identity());
   inv.prefix_.assign(n, geometry::Matrix6d::Zero());
   for (std::size_t k = 0; k + 1 < n; ++k) {
-    const PoseGraph::Edge& e = *step[k];
+    const PoseGraph::Edge& e = graph.edges[step[k]];
     const bool forward = e.from == k;
     const Eigen::Isometry3d o = forward ? e.measurement : e.measurement.inverse();
-    geometry::Matrix6d sigma = covariance_of(e.information, inv.active_);
+    geometry::Matrix6d sigma = edge_covariances[step[k]];
     if (!forward) {  // (Z exp(xi))^-1 = Z^-1 exp(-Ad_Z xi)
       const geometry::Matrix6d ad = geometry::se3_adjoint(e.measurement);
       sigma = ad * sigma * ad.transpose();
@@ -98,8 +112,7 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(const PoseGraph& graph
   }
   for (const std::size_t c : graph.loop_closures) {
     const PoseGraph::Edge& e = graph.edges[c];
-    inv.closures_.push_back(
-        {e.from, e.to, e.measurement, covariance_of(e.information, inv.active_)});
+    inv.closures_.push_back({e.from, e.to, e.measurement, edge_covariances[c]});
   }
   return inv;
 }
@@ -150,7 +163,7 @@ double mahalanobis(const geometry::Vector6d& e, const geometry::Matrix6d& cov,
 
 }  // namespace
 
-double LoopClosureInvariant::closure_score(std::size_t a) const {
+LoopResidual LoopClosureInvariant::closure_residual(std::size_t a) const {
   const Closure& c = closures_[a];
   Eigen::Isometry3d d;
   geometry::Matrix6d cd;
@@ -158,10 +171,10 @@ double LoopClosureInvariant::closure_score(std::size_t a) const {
   // L = Z^-1 D; with Z exp(xi), D exp(eta): L exp(eta - Ad_{L^-1} xi) to first order.
   const Eigen::Isometry3d loop = c.z.inverse() * d;
   const geometry::Matrix6d j = geometry::se3_adjoint(loop.inverse());
-  return mahalanobis(geometry::se3_log(loop), cd + j * c.cov * j.transpose(), active_);
+  return {geometry::se3_log(loop), cd + j * c.cov * j.transpose()};
 }
 
-double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
+LoopResidual LoopClosureInvariant::pair_residual(std::size_t a, std::size_t b) const {
   const Closure& ca = closures_[a];
   const Closure& cb = closures_[b];
   Eigen::Isometry3d d1, d2;
@@ -178,7 +191,25 @@ double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   const geometry::Matrix6d jb = -geometry::se3_adjoint(d2.inverse()) * geometry::se3_adjoint(cb.z);
   const geometry::Matrix6d cov =
       ja * ca.cov * ja.transpose() + j1 * c1 * j1.transpose() + jb * cb.cov * jb.transpose() + c2;
-  return mahalanobis(geometry::se3_log(loop), cov, active_);
+  return {geometry::se3_log(loop), cov};
+}
+
+bool LoopClosureInvariant::chains_disjoint(std::size_t a, std::size_t b) const {
+  const Closure& ca = closures_[a];
+  const Closure& cb = closures_[b];
+  const std::size_t lo1 = std::min(ca.to, cb.to), hi1 = std::max(ca.to, cb.to);
+  const std::size_t lo2 = std::min(ca.from, cb.from), hi2 = std::max(ca.from, cb.from);
+  return hi1 <= lo2 || hi2 <= lo1;
+}
+
+double LoopClosureInvariant::closure_score(std::size_t a) const {
+  const LoopResidual r = closure_residual(a);
+  return mahalanobis(r.error, r.covariance, active_);
+}
+
+double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
+  const LoopResidual r = pair_residual(a, b);
+  return mahalanobis(r.error, r.covariance, active_);
 }
 
 }  // namespace concord::pose_graph

@@ -15,6 +15,8 @@
 // (its shape: the ratio of translation to rotation and between edges, is kept).
 #pragma once
 
+#include <Eigen/Core>
+
 #include "concord/core/result.h"
 #include "concord/pose_graph/pose_graph.h"
 
@@ -32,5 +34,48 @@ Result<InformationScale> estimate_information_scale(const PoseGraph& graph);
 
 // Multiplies the information of every edge by `scale` (> 0).
 void scale_information(PoseGraph& graph, double scale);
+
+// Per-block calibration: four factors, one for each of the odometry's and the closures'
+// translation and rotation blocks, for files whose stated information is off in its shape too
+// (sphere_smallnoise states the identity for every edge; this fit puts its odometry's noise at
+// about 0.1 m and 0.025 rad, its closures' several times smaller). A block factor f scales the information as D I D with
+// D = sqrt(f) on that block (the cross terms take the geometric mean, so correlations stay).
+//
+// Estimator: maximum likelihood of the factors from the loops whose first-order covariance is
+// exact: every closure against the odometry chain (closure_score's loop) and pairs of closures
+// whose two chains share no odometry step (LoopClosureInvariant::chains_disjoint; overlapping
+// chains are correlated and the pair score ignores that): each closure with its 3 nearest such
+// neighbours (short chains: the closures' own noise) and as many pairs again by a deterministic
+// stride (long chains: the odometry's), among the closures presumed correct at
+// estimate_information_scale's factor. Each loop's covariance is linear in the blocks' variance
+// factors v = 1/f (component invariants, each built from one block of every edge's covariance);
+// Fisher scoring on log v fits first one factor for all blocks, then the four from it, each kept
+// within 100x of that single factor; loops scoring above chi^2_d(0.999) at the current factors
+// (wrong closures, pairs holding one) are left out of each iteration.
+//
+// What it is for: PCM's pair scores and the kernels' residuals in the calibrated shape. The
+// factors themselves are only as well determined as the graph lets them be: where closures are
+// tested only through long chains, their own noise and the odometry's trade off (measured on
+// synthetic graphs of known noise: factors within about 2x of the truth, the loops' scores
+// calibrated; see the tests). log_error gives each log factor's standard error.
+struct InformationBlocks {
+  double odometry_translation = 1.0, odometry_rotation = 1.0;
+  double closure_translation = 1.0, closure_rotation = 1.0;
+  double single = 1.0;  // the single factor fitted first
+  // Standard error of each log factor (same order), from the inverse Fisher information inflated
+  // by the loops per closure (loops sharing a closure are dependent).
+  Eigen::Vector4d log_error = Eigen::Vector4d::Zero();
+  std::size_t closures = 0;  // closure-versus-odometry loops presumed correct at the end
+  std::size_t pairs = 0;     // disjoint-chain pairs presumed correct at the end
+  int iterations = 0;        // of the four-factor fit
+  // false: a fit stopped after 100 iterations, and the factors are estimate_information_scale's
+  bool converged = false;
+};
+
+// Fails like estimate_information_scale.
+Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph);
+
+// Applies the four factors (each > 0) as described above.
+void scale_information(PoseGraph& graph, const InformationBlocks& blocks);
 
 }  // namespace concord::pose_graph

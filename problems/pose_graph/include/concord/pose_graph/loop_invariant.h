@@ -33,11 +33,28 @@ double chi2_median(int dof);
 // fixed quantiles above: a family-wise level over thousands of closures).
 double chi2_upper_quantile(int dof, double tail);
 
+// Covariance (6x6, zero outside the active dimensions io::active_dimensions) from an
+// information matrix.
+geometry::Matrix6d covariance_of(const io::Matrix6d& information, const std::vector<int>& active);
+
+// A loop's error se3_log(L) and its first-order covariance.
+struct LoopResidual {
+  geometry::Vector6d error;
+  geometry::Matrix6d covariance;
+};
+
 class LoopClosureInvariant final : public PairwiseInvariant {
  public:
   // Vertices are graph.loop_closures in order. Fails when consecutive poses are not all joined
   // by an odometry edge (the invariant composes along that chain).
   static Result<LoopClosureInvariant> create(const PoseGraph& graph, double threshold);
+  // The same with each edge's covariance given (graph.edges order, zero outside the active
+  // dimensions) instead of the inverse of its information. The covariances enter linearly, so
+  // an invariant built from one part of every covariance (say the odometry's translation block)
+  // gives that part's share of each loop's covariance (information calibration uses this).
+  static Result<LoopClosureInvariant> create(
+      const PoseGraph& graph, double threshold,
+      const std::vector<geometry::Matrix6d>& edge_covariances);
 
   std::size_t size() const override { return closures_.size(); }
   std::string name() const override { return "loop"; }
@@ -46,6 +63,12 @@ class LoopClosureInvariant final : public PairwiseInvariant {
   // se3_log(Z^-1 D(from, to)), chi^2(d) for a correct closure when the information is right.
   double closure_score(std::size_t a) const;
   double threshold() const override { return threshold_; }
+
+  LoopResidual closure_residual(std::size_t a) const;              // closure_score's loop
+  LoopResidual pair_residual(std::size_t a, std::size_t b) const;  // score's loop
+  // Whether score(a, b)'s two odometry chains share no step. Only then is its covariance exact
+  // to first order: overlapping chains are correlated, which the score ignores.
+  bool chains_disjoint(std::size_t a, std::size_t b) const;
 
  private:
   struct Closure {
