@@ -225,6 +225,14 @@ int run_posegraph(const PoseGraphArgs& args) {
             << " loop closures; " << opt.linear_solver << " (" << opt.sparse_library << "), "
             << opt.iterations << " iterations, cost " << opt.initial_cost << " -> "
             << opt.final_cost << ", " << fixed(seconds, 3) << " s\n";
+  if (blocks) {
+    std::cout << "information per block (x the file's): odometry translation "
+              << fixed(blocks->odometry_translation, 3) << ", rotation "
+              << fixed(blocks->odometry_rotation, 3) << "; closures translation "
+              << fixed(blocks->closure_translation, 3) << ", rotation "
+              << fixed(blocks->closure_rotation, 3)
+              << (blocks->converged ? "" : " (fit did not converge: the single factor)") << "\n";
+  }
   if (params.audit) {
     std::cout << "closure audit: " << solution->audit_candidates << " closures tested ("
               << solution->audit_growing << " globally), " << solution->audit_rejected.size()
