@@ -37,7 +37,8 @@ enum class GuessTree {
   // (sphere2500: pose 50 comes from pose 0 through the closure 0 -> 50, not 50 odometry steps).
   kFewestEdges,
   // Fewest loop closures from pose 0: the odometry chain, closures only to bridge where it is
-  // broken. The choice for graphs whose closures may be wrong (a wrong shortcut bends the guess).
+  // broken: no closure, possibly wrong, bends the guess; but dead reckoning drifts on long
+  // trajectories (w20000: least squares from it converges worse than from kFewestEdges).
   kOdometryFirst,
 };
 
