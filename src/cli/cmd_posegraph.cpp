@@ -66,12 +66,17 @@ int run_posegraph(const PoseGraphArgs& args) {
   // The outlier-free least-squares optimum: what injected closures must disagree with, and the
   // trajectory the result is compared against.
   std::vector<Eigen::Isometry3d> reference;
-  if (args.inject > 0) {
+  auto outlier_free_optimum = [&](const pose_graph::PoseGraph& g) -> Status {
     pose_graph::SolveParams reference_params;
     reference_params.optimize = params.optimize;
-    Result<pose_graph::Solution> r = pose_graph::solve_pose_graph(clean, reference_params);
-    if (!r.ok()) return report_error("outlier-free reference: " + r.status().message());
+    Result<pose_graph::Solution> r = pose_graph::solve_pose_graph(g, reference_params);
+    if (!r.ok())
+      return Status(r.status().code(), "outlier-free reference: " + r.status().message());
     reference = r->poses;
+    return Status();
+  };
+  if (args.inject > 0) {
+    if (Status s = outlier_free_optimum(clean); !s.ok()) return report_error(s);
     pose_graph::OutlierParams outliers;
     outliers.count = args.inject;
     outliers.mode = *mode;
@@ -91,7 +96,10 @@ int run_posegraph(const PoseGraphArgs& args) {
       return report_error("--information-scale auto: " + estimate.status().message());
     information_scale = estimate->scale;
   } else if (args.information_scale == "blocks") {
-    Result<pose_graph::InformationBlocks> b = pose_graph::estimate_information_blocks(*graph);
+    if (!estimate.ok())
+      return report_error("--information-scale blocks: " + estimate.status().message());
+    Result<pose_graph::InformationBlocks> b =
+        pose_graph::estimate_information_blocks(*graph, *estimate);
     if (!b.ok()) return report_error("--information-scale blocks: " + b.status().message());
     blocks = *b;
   } else {
@@ -116,12 +124,7 @@ int run_posegraph(const PoseGraphArgs& args) {
     if (args.inject > 0) {
       pose_graph::PoseGraph calibrated_clean = clean;
       pose_graph::scale_information(calibrated_clean, *blocks);
-      pose_graph::SolveParams reference_params;
-      reference_params.optimize = params.optimize;
-      Result<pose_graph::Solution> r =
-          pose_graph::solve_pose_graph(calibrated_clean, reference_params);
-      if (!r.ok()) return report_error("outlier-free reference: " + r.status().message());
-      reference = r->poses;
+      if (Status s = outlier_free_optimum(calibrated_clean); !s.ok()) return report_error(s);
     }
   }
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);

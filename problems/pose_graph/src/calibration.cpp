@@ -166,17 +166,13 @@ constexpr std::size_t kNeighbours = 3;
 // while the loops' fit was unchanged. 100: a block's sigma within 10x of the others'.
 constexpr double kMaxSpread = 100.0;
 
-using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-
-Block reduce(const geometry::Matrix6d& full, const std::vector<int>& active) {
-  const int d = static_cast<int>(active.size());
-  Block b(d, d);
-  for (int r = 0; r < d; ++r) {
-    for (int c = 0; c < d; ++c)
-      b(r, c) = full(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]);
+// The loop's covariance at component weights u.
+geometry::Matrix6d loop_covariance(const Loop& loop, const std::array<double, kCount>& u) {
+  geometry::Matrix6d cov = geometry::Matrix6d::Zero();
+  for (int m = 0; m < kCount; ++m) {
+    cov += u[static_cast<std::size_t>(m)] * loop.part[static_cast<std::size_t>(m)];
   }
-  return b;
+  return cov;
 }
 
 struct Fit {
@@ -205,23 +201,18 @@ Fit fit_factors(const std::vector<Loop>& loops, std::size_t unary, const std::ve
     std::size_t used_unary = 0, used_pairs = 0;
     for (std::size_t s = 0; s < loops.size(); ++s) {
       const Loop& loop = loops[s];
-      geometry::Matrix6d cov = geometry::Matrix6d::Zero();
-      for (int m = 0; m < kCount; ++m) {
-        cov += u[static_cast<std::size_t>(m)] * loop.part[static_cast<std::size_t>(m)];
-      }
-      const Eigen::LDLT<Block> ldlt(reduce(cov, active));
+      const Eigen::LDLT<ActiveMatrix> ldlt(active_part(loop_covariance(loop, u), active));
       if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) continue;
-      Vector e(d);
-      for (int r = 0; r < d; ++r) e[r] = loop.error[active[static_cast<std::size_t>(r)]];
-      const Vector w = ldlt.solve(e);
+      const ActiveVector e = active_part(loop.error, active);
+      const ActiveVector w = ldlt.solve(e);
       if (!(e.dot(w) <= cut)) continue;
       (s < unary ? used_unary : used_pairs) += 1;
-      std::array<Block, kGroups> a;  // C^-1 C_g
+      std::array<ActiveMatrix, kGroups> a;  // C^-1 C_g
       for (int g = 0; g < kGroups; ++g) {
-        Block cg = Block::Zero(d, d);
+        ActiveMatrix cg = ActiveMatrix::Zero(d, d);
         for (int m = 0; m < kCount; ++m) {
           const double f = share(m, g) * u[static_cast<std::size_t>(m)];
-          if (f != 0.0) cg += f * reduce(loop.part[static_cast<std::size_t>(m)], active);
+          if (f != 0.0) cg += f * active_part(loop.part[static_cast<std::size_t>(m)], active);
         }
         a[static_cast<std::size_t>(g)] = ldlt.solve(cg);
         gradient[g] += a[static_cast<std::size_t>(g)].trace() - w.dot(cg * w);
@@ -268,6 +259,11 @@ Fit fit_factors(const std::vector<Loop>& loops, std::size_t unary, const std::ve
 Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph) {
   const Result<InformationScale> start = estimate_information_scale(graph);
   if (!start.ok()) return start.status();
+  return estimate_information_blocks(graph, *start);
+}
+
+Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph,
+                                                      const InformationScale& start) {
   const int dof = graph.residual_dof();
   const double cut = chi2_999(dof);
   std::vector<LoopClosureInvariant> parts;
@@ -289,14 +285,20 @@ Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph) {
     }
     loops.push_back(loop);
   };
-  Result<LoopClosureInvariant> whole = LoopClosureInvariant::create(graph, cut);
-  if (!whole.ok()) return whole.status();
+  // The stated covariance is the components' sum with every weight 1.
+  const std::vector<int> active = io::active_dimensions(graph.dimension);
+  std::array<double, kCount> stated;
+  stated.fill(1.0);
   std::vector<std::size_t> presumed;  // correct at the start's factor
-  for (std::size_t c = 0; c < whole->size(); ++c) {
-    const double score = whole->closure_score(c);
-    if (!std::isfinite(score)) continue;
+  for (std::size_t c = 0; c < any.size(); ++c) {
     add([c](const LoopClosureInvariant& inv) { return inv.closure_residual(c); });
-    if (score * start->scale <= cut) presumed.push_back(c);
+    const double score =
+        mahalanobis(loops.back().error, loop_covariance(loops.back(), stated), active);
+    if (!std::isfinite(score)) {
+      loops.pop_back();
+      continue;
+    }
+    if (score * start.scale <= cut) presumed.push_back(c);
   }
   const std::size_t unary = loops.size();
   // Pairs, each closure in a few only (the loops sharing a closure are dependent, and the error
@@ -341,9 +343,8 @@ Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph) {
 
   // The single factor that fits the loops best, then the four free from it, each within
   // kMaxSpread of it.
-  const std::vector<int> active = io::active_dimensions(graph.dimension);
   std::array<double, kGroups> start_v;
-  start_v.fill(1.0 / start->scale);
+  start_v.fill(1.0 / start.scale);
   const Fit single = fit_factors(loops, unary, active, cut, start_v, Eigen::MatrixXd::Ones(4, 1),
                                  std::numeric_limits<double>::infinity());
   const Fit fit =

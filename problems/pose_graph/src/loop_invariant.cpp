@@ -138,30 +138,31 @@ void LoopClosureInvariant::chain(std::size_t u, std::size_t v, Eigen::Isometry3d
   }
 }
 
-namespace {
+ActiveVector active_part(const geometry::Vector6d& full, const std::vector<int>& active) {
+  ActiveVector v(static_cast<int>(active.size()));
+  for (int r = 0; r < v.size(); ++r) v[r] = full[active[static_cast<std::size_t>(r)]];
+  return v;
+}
 
-// e^T S^-1 e over the active dimensions; infinity when S is not positive definite.
+ActiveMatrix active_part(const geometry::Matrix6d& full, const std::vector<int>& active) {
+  const int d = static_cast<int>(active.size());
+  ActiveMatrix m(d, d);
+  for (int r = 0; r < d; ++r) {
+    for (int c = 0; c < d; ++c)
+      m(r, c) = full(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]);
+  }
+  return m;
+}
+
 double mahalanobis(const geometry::Vector6d& e, const geometry::Matrix6d& cov,
                    const std::vector<int>& active) {
-  // Fixed-capacity storage: this runs L^2/2 times, so no heap allocation per pair.
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-  const int d = static_cast<int>(active.size());
-  Block s(d, d);
-  Vector v(d);
-  for (int r = 0; r < d; ++r) {
-    v[r] = e[active[static_cast<std::size_t>(r)]];
-    for (int c = 0; c < d; ++c)
-      s(r, c) = cov(active[static_cast<std::size_t>(r)], active[static_cast<std::size_t>(c)]);
-  }
-  const Eigen::LDLT<Block> ldlt(s);
+  const Eigen::LDLT<ActiveMatrix> ldlt(active_part(cov, active));
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) {
     return std::numeric_limits<double>::infinity();
   }
+  const ActiveVector v = active_part(e, active);
   return v.dot(ldlt.solve(v));
 }
-
-}  // namespace
 
 LoopResidual LoopClosureInvariant::closure_residual(std::size_t a) const {
   const Closure& c = closures_[a];

@@ -38,8 +38,9 @@ void scale_information(PoseGraph& graph, double scale);
 // Per-block calibration: four factors, one for each of the odometry's and the closures'
 // translation and rotation blocks, for files whose stated information is off in its shape too
 // (sphere_smallnoise states the identity for every edge; this fit puts its odometry's noise at
-// about 0.1 m and 0.025 rad, its closures' several times smaller). A block factor f scales the information as D I D with
-// D = sqrt(f) on that block (the cross terms take the geometric mean, so correlations stay).
+// about 0.1 m and 0.025 rad, its closures' several times smaller). A block factor f scales the
+// information as D I D with D = sqrt(f) on that block (the cross terms take the geometric mean, so
+// correlations stay).
 //
 // Estimator: maximum likelihood of the factors from the loops whose first-order covariance is
 // exact: every closure against the odometry chain (closure_score's loop) and pairs of closures
@@ -74,6 +75,9 @@ struct InformationBlocks {
 
 // Fails like estimate_information_scale.
 Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph);
+// The same from an estimate_information_scale result already at hand for this graph.
+Result<InformationBlocks> estimate_information_blocks(const PoseGraph& graph,
+                                                      const InformationScale& start);
 
 // Applies the four factors (each > 0) as described above.
 void scale_information(PoseGraph& graph, const InformationBlocks& blocks);

@@ -37,6 +37,17 @@ double chi2_upper_quantile(int dof, double tail);
 // information matrix.
 geometry::Matrix6d covariance_of(const io::Matrix6d& information, const std::vector<int>& active);
 
+// The active-dimension part (io::active_dimensions) of a 6-vector / 6x6 matrix, in
+// fixed-capacity storage (these run L^2/2 times: no heap allocation).
+using ActiveVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using ActiveMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+ActiveVector active_part(const geometry::Vector6d& full, const std::vector<int>& active);
+ActiveMatrix active_part(const geometry::Matrix6d& full, const std::vector<int>& active);
+
+// e^T S^-1 e over the active dimensions; infinity when S is not positive definite there.
+double mahalanobis(const geometry::Vector6d& e, const geometry::Matrix6d& cov,
+                   const std::vector<int>& active);
+
 // A loop's error se3_log(L) and its first-order covariance.
 struct LoopResidual {
   geometry::Vector6d error;
