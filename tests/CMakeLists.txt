@@ -79,7 +79,7 @@ concord_test_executable(registration_tests registration/test_registration.cpp
                         registration/test_registration_parts.cpp)
 target_link_libraries(registration_tests PRIVATE concord_registration)
 
-concord_test_executable(pose_graph_tests pose_graph/test_pose_graph.cpp)
+concord_test_executable(pose_graph_tests pose_graph/test_pose_graph.cpp pose_graph/test_edge_factor.cpp)
 target_link_libraries(pose_graph_tests PRIVATE concord_pose_graph)
 
 concord_test_executable(cli_tests cli/test_cli.cpp)

@@ -2,6 +2,7 @@
 concord_add_library(pose_graph ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/pose_graph.cpp
   src/optimizer.cpp
+  src/edge_factor.cpp
   src/loop_invariant.cpp
   src/calibration.cpp
   src/outliers.cpp

@@ -13,6 +13,7 @@
 #include "concord/pose_graph/calibration.h"
 #include "concord/pose_graph/outliers.h"
 #include "concord/pose_graph/solve.h"
+#include "progress.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -42,7 +43,8 @@ int run_posegraph(const PoseGraphArgs& args) {
   params.clique_node_limit = args.node_limit;
   params.threads = args.threads;
   params.optimize.max_iterations = args.max_iterations;
-  params.optimize.threads = args.threads;
+  // Ceres stays on one thread: with more, the cost is summed in per-thread parts and the
+  // solution's last digits depend on the thread count (sphere2500: 1e-10 m in the RMSE).
   if (args.audit_closures) params.audit = pose_graph::ClosureAuditParams{};
   if (Status s = params.validate(); !s.ok()) return report_error(s);
   Result<pose_graph::OutlierMode> mode = pose_graph::parse_outlier_mode(args.outlier_mode);
@@ -127,7 +129,19 @@ int run_posegraph(const PoseGraphArgs& args) {
       if (Status s = outlier_free_optimum(calibrated_clean); !s.ok()) return report_error(s);
     }
   }
+  // Progress of the long stages on a terminal: one line per stage, replaced as it advances.
+  std::optional<Progress> progress;
+  std::string stage;
+  params.progress = [&](const std::string& name, std::size_t done, std::size_t total) {
+    if (name != stage) {
+      if (progress) progress->finish();
+      progress.emplace(name, total, !args.json && stderr_is_terminal());
+      stage = name;
+    }
+    progress->update(done, total);
+  };
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
+  if (progress) progress->finish();
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
   if (solution->clique_stopped) {
     report_warning("clique search stopped by its budget (" +

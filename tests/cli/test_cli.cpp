@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <utility>
 
@@ -690,6 +691,24 @@ TEST(Cli, PosegraphInitialGuessesReachTheSameOptimum) {
   const CliRun bad = run_cli(common + "gps");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("{file,spanning-tree,odometry}"), std::string::npos) << bad.err;
+}
+
+// --threads changes how fast, not what: the output of the default strategy with the calibration
+// and the closure audit is the same to the last digit for 1 and 2 threads, timings aside.
+TEST(Cli, PosegraphOutputDoesNotDependOnTheThreadCount) {
+  const std::string common =
+      "posegraph --g2o ../shared/data/pose_graphs/w100.graph --inject-outliers 86 --seed 1 "
+      "--information-scale auto --audit-closures --json --threads ";
+  const std::regex timing("\"[a-z_]*seconds\":[-0-9.e+]*");
+  std::vector<std::string> outputs;
+  for (const char* threads : {"1", "2"}) {
+    const CliRun r = run_cli(common + threads);
+    ASSERT_EQ(r.code, 0) << r.err;
+    outputs.push_back(std::regex_replace(r.out, timing, "\"seconds\":_"));
+  }
+  EXPECT_NE(outputs[0].find("\"audit_candidates\""), std::string::npos);  // the audit ran
+  EXPECT_EQ(outputs[0].find("seconds\":0"), std::string::npos);           // every timing masked
+  EXPECT_EQ(outputs[0], outputs[1]);
 }
 
 // The per-block calibration on w100 (a file whose stated information is off in scale and shape):

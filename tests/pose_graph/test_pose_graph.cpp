@@ -781,6 +781,45 @@ TEST(LeaveOneOut, RejectedClosuresEnterOnlyInsideTheWindow) {
   }
 }
 
+// The closures are tested in parallel, each local solve on one thread: the statistics are the
+// same to the bit for any thread count, and so is the audit built on them.
+TEST(LeaveOneOut, StatisticsDoNotDependOnTheThreadCount) {
+  const Synthetic s = make_synthetic(80, 12, false, 29);
+  std::vector<bool> injected;
+  const PoseGraph g = with_one_wrong_closure(s, 7, &injected);
+  OptimizeParams full;
+  full.max_iterations = 500;
+  const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
+  ASSERT_TRUE(solution.ok());
+  LeaveOneOutParams one;
+  one.window = 6;
+  LeaveOneOutParams three = one;
+  three.threads = 3;
+  const Result<std::vector<double>> a =
+      windowed_leave_one_out(g, solution->poses, g.loop_closures, one);
+  const Result<std::vector<double>> b =
+      windowed_leave_one_out(g, solution->poses, g.loop_closures, three);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->size(), g.loop_closures.size());
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    EXPECT_EQ((*a)[i], (*b)[i]) << "closure " << g.loop_closures[i];
+  }
+  EXPECT_GT(*std::max_element(a->begin(), a->end()), 0.0);  // something was measured
+  ClosureAuditParams audit_one;
+  audit_one.window = 4;
+  audit_one.wide_window = 16;
+  ClosureAuditParams audit_two = audit_one;
+  audit_two.threads = 2;
+  const Result<ClosureAudit> x = audit_closures(g, solution->poses, g.loop_closures, audit_one);
+  const Result<ClosureAudit> y = audit_closures(g, solution->poses, g.loop_closures, audit_two);
+  ASSERT_TRUE(x.ok() && y.ok());
+  EXPECT_FALSE(x->candidates.empty());  // the wrong closure is tested
+  EXPECT_EQ(x->candidates, y->candidates);
+  EXPECT_EQ(x->statistic, y->statistic);
+  EXPECT_EQ(x->rejected, y->rejected);
+  EXPECT_EQ(x->scale, y->scale);
+}
+
 TEST(LeaveOneOut, BadInputIsAnError) {
   const Synthetic s = make_synthetic(20, 3, true, 5);
   const PoseGraph g = *make_pose_graph(s.data);
@@ -791,6 +830,15 @@ TEST(LeaveOneOut, BadInputIsAnError) {
             StatusCode::kInvalidArgument);
   params.window = 0;
   EXPECT_EQ(windowed_leave_one_out(g, s.truth, g.loop_closures, params).status().code(),
+            StatusCode::kInvalidArgument);
+  params.window = 5;
+  params.threads = -1;
+  EXPECT_EQ(windowed_leave_one_out(g, s.truth, g.loop_closures, params).status().code(),
+            StatusCode::kInvalidArgument);
+  params.threads = 1;
+  ClosureAuditParams negative_threads;
+  negative_threads.threads = -2;
+  EXPECT_EQ(audit_closures(g, s.truth, g.loop_closures, negative_threads).status().code(),
             StatusCode::kInvalidArgument);
   const ClosureAuditParams audit;
   EXPECT_EQ(audit_closures(g, s.truth, {0}, audit).status().code(),

@@ -1,10 +1,13 @@
 #include "concord/pose_graph/leave_one_out.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <string>
+#include <thread>
 
+#include "concord/core/params.h"
 #include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/optimizer.h"
 
@@ -35,6 +38,85 @@ bool windows_apart(const PoseGraph::Edge& a, const PoseGraph::Edge& b, std::size
   return !pose_near_ends(a.from, b, 2 * window) && !pose_near_ends(a.to, b, 2 * window);
 }
 
+// The windowed statistic of one closure: the poses within `window` of its ends re-optimised
+// with and without it, everything else held at `poses`.
+struct WindowedStatistic {
+  const PoseGraph& graph;
+  const std::vector<Eigen::Isometry3d>& poses;
+  const std::vector<std::vector<std::size_t>>& edges_at;  // active edges at each pose
+  const std::vector<bool>& rejected;                      // rejected closures in the cost
+  const LeaveOneOutParams& params;
+
+  // `local` maps poses to window positions: all SIZE_MAX on entry and on return.
+  Result<double> operator()(std::size_t c, std::vector<std::size_t>& local) const {
+    const std::size_t n = graph.num_poses();
+    OptimizeParams optimize_params;
+    optimize_params.max_iterations = params.max_iterations;
+    optimize_params.loop_closure_loss = params.loop_closure_loss;
+    const PoseGraph::Edge& closure = graph.edges[c];
+    // The free poses: within `window` of either endpoint, in index (trajectory) order.
+    std::vector<std::size_t> free;
+    for (const std::size_t end : {closure.from, closure.to}) {
+      const std::size_t lo = end >= params.window ? end - params.window : 0;
+      const std::size_t hi = std::min(n - 1, end + params.window);
+      for (std::size_t k = lo; k <= hi; ++k) free.push_back(k);
+    }
+    std::sort(free.begin(), free.end());
+    free.erase(std::unique(free.begin(), free.end()), free.end());
+    // The local problem: the free poses, then the fixed ends of their edges.
+    PoseGraph window;
+    window.dimension = graph.dimension;
+    std::vector<std::size_t> members = free;
+    for (std::size_t i = 0; i < free.size(); ++i) local[free[i]] = i;
+    std::vector<std::size_t> edges;
+    // A rejected closure enters only inside the window (both ends free): one with a fixed far
+    // end is a pull toward one place, and the wrong ones' pulls (random far ends, in the kernel's
+    // tail at the stated noise) read as signal on the correct closures' calibrated scale.
+    for (const std::size_t k : free) {
+      for (const std::size_t e : edges_at[k]) {
+        const bool inside =
+            local[graph.edges[e].from] != SIZE_MAX && local[graph.edges[e].to] != SIZE_MAX;
+        if (!rejected[e] || inside) edges.push_back(e);
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const std::size_t e : edges) {
+      for (const std::size_t end : {graph.edges[e].from, graph.edges[e].to}) {
+        if (local[end] == SIZE_MAX) {
+          local[end] = members.size();
+          members.push_back(end);
+        }
+      }
+    }
+    std::size_t closure_position = SIZE_MAX;
+    for (const std::size_t e : edges) {
+      PoseGraph::Edge copy = graph.edges[e];
+      copy.from = local[copy.from];
+      copy.to = local[copy.to];
+      if (e == c) closure_position = window.edges.size();
+      window.edges.push_back(copy);
+    }
+    for (const std::size_t k : members) {
+      window.ids.push_back(static_cast<long long>(k));
+      window.initial.push_back(poses[k]);
+    }
+    for (std::size_t i = free.size(); i < members.size(); ++i) {
+      optimize_params.constant_poses.push_back(i);
+    }
+    if (optimize_params.constant_poses.empty()) optimize_params.constant_poses.push_back(0);
+    for (const std::size_t k : members) local[k] = SIZE_MAX;
+
+    std::vector<double> weights(window.edges.size(), 1.0);
+    Result<OptimizeResult> with = optimize(window, window.initial, weights, optimize_params);
+    if (!with.ok()) return with.status();
+    weights[closure_position] = 0.0;
+    Result<OptimizeResult> without = optimize(window, with->poses, weights, optimize_params);
+    if (!without.ok()) return without.status();
+    return std::max(0.0, 2.0 * (with->final_cost - without->final_cost));
+  }
+};
+
 }  // namespace
 
 Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
@@ -54,6 +136,7 @@ Result<std::vector<double>> kept_edge_weights(const PoseGraph& graph,
 Status LeaveOneOutParams::validate() const {
   if (window < 1) return invalid_argument("leave-one-out window must be >= 1 pose");
   if (max_iterations < 1) return invalid_argument("leave-one-out max_iterations must be >= 1");
+  if (Status s = validate_thread_count(threads, "leave-one-out threads"); !s.ok()) return s;
   if (!rejected_in_cost.empty() && !loop_closure_loss) {
     return invalid_argument("leave-one-out: rejected closures enter the cost only under a kernel");
   }
@@ -103,76 +186,36 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
     edges_at[graph.edges[e].from].push_back(e);
     if (graph.edges[e].to != graph.edges[e].from) edges_at[graph.edges[e].to].push_back(e);
   }
-  OptimizeParams optimize_params;
-  optimize_params.max_iterations = params.max_iterations;
-  optimize_params.loop_closure_loss = params.loop_closure_loss;
-
-  std::vector<double> out;
-  out.reserve(tested.size());
-  std::vector<std::size_t> local(n, SIZE_MAX);
-  for (const std::size_t c : tested) {
-    const PoseGraph::Edge& closure = graph.edges[c];
-    // The free poses: within `window` of either endpoint, in index (trajectory) order.
-    std::vector<std::size_t> free;
-    for (const std::size_t end : {closure.from, closure.to}) {
-      const std::size_t lo = end >= params.window ? end - params.window : 0;
-      const std::size_t hi = std::min(n - 1, end + params.window);
-      for (std::size_t k = lo; k <= hi; ++k) free.push_back(k);
-    }
-    std::sort(free.begin(), free.end());
-    free.erase(std::unique(free.begin(), free.end()), free.end());
-    // The local problem: the free poses, then the fixed ends of their edges.
-    PoseGraph window;
-    window.dimension = graph.dimension;
-    std::vector<std::size_t> members = free;
-    for (std::size_t i = 0; i < free.size(); ++i) local[free[i]] = i;
-    std::vector<std::size_t> edges;
-    // A rejected closure enters only inside the window (both ends free): one with a fixed far
-    // end is a pull toward one place, and the wrong ones' pulls (random far ends, in the kernel's
-    // tail at the stated noise) read as signal on the correct closures' calibrated scale.
-    for (const std::size_t k : free) {
-      for (const std::size_t e : edges_at[k]) {
-        const bool inside =
-            local[graph.edges[e].from] != SIZE_MAX && local[graph.edges[e].to] != SIZE_MAX;
-        if (!rejected[e] || inside) edges.push_back(e);
+  const WindowedStatistic statistic{graph, poses, edges_at, rejected, params};
+  std::vector<double> out(tested.size(), 0.0);
+  std::vector<Status> errors(tested.size(), ok_status());
+  // Closures dealt out round-robin over the threads; each statistic depends only on the inputs
+  // (every local solve runs on one thread), so the result is the same for any thread count.
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(params.threads)),
+                            std::max<std::size_t>(1, tested.size()));
+  std::atomic<std::size_t> done{0};
+  auto run = [&](std::size_t first) {
+    std::vector<std::size_t> local(n, SIZE_MAX);
+    for (std::size_t i = first; i < tested.size(); i += threads) {
+      Result<double> value = statistic(tested[i], local);
+      if (value.ok()) {
+        out[i] = *value;
+      } else {
+        errors[i] = value.status();
       }
+      const std::size_t finished = done.fetch_add(1) + 1;
+      if (first == 0 && params.progress) params.progress(finished, tested.size());
     }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const std::size_t e : edges) {
-      for (const std::size_t end : {graph.edges[e].from, graph.edges[e].to}) {
-        if (local[end] == SIZE_MAX) {
-          local[end] = members.size();
-          members.push_back(end);
-        }
-      }
-    }
-    std::size_t closure_position = SIZE_MAX;
-    for (const std::size_t e : edges) {
-      PoseGraph::Edge copy = graph.edges[e];
-      copy.from = local[copy.from];
-      copy.to = local[copy.to];
-      if (e == c) closure_position = window.edges.size();
-      window.edges.push_back(copy);
-    }
-    for (const std::size_t k : members) {
-      window.ids.push_back(static_cast<long long>(k));
-      window.initial.push_back(poses[k]);
-    }
-    optimize_params.constant_poses.clear();
-    for (std::size_t i = free.size(); i < members.size(); ++i) {
-      optimize_params.constant_poses.push_back(i);
-    }
-    if (optimize_params.constant_poses.empty()) optimize_params.constant_poses.push_back(0);
-    for (const std::size_t k : members) local[k] = SIZE_MAX;
-
-    std::vector<double> weights(window.edges.size(), 1.0);
-    Result<OptimizeResult> with = optimize(window, window.initial, weights, optimize_params);
-    if (!with.ok()) return with.status();
-    weights[closure_position] = 0.0;
-    Result<OptimizeResult> without = optimize(window, with->poses, weights, optimize_params);
-    if (!without.ok()) return without.status();
-    out.push_back(std::max(0.0, 2.0 * (with->final_cost - without->final_cost)));
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(threads - 1);
+  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(run, t);
+  run(0);
+  for (std::thread& w : workers) w.join();
+  if (params.progress) params.progress(tested.size(), tested.size());
+  for (const Status& s : errors) {
+    if (!s.ok()) return s;  // the first tested closure's error, for any thread count
   }
   return out;
 }
@@ -182,6 +225,7 @@ Status ClosureAuditParams::validate() const {
     return invalid_argument("closure audit: need 1 <= window < wide_window");
   }
   if (max_iterations < 1) return invalid_argument("closure audit max_iterations must be >= 1");
+  if (Status s = validate_thread_count(threads, "closure audit threads"); !s.ok()) return s;
   if (loop_closure_loss) return loop_closure_loss->validate();
   return ok_status();
 }
@@ -212,14 +256,25 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   local.window = params.window;
   local.max_iterations = params.max_iterations;
   local.loop_closure_loss = params.loop_closure_loss;
+  local.threads = params.threads;
   if (params.rejected_in_cost && params.loop_closure_loss) {
     for (const std::size_t c : graph.loop_closures) {
       if (weights[c] == 0.0) local.rejected_in_cost.push_back(c);
     }
   }
+  auto report_as = [&](const std::string& stage) {
+    local.progress = nullptr;
+    if (params.progress) {
+      local.progress = [&params, stage](std::size_t done, std::size_t total) {
+        params.progress(stage, done, total);
+      };
+    }
+  };
+  report_as("audit: windows of " + std::to_string(params.window));
   Result<std::vector<double>> narrow = windowed_leave_one_out(graph, with->poses, kept, local);
   if (!narrow.ok()) return narrow.status();
   local.window = params.wide_window;
+  report_as("audit: windows of " + std::to_string(params.wide_window));
   Result<std::vector<double>> wide = windowed_leave_one_out(graph, with->poses, kept, local);
   if (!wide.ok()) return wide.status();
   const double typical = median_of(*narrow);
@@ -252,7 +307,8 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   // classic one-at-a-time outlier deletion), until none exceeds it. Local candidates whose wide
   // windows are apart cannot distort each other, so one round removes the worst of each group.
   std::vector<std::size_t> kept_now = kept;
-  while (!remaining.empty()) {
+  for (std::size_t round = 1; !remaining.empty(); ++round) {
+    report_as("audit: round " + std::to_string(round) + ", local candidates");
     std::vector<std::size_t> local_edges;
     for (const Candidate& c : remaining) {
       if (!c.grows) local_edges.push_back(c.edge);
@@ -285,6 +341,10 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
     // Each candidate's statistic, and how far it is above its own threshold.
     std::vector<double> statistic(remaining.size()), excess(remaining.size());
     for (std::size_t i = 0, next_local = 0; i < remaining.size(); ++i) {
+      if (params.progress) {
+        params.progress("audit: round " + std::to_string(round) + ", candidates", i,
+                        remaining.size());
+      }
       if (remaining[i].grows) {
         global_weights[remaining[i].edge] = 0.0;
         Result<OptimizeResult> without = optimize(graph, global_from.poses, global_weights, full);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "concord/pose_graph/edge_factor.h"
 #include "concord/solvers/ceres_loss.h"
 
 namespace concord::pose_graph {
@@ -29,30 +30,6 @@ Eigen::Matrix<double, D, D> sqrt_information(const io::Matrix6d& info, int dimen
   }
   return Eigen::LLT<Eigen::Matrix<double, D, D>>(m).matrixU();
 }
-
-struct Edge3 {
-  Edge3(const Eigen::Isometry3d& z, const Eigen::Matrix<double, 6, 6>& l)
-      : qz(z.linear()), tz(z.translation()), L(l) {}
-  template <typename T>
-  bool operator()(const T* qi_, const T* ti_, const T* qj_, const T* tj_, T* out) const {
-    const Eigen::Map<const Eigen::Quaternion<T>> qi(qi_), qj(qj_);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ti(ti_), tj(tj_);
-    const Eigen::Quaternion<T> qi_inv = qi.conjugate();
-    const Eigen::Quaternion<T> q_ij = qi_inv * qj;
-    const Eigen::Matrix<T, 3, 1> t_ij = qi_inv * (tj - ti);
-    const Eigen::Quaternion<T> qz_inv = qz.conjugate().cast<T>();
-    const Eigen::Quaternion<T> q_err = qz_inv * q_ij;
-    Eigen::Matrix<T, 6, 1> e;
-    e.template head<3>() = qz_inv * (t_ij - tz.cast<T>());
-    e.template tail<3>() = T(2.0) * q_err.vec();
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(out);
-    r = L.cast<T>() * e;
-    return true;
-  }
-  Eigen::Quaterniond qz;
-  Eigen::Vector3d tz;
-  Eigen::Matrix<double, 6, 6> L;
-};
 
 struct Edge2 {
   Edge2(const Eigen::Isometry3d& z, const Eigen::Matrix3d& l)
@@ -164,8 +141,7 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
           new Edge2(e.measurement, sw * sqrt_information<3>(e.information, 2)));
       problem.AddResidualBlock(cost, loss, &p[3 * e.from], &p[3 * e.to]);
     } else {
-      auto* cost = new ceres::AutoDiffCostFunction<Edge3, 6, 4, 3, 4, 3>(
-          new Edge3(e.measurement, sw * sqrt_information<6>(e.information, 3)));
+      auto* cost = new Se3EdgeFactor(e.measurement, sw * sqrt_information<6>(e.information, 3));
       problem.AddResidualBlock(cost, loss, &q[4 * e.from], &t[3 * e.from], &q[4 * e.to],
                                &t[3 * e.to]);
     }

@@ -140,6 +140,8 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
   if (params.audit && !out.kept.empty()) {
     ClosureAuditParams audit = *params.audit;
     audit.loop_closure_loss = optimize.loop_closure_loss;
+    audit.threads = params.threads;
+    audit.progress = params.progress;
     Result<ClosureAudit> result = audit_closures(graph, out.poses, out.kept, audit);
     if (!result.ok()) return result.status();
     out.audit_candidates = result->candidates.size();

@@ -14,7 +14,9 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "concord/core/result.h"
@@ -37,6 +39,11 @@ struct LeaveOneOutParams {
   // with them): those the strategy rejected. A window takes those with both ends among its free
   // poses. A correct one that a tested closure displaced then resists it. Never tested.
   std::vector<std::size_t> rejected_in_cost;
+  // Closures tested in parallel (0 = all cores); every local solve runs on one thread, so the
+  // statistics do not depend on it.
+  int threads = 1;
+  // Called on the calling thread as closures finish (done, total), and once at the end.
+  std::function<void(std::size_t, std::size_t)> progress;
   Status validate() const;
 };
 
@@ -92,6 +99,10 @@ struct ClosureAuditParams {
   int max_iterations = 100;  // per local solve; the global ones use 10x
   std::optional<RobustLoss> loop_closure_loss;
   bool rejected_in_cost = true;  // with loop_closure_loss: see above
+  int threads = 1;               // for the windowed statistics (LeaveOneOutParams::threads)
+  // (stage, done, total) on the calling thread: the windowed statistics at each window, then
+  // each round's candidates.
+  std::function<void(const std::string&, std::size_t, std::size_t)> progress;
   Status validate() const;
 };
 

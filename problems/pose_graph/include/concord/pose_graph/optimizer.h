@@ -22,7 +22,9 @@ namespace concord::pose_graph {
 
 struct OptimizeParams {
   int max_iterations = 100;
-  int threads = 1;  // Ceres' Jacobian evaluation; the solution does not depend on it
+  // Ceres' evaluation threads. Above 1 the cost is summed in per-thread parts, so the solution's
+  // last digits depend on the count; the CLI keeps 1 (same output for any --threads).
+  int threads = 1;
   std::optional<RobustLoss> loop_closure_loss;  // kernel on loop closures (odometry stays L2)
   // Poses held at their initial values; empty: the first pose alone (the gauge). A local solve
   // (a window of the trajectory with its boundary fixed) lists the boundary here.

@@ -11,7 +11,9 @@
 // below 99.9% of the time.
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "concord/core/rejection.h"
@@ -38,6 +40,8 @@ struct SolveParams {
   // rejects removed and the graph re-optimised. Off by default (it costs two windowed
   // re-optimisations per kept closure and one full one per growing candidate and round).
   std::optional<ClosureAuditParams> audit;
+  // (stage, done, total) of the long stages, on the calling thread (the closure audit's).
+  std::function<void(const std::string&, std::size_t, std::size_t)> progress;
   Status validate() const;
 };
 
