@@ -249,6 +249,12 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   OptimizeParams full;
   full.max_iterations = 10 * params.max_iterations;
   full.loop_closure_loss = params.loop_closure_loss;
+  if (params.progress) {
+    full.on_iteration = [&params, &full](int iteration) {
+      params.progress("audit: full solve (iterations)", static_cast<std::size_t>(iteration),
+                      static_cast<std::size_t>(full.max_iterations));
+    };
+  }
   std::vector<double>& weights = *kept_weights;
   Result<OptimizeResult> with = optimize(graph, poses, weights, full);
   if (!with.ok()) return with.status();

@@ -53,6 +53,19 @@ struct Edge2 {
   Eigen::Matrix3d L;
 };
 
+// Forwards Ceres' iterations to OptimizeParams::on_iteration.
+class IterationReporter final : public ceres::IterationCallback {
+ public:
+  explicit IterationReporter(const std::function<void(int)>& report) : report_(report) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    report_(summary.iteration);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(int)>& report_;
+};
+
 double yaw_of(const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); }
 
 }  // namespace
@@ -180,6 +193,8 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
   options.max_num_iterations = params.max_iterations;
   options.num_threads = params.threads;
   options.logging_type = ceres::SILENT;
+  IterationReporter reporter(params.on_iteration);
+  if (params.on_iteration) options.callbacks.push_back(&reporter);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   if (summary.termination_type == ceres::FAILURE) {

@@ -87,6 +87,12 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
   }
 
   OptimizeParams optimize = params.optimize;
+  if (params.progress && !optimize.on_iteration) {
+    optimize.on_iteration = [&params, &optimize](int iteration) {
+      params.progress("least squares (iterations)", static_cast<std::size_t>(iteration),
+                      static_cast<std::size_t>(optimize.max_iterations));
+    };
+  }
   std::vector<Eigen::Isometry3d> poses = graph.initial;
   optimize.loop_closure_loss = loop_closure_loss(strategy, graph);
   if (strategy.loss && strategy.loss->kind == LossStageKind::kGnc && !candidates.empty()) {

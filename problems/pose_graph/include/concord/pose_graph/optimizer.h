@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct OptimizeParams {
   // Poses held at their initial values; empty: the first pose alone (the gauge). A local solve
   // (a window of the trajectory with its boundary fixed) lists the boundary here.
   std::vector<std::size_t> constant_poses;
+  // Called after each Ceres iteration with the number done (progress of long solves).
+  std::function<void(int)> on_iteration;
   Status validate() const;
 };
 
