@@ -143,6 +143,9 @@ int run_posegraph(const PoseGraphArgs& args) {
   Result<pose_graph::Solution> solution = pose_graph::solve_pose_graph(*graph, params);
   if (progress) progress->finish();
   if (!solution.ok()) return report_error(args.g2o + ": " + solution.status().message());
+  if (!solution->audit_skipped.empty()) {
+    report_warning("closure audit stopped: " + solution->audit_skipped);
+  }
   if (solution->clique_stopped) {
     report_warning("clique search stopped by its budget (" +
                    std::to_string(solution->clique_nodes) + " nodes): the clique is the best " +
@@ -229,6 +232,7 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["audit_growing"] = solution->audit_growing;
       out["audit_rejected"] = io::Json::array_of(solution->audit_rejected);
       out["audit_seconds"] = solution->audit_seconds;
+      if (!solution->audit_skipped.empty()) out["audit_skipped"] = solution->audit_skipped;
     }
     out["rejection_seconds"] = solution->rejection_seconds;
     out["seconds"] = seconds;
@@ -250,7 +254,10 @@ int run_posegraph(const PoseGraphArgs& args) {
               << fixed(blocks->closure_rotation, 3)
               << (blocks->converged ? "" : " (fit did not converge: the single factor)") << "\n";
   }
-  if (params.audit) {
+  if (params.audit && !solution->audit_skipped.empty()) {
+    std::cout << "closure audit: stopped, " << solution->audit_skipped << " ("
+              << fixed(solution->audit_seconds, 1) << " s)\n";
+  } else if (params.audit) {
     std::cout << "closure audit: " << solution->audit_candidates << " closures tested ("
               << solution->audit_growing << " globally), " << solution->audit_rejected.size()
               << " removed (" << fixed(solution->audit_seconds, 1) << " s)\n";

@@ -951,6 +951,32 @@ TEST(ClosureAudit, RemovesAnAbsorbedWrongClosureAndNoCorrectOne) {
 // loose) noise, so PCM + Cauchy keep it: the graph cannot absorb it far away, so its statistic
 // does not grow with the window, but it is large there. The audit removes it as a local
 // candidate and no correct closure.
+// An audit handed a solution that least squares bent around many wrong closures: far more
+// closures grow with the window than its model allows (a few absorbed ones), so it stops with
+// the reason, removes nothing and runs no full solve per candidate.
+TEST(ClosureAudit, StopsWhenManyClosuresGrow) {
+  const Synthetic s = make_synthetic(300, 40, true, 31);
+  PoseGraph g = *make_pose_graph(s.data);
+  OutlierParams wrong;
+  wrong.count = 120;
+  wrong.seed = 5;
+  ASSERT_TRUE(inject_outliers(g, wrong, &s.truth).ok());
+  OptimizeParams least_squares;
+  least_squares.max_iterations = 500;
+  const Result<OptimizeResult> bent = optimize(g, s.truth, {}, least_squares);
+  ASSERT_TRUE(bent.ok());
+  ClosureAuditParams params;
+  const Result<ClosureAudit> audit = audit_closures(g, bent->poses, g.loop_closures, params);
+  ASSERT_TRUE(audit.ok()) << audit.status().to_string();
+  EXPECT_GT(audit->growing, 10u);
+  EXPECT_NE(audit->skipped.find("grow with the window"), std::string::npos) << audit->skipped;
+  EXPECT_TRUE(audit->rejected.empty());
+  EXPECT_TRUE(audit->candidates.empty() && audit->statistic.empty());  // none tested
+  params.max_growing_share = 1.5;
+  EXPECT_EQ(audit_closures(g, bent->poses, g.loop_closures, params).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
 TEST(ClosureAudit, RemovesALocallyRefutedWrongClosure) {
   for (const bool planar : {true, false}) {
     Synthetic s = make_synthetic(300, 40, planar, 37);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <thread>
@@ -226,6 +227,9 @@ Status ClosureAuditParams::validate() const {
   }
   if (max_iterations < 1) return invalid_argument("closure audit max_iterations must be >= 1");
   if (Status s = validate_thread_count(threads, "closure audit threads"); !s.ok()) return s;
+  if (!(max_growing_share >= 0.0 && max_growing_share <= 1.0)) {
+    return invalid_argument("closure audit max_growing_share must be in [0, 1]");
+  }
   if (loop_closure_loss) return loop_closure_loss->validate();
   return ok_status();
 }
@@ -249,14 +253,16 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
   OptimizeParams full;
   full.max_iterations = 10 * params.max_iterations;
   full.loop_closure_loss = params.loop_closure_loss;
+  OptimizeParams converge = full;
   if (params.progress) {
-    full.on_iteration = [&params, &full](int iteration) {
-      params.progress("audit: full solve (iterations)", static_cast<std::size_t>(iteration),
+    converge.on_iteration = [&params, &full](int iteration) {
+      params.progress("audit: converging the solution (iterations)",
+                      static_cast<std::size_t>(iteration),
                       static_cast<std::size_t>(full.max_iterations));
     };
   }
   std::vector<double>& weights = *kept_weights;
-  Result<OptimizeResult> with = optimize(graph, poses, weights, full);
+  Result<OptimizeResult> with = optimize(graph, poses, weights, converge);
   if (!with.ok()) return with.status();
   LeaveOneOutParams local;
   local.window = params.window;
@@ -302,6 +308,17 @@ Result<ClosureAudit> audit_closures(const PoseGraph& graph,
     if ((*wide)[i] - (*narrow)[i] > typical) remaining.push_back({kept[i], true});
   }
   out.growing = remaining.size();
+  const double growing_limit =
+      std::max(10.0, std::ceil(params.max_growing_share * static_cast<double>(kept.size())));
+  if (static_cast<double>(out.growing) > growing_limit) {
+    out.skipped = std::to_string(out.growing) + " of " + std::to_string(kept.size()) +
+                  " kept closures grow with the window (at most " +
+                  std::to_string(static_cast<std::size_t>(growing_limit)) +
+                  " expected): the solution or the stated information is too far off for the "
+                  "audit's model; nothing removed";
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;  // no candidates tested
+  }
   for (std::size_t i = 0; i < kept.size(); ++i) {
     if ((*wide)[i] - (*narrow)[i] <= typical && (*wide)[i] > out.local_threshold) {
       remaining.push_back({kept[i], false});

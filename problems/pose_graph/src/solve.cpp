@@ -153,6 +153,7 @@ Result<Solution> solve_pose_graph(const PoseGraph& graph, const SolveParams& par
     out.audit_candidates = result->candidates.size();
     out.audit_growing = result->growing;
     out.audit_rejected = result->rejected;
+    out.audit_skipped = result->skipped;
     out.audit_seconds = result->seconds;
     out.rejection_seconds += result->seconds;
     if (!result->rejected.empty()) {

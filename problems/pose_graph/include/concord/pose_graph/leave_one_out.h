@@ -99,7 +99,13 @@ struct ClosureAuditParams {
   int max_iterations = 100;  // per local solve; the global ones use 10x
   std::optional<RobustLoss> loop_closure_loss;
   bool rejected_in_cost = true;  // with loop_closure_loss: see above
-  int threads = 1;               // for the windowed statistics (LeaveOneOutParams::threads)
+  // Few correct closures grow with the window (w20000: none of 6750 by more than the median
+  // statistic), so the absorbed ones are few and each gets a full re-optimisation per round.
+  // More than max(10, this share of the kept closures) growing means the model the audit relies
+  // on does not hold (an unconverged solution, information far off): it stops and says so
+  // rather than run thousands of full solves.
+  double max_growing_share = 0.01;
+  int threads = 1;  // for the windowed statistics (LeaveOneOutParams::threads)
   // (stage, done, total) on the calling thread: the windowed statistics at each window, then
   // each round's candidates.
   std::function<void(const std::string&, std::size_t, std::size_t)> progress;
@@ -118,6 +124,8 @@ struct ClosureAudit {
   double scale = 0.0;                 // s above
   double threshold = 0.0;             // s chi^2_d(0.999), for the growing candidates
   double local_threshold = 0.0;       // s chi^2_d(1 - 0.001 / N), for the others
+  // Why the audit stopped before testing its candidates (too many growing); empty if it ran.
+  std::string skipped;
   double seconds = 0.0;
 };
 

@@ -58,6 +58,7 @@ struct Solution {
   std::size_t audit_candidates = 0;         // closures the audit tested (ClosureAudit)
   std::size_t audit_growing = 0;            // of them, tested globally (grew with the window)
   std::vector<std::size_t> audit_rejected;  // closures it removed (edges, ascending)
+  std::string audit_skipped;                // ClosureAudit::skipped
   double audit_seconds = 0.0;
   double rejection_seconds = 0.0, seconds = 0.0;
 };
