@@ -688,6 +688,13 @@ PoseGraph with_one_wrong_closure(const Synthetic& s, std::uint64_t seed,
   return g;
 }
 
+// The least-squares optimum over every edge, from the true poses.
+Result<OptimizeResult> least_squares_from_truth(const PoseGraph& g, const Synthetic& s) {
+  OptimizeParams params;
+  params.max_iterations = 500;
+  return optimize(g, s.truth, {}, params);
+}
+
 // Optimisation to convergence with the default strategy's kernel, Cauchy at sqrt(chi^2_0.999(d)).
 OptimizeParams cauchy_to_convergence(const PoseGraph& g) {
   OptimizeParams params;
@@ -705,9 +712,7 @@ TEST(LeaveOneOut, WindowedStatisticAgreesWithTheGlobalOne) {
     const Synthetic s = make_synthetic(60, 8, planar, 21);
     std::vector<bool> injected;
     const PoseGraph g = with_one_wrong_closure(s, 3, &injected);
-    OptimizeParams full;
-    full.max_iterations = 500;
-    const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
+    const Result<OptimizeResult> solution = least_squares_from_truth(g, s);
     ASSERT_TRUE(solution.ok());
     LeaveOneOutParams whole;
     whole.window = g.num_poses();
@@ -787,9 +792,7 @@ TEST(LeaveOneOut, StatisticsDoNotDependOnTheThreadCount) {
   const Synthetic s = make_synthetic(80, 12, false, 29);
   std::vector<bool> injected;
   const PoseGraph g = with_one_wrong_closure(s, 7, &injected);
-  OptimizeParams full;
-  full.max_iterations = 500;
-  const Result<OptimizeResult> solution = optimize(g, s.truth, {}, full);
+  const Result<OptimizeResult> solution = least_squares_from_truth(g, s);
   ASSERT_TRUE(solution.ok());
   LeaveOneOutParams one;
   one.window = 6;
@@ -961,9 +964,7 @@ TEST(ClosureAudit, StopsWhenManyClosuresGrow) {
   wrong.count = 120;
   wrong.seed = 5;
   ASSERT_TRUE(inject_outliers(g, wrong, &s.truth).ok());
-  OptimizeParams least_squares;
-  least_squares.max_iterations = 500;
-  const Result<OptimizeResult> bent = optimize(g, s.truth, {}, least_squares);
+  const Result<OptimizeResult> bent = least_squares_from_truth(g, s);
   ASSERT_TRUE(bent.ok());
   ClosureAuditParams params;
   const Result<ClosureAudit> audit = audit_closures(g, bent->poses, g.loop_closures, params);
