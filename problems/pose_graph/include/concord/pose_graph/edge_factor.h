@@ -5,11 +5,11 @@
 // ceres::EigenQuaternionManifold, whose update is q <- exp(delta) q. The Jacobians are derived
 // in that tangent space, where they are short closed forms:
 //   de_t/dt_i = -A, de_t/dt_j = A, de_t/ddelta_i = 2 A [t_j - t_i]x, de_t/ddelta_j = 0,
-//   de_r/ddelta_j = 2 (w I - [v]x) A = -de_r/ddelta_i,   A = R_z^T R_i^T, (w, v) = q_z^-1 q_i^-1
-//   q_j,
-// and handed to Ceres as J P^T / |q|^2 with P the manifold's PlusJacobian (P^T P = |q|^2 I), so
-// that J_ambient P, the product the solver uses, is exactly the tangent Jacobian. Tested
-// against numeric differentiation through the manifold.
+//   de_r/ddelta_j = 2 (w I - [v]x) A = -de_r/ddelta_i,
+// with A = R_z^T R_i^T and (w, v) = q_z^-1 q_i^-1 q_j. They are handed to Ceres as J P^T / |q|^2,
+// P the manifold's PlusJacobian (P^T P = |q|^2 I), so that J_ambient P, the product the solver
+// uses, is exactly the tangent Jacobian. Tested against numeric differentiation through the
+// manifold.
 #pragma once
 
 #include <ceres/sized_cost_function.h>
