@@ -31,6 +31,7 @@ add_library(concord_cli MODULE
   sweep_grid.cpp
   sweep_plot.cpp
   compare_plots.cpp
+  posegraph_plot.cpp
   evaluated_run.cpp
   odometry_options.cpp
   odometry_runner.cpp

@@ -1,5 +1,6 @@
 // `concord posegraph --g2o FILE --strategy STR [--inject-outliers K --outlier-mode M --seed S]
-//  [--initial-guess file|spanning-tree|odometry] [--audit-closures] [--out FILE.g2o] [--json]`
+//  [--initial-guess file|spanning-tree|odometry] [--audit-closures] [--out FILE.g2o]
+//  [--plot FILE.svg] [--json]`
 //  — pose-graph optimisation with loop-closure rejection (DESIGN.md §6). FILE is g2o or TORO
 //  syntax, 2D or 3D.
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include "concord/pose_graph/calibration.h"
 #include "concord/pose_graph/outliers.h"
 #include "concord/pose_graph/solve.h"
+#include "posegraph_plot.h"
 #include "progress.h"
 #include "table.h"
 
@@ -20,7 +22,7 @@ namespace concord::cli {
 namespace {
 
 struct PoseGraphArgs {
-  std::string g2o, strategy = "pcm:loop:exact+mest:cauchy", out, outlier_mode = "random";
+  std::string g2o, strategy = "pcm:loop:exact+mest:cauchy", out, plot, outlier_mode = "random";
   std::size_t inject = 0, group_size = 5;
   std::uint64_t seed = 0;
   double time_limit_s = 0.0;
@@ -180,6 +182,20 @@ int run_posegraph(const PoseGraphArgs& args) {
       return report_error(s);
     }
   }
+  if (!args.plot.empty()) {
+    PoseGraphPlot plot;
+    plot.graph = &*graph;
+    plot.poses = solution->poses;
+    plot.kept = solution->kept;
+    if (args.inject > 0) {
+      plot.reference = reference;
+      plot.injected = injected;
+    }
+    plot.title = args.g2o + ": " + params.strategy.to_string() + ", " +
+                 std::to_string(solution->kept.size()) + " of " +
+                 std::to_string(graph->loop_closures.size()) + " closures kept";
+    if (Status s = write_posegraph_plot(plot, args.plot); !s.ok()) return report_error(s);
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const pose_graph::OptimizeResult& opt = solution->optimizer;
@@ -281,6 +297,9 @@ void add_posegraph_command(CLI::App& app, Action& action) {
                   "pcm:loop:<solver>[:<chi2>][+mest:...|+gnc:...]")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Write the optimised graph (odometry + kept closures), g2o");
+  cmd->add_option("--plot", args->plot,
+                  "Write the graph top-down as SVG: solution, kept and rejected closures (wrong "
+                  "ones in red with --inject-outliers), outlier-free optimum");
   cmd->add_option("--inject-outliers", args->inject, "Add K wrong loop closures (seeded)")
       ->capture_default_str();
   cmd->add_option("--outlier-mode", args->outlier_mode, "random | grouped")->capture_default_str();

@@ -10,25 +10,6 @@
 namespace concord::cli {
 namespace {
 
-struct Box {
-  Eigen::Vector2d min{std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity()};
-  Eigen::Vector2d max{-std::numeric_limits<double>::infinity(),
-                      -std::numeric_limits<double>::infinity()};
-  void add(const Eigen::Vector2d& p) {
-    if (!p.allFinite()) return;
-    min = min.cwiseMin(p);
-    max = max.cwiseMax(p);
-  }
-  bool valid() const { return (max.array() >= min.array()).all(); }
-  // Some room around the data, and a non-zero span.
-  void pad(double fraction) {
-    const Eigen::Vector2d span = (max - min).cwiseMax(Eigen::Vector2d(1e-6, 1e-6));
-    min -= fraction * span;
-    max += fraction * span;
-  }
-};
-
 std::vector<Eigen::Vector2d> xy(const io::Trajectory& trajectory) {
   std::vector<Eigen::Vector2d> out;
   for (const io::StampedPose& p : trajectory)
@@ -55,7 +36,7 @@ void legend(io::SvgCanvas& svg, const std::vector<PlotSeries>& series, double x,
 
 Status write_trajectory_plot(const io::Trajectory* groundtruth,
                              const std::vector<PlotSeries>& series, const std::string& path) {
-  Box box;
+  io::PlotBounds box;
   if (groundtruth) {
     for (const Eigen::Vector2d& p : xy(*groundtruth)) box.add(p);
   }
@@ -82,7 +63,7 @@ Status write_trajectory_plot(const io::Trajectory* groundtruth,
 }
 
 Status write_rpe_plot(const std::vector<PlotSeries>& series, const std::string& path) {
-  Box box;
+  io::PlotBounds box;
   for (const PlotSeries& s : series) {
     for (const eval::SegmentErrors& e : s.rpe) {
       if (e.segments > 0) box.add({e.length_m, e.trans_rmse_m});
@@ -113,7 +94,7 @@ Status write_error_time_plot(const io::Trajectory& groundtruth,
                              const std::vector<PlotSeries>& series, const std::string& path) {
   if (groundtruth.empty()) return invalid_argument("no ground truth to plot errors against");
   std::vector<std::vector<Eigen::Vector2d>> curves;
-  Box box;
+  io::PlotBounds box;
   for (const PlotSeries& s : series) {
     std::vector<Eigen::Vector2d> curve;
     const std::size_t n = std::min(s.trajectory.size(), groundtruth.size());

@@ -693,6 +693,43 @@ TEST(Cli, PosegraphInitialGuessesReachTheSameOptimum) {
   EXPECT_NE(bad.err.find("{file,spanning-tree,odometry}"), std::string::npos) << bad.err;
 }
 
+// --plot: the graph as SVG, one group per layer; the kept, wrong-kept and rejected closure groups
+// hold one line per closure as the JSON counts them (PCM alone keeps wrong ones on w100 as read).
+TEST(Cli, PosegraphPlotsTheGraph) {
+  const std::filesystem::path svg_path = std::filesystem::temp_directory_path() /
+                                         ("concord_pg_plot_" + std::to_string(getpid()) + ".svg");
+  const CliRun r = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/w100.graph --inject-outliers 86 --seed 1 "
+      "--strategy pcm:loop:exact --json --plot " +
+      svg_path.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  const std::size_t kept = field(j, "kept").as_array().size();
+  const std::size_t closures = static_cast<std::size_t>(field(j, "loop_closures").as_number());
+  const std::size_t wrong_kept = static_cast<std::size_t>(
+      std::lround(static_cast<double>(kept) * (1.0 - field(j, "precision").as_number())));
+  EXPECT_GT(wrong_kept, 0u);  // as read, PCM alone admits wrong closures on w100
+  const std::string svg = read_file(svg_path);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_EQ(count(svg, "<g "), count(svg, "</g>"));
+  auto lines_in = [&](const std::string& id) {
+    const std::size_t begin = svg.find("id=\"" + id + "\"");
+    if (begin == std::string::npos) return std::string::npos;
+    return count(svg.substr(begin, svg.find("</g>", begin) - begin), "<polyline");
+  };
+  EXPECT_EQ(lines_in("series-trajectory"), 1u);
+  EXPECT_EQ(lines_in("series-reference"), 1u);
+  EXPECT_EQ(lines_in("closures-kept"), kept - wrong_kept);
+  EXPECT_EQ(lines_in("closures-wrong-kept"), wrong_kept);
+  EXPECT_EQ(lines_in("closures-rejected"), closures - kept);
+  std::filesystem::remove(svg_path);
+  const CliRun bad = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/w100.graph --plot /nonexistent/dir/x.svg");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("/nonexistent/dir/x.svg"), std::string::npos) << bad.err;
+}
+
 // --threads changes how fast, not what: the output of the default strategy with the calibration
 // and the closure audit is the same to the last digit for 1 and 2 threads, timings aside.
 TEST(Cli, PosegraphOutputDoesNotDependOnTheThreadCount) {

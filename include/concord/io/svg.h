@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,25 @@ class SvgCanvas {
   int width_, height_, margin_;
   double sx_, sy_, ox_, oy_;
   std::string body_;
+};
+
+// The world rectangle a plot shows: grown point by point (non-finite points skipped), then
+// padded so that nothing sits on the frame.
+struct PlotBounds {
+  Eigen::Vector2d min = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d max = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  void add(const Eigen::Vector2d& p) {
+    if (!p.allFinite()) return;
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  bool valid() const { return (max.array() >= min.array()).all(); }
+  // `fraction` of the span on every side, and a non-zero span.
+  void pad(double fraction) {
+    const Eigen::Vector2d span = (max - min).cwiseMax(Eigen::Vector2d(1e-6, 1e-6));
+    min -= fraction * span;
+    max += fraction * span;
+  }
 };
 
 // A colour from a fixed, colour-blind-friendly palette (cycles).
