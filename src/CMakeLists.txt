@@ -3,6 +3,7 @@
 concord_add_library(core ${PROJECT_SOURCE_DIR}/include
   core/result.cpp
   core/params.cpp
+  core/parallel_for.cpp
   core/correspondence.cpp
   core/invariant.cpp
   core/euclidean_invariant.cpp

@@ -14,6 +14,7 @@
 
 #include "cli_common.h"
 #include "compare_plots.h"
+#include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
 #include "concord/sim/sim_source.h"
 #include "evaluated_run.h"
@@ -172,7 +173,7 @@ int run_compare(const CompareArgs& args) {
   for (const Cell& c : cells) scans_total += sequences[c.run].size();
   std::mutex progress_mutex;
   Progress progress("compare", scans_total, show);
-  parallel_for(cells.size(), resolve_thread_count(args.jobs), [&](std::size_t i) {
+  parallel_for(cells.size(), resolve_thread_count(args.jobs), [&](std::size_t i, std::size_t) {
     Cell& cell = cells[i];
     const LoadedSequence& sequence = sequences[cell.run];
     std::size_t reported = 0;

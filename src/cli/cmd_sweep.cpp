@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
 #include "concord/sim/sim_source.h"
 #include "evaluated_run.h"
@@ -212,7 +213,7 @@ int run_sweep(const SweepArgs& args) {
         return report_error(status);
       }
     }
-    parallel_for(pending.size(), resolve_thread_count(args.jobs), [&](std::size_t p) {
+    parallel_for(pending.size(), resolve_thread_count(args.jobs), [&](std::size_t p, std::size_t) {
       SweepCell& cell = cells[pending[p]];
       Result<EvaluatedRun> run =
           run_and_evaluate(*sequence, strategies[cell.strategy], setting_params_list[cell.setting],

@@ -2,7 +2,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <thread>
 
 #include "cli_common.h"
 #include "concord/core/rejection.h"
@@ -67,19 +66,6 @@ Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std:
     out.ate_rmse_m = metrics->ate_rmse_m;
   }
   return out;
-}
-
-void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) task(i);
-  };
-  const std::size_t threads_wanted =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, jobs)), count);
-  std::vector<std::thread> threads;
-  for (std::size_t j = 1; j < threads_wanted; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
 }
 
 Stat stat(const std::vector<double>& values) {

@@ -55,11 +55,6 @@ Result<EvaluatedRun> run_and_evaluate(const LoadedSequence& sequence, const std:
                                       const std::atomic<bool>* cancel,
                                       const std::function<void(std::size_t)>& progress = {});
 
-// Calls task(i) for every i < count on `jobs` threads (the caller's included), handing out
-// indices in order. Each task must write only its own result slot, so results never depend on
-// the thread count.
-void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
-
 // Mean and sample standard deviation (0 for one value, NaN for none).
 struct Stat {
   double mean = NAN, std = NAN;

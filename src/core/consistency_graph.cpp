@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
-#include <thread>
 
+#include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
 
 namespace concord {
@@ -179,24 +179,18 @@ void or_bit_range(const std::uint64_t* src, std::size_t src_pos, std::uint64_t* 
   }
 }
 
-// Calls fill_row(i, scratch) for every row, rows dealt out round-robin over the threads
-// (balanced over the triangle); each row's bits depend only on the inputs, so the graph is the
-// same for any thread count.
+// Calls fill_row(i, scratch) for every row, over the threads; each row's bits depend only on
+// the inputs, so the graph is the same for any thread count.
 template <class FillRow>
 void fill_upper_rows(ConsistencyGraph& graph, int requested_threads, FillRow fill_row) {
   const std::size_t n = graph.num_vertices();
-  const std::size_t threads =
+  const int threads = static_cast<int>(
       std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(requested_threads)),
-                            std::max<std::size_t>(1, n / 64));
-  auto rows = [&](std::size_t first) {
-    std::vector<std::uint8_t> scratch(n + 8, 0);
-    for (std::size_t i = first; i < n; i += threads) fill_row(i, scratch);
-  };
-  std::vector<std::thread> workers;
-  workers.reserve(threads - 1);
-  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(rows, t);
-  rows(0);
-  for (std::thread& w : workers) w.join();
+                            std::max<std::size_t>(1, n / 64)));
+  std::vector<std::vector<std::uint8_t>> scratch(parallel_workers(n, threads),
+                                                 std::vector<std::uint8_t>(n + 8, 0));
+  parallel_for(n, threads,
+               [&](std::size_t i, std::size_t worker) { fill_row(i, scratch[worker]); });
 }
 
 }  // namespace

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <thread>
 
+#include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
 #include "concord/pose_graph/loop_invariant.h"
 #include "concord/pose_graph/optimizer.h"
@@ -190,30 +190,22 @@ Result<std::vector<double>> windowed_leave_one_out(const PoseGraph& graph,
   const WindowedStatistic statistic{graph, poses, edges_at, rejected, params};
   std::vector<double> out(tested.size(), 0.0);
   std::vector<Status> errors(tested.size(), ok_status());
-  // Closures dealt out round-robin over the threads; each statistic depends only on the inputs
-  // (every local solve runs on one thread), so the result is the same for any thread count.
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(resolve_thread_count(params.threads)),
-                            std::max<std::size_t>(1, tested.size()));
+  // Each statistic depends only on the inputs (every local solve runs on one thread), so the
+  // result is the same for any thread count. Progress is reported by the calling thread.
+  const int threads = resolve_thread_count(params.threads);
+  std::vector<std::vector<std::size_t>> local(parallel_workers(tested.size(), threads),
+                                              std::vector<std::size_t>(n, SIZE_MAX));
   std::atomic<std::size_t> done{0};
-  auto run = [&](std::size_t first) {
-    std::vector<std::size_t> local(n, SIZE_MAX);
-    for (std::size_t i = first; i < tested.size(); i += threads) {
-      Result<double> value = statistic(tested[i], local);
-      if (value.ok()) {
-        out[i] = *value;
-      } else {
-        errors[i] = value.status();
-      }
-      const std::size_t finished = done.fetch_add(1) + 1;
-      if (first == 0 && params.progress) params.progress(finished, tested.size());
+  parallel_for(tested.size(), threads, [&](std::size_t i, std::size_t worker) {
+    Result<double> value = statistic(tested[i], local[worker]);
+    if (value.ok()) {
+      out[i] = *value;
+    } else {
+      errors[i] = value.status();
     }
-  };
-  std::vector<std::thread> workers;
-  workers.reserve(threads - 1);
-  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(run, t);
-  run(0);
-  for (std::thread& w : workers) w.join();
+    const std::size_t finished = ++done;
+    if (worker == 0 && params.progress) params.progress(finished, tested.size());
+  });
   if (params.progress) params.progress(tested.size(), tested.size());
   for (const Status& s : errors) {
     if (!s.ok()) return s;  // the first tested closure's error, for any thread count
