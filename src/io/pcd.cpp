@@ -118,7 +118,8 @@ Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path
     return invalid_input(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
   }
   if (!have_height && have_width) h.height = 1, have_height = true;  // PCD v.5 files
-  if (!have_width || !have_height) return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
+  if (!have_width || !have_height)
+    return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
   if (have_points && points != h.points()) {
     return invalid_input(path + ": PCD header: POINTS " + std::to_string(points) +
                          " != WIDTH x HEIGHT " + std::to_string(h.points()));
@@ -149,10 +150,26 @@ double decode(const std::uint8_t* p, const PcdField& f) {
     case 'I': {
       std::int64_t v = 0;
       switch (f.size) {
-        case 1: { std::int8_t x; std::memcpy(&x, p, 1); v = x; break; }
-        case 2: { std::int16_t x; std::memcpy(&x, p, 2); v = x; break; }
-        case 4: { std::int32_t x; std::memcpy(&x, p, 4); v = x; break; }
-        default: std::memcpy(&v, p, 8);
+        case 1: {
+          std::int8_t x;
+          std::memcpy(&x, p, 1);
+          v = x;
+          break;
+        }
+        case 2: {
+          std::int16_t x;
+          std::memcpy(&x, p, 2);
+          v = x;
+          break;
+        }
+        case 4: {
+          std::int32_t x;
+          std::memcpy(&x, p, 4);
+          v = x;
+          break;
+        }
+        default:
+          std::memcpy(&v, p, 8);
       }
       return static_cast<double>(v);
     }
@@ -231,7 +248,7 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
   std::vector<std::uint8_t> records;  // binary: row-major records
   std::vector<std::uint8_t> columns;  // binary_compressed: field-major
   std::vector<std::size_t> column_start;
-  std::vector<double> ascii;          // ascii: all values, point-major
+  std::vector<double> ascii;  // ascii: all values, point-major
   std::size_t values_per_point = 0;
   for (const PcdField& f : h.fields) values_per_point += f.count;
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data()) + h.header_bytes;
@@ -311,8 +328,9 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
     if (!p.allFinite()) {
       if (options.drop_non_finite) continue;
       return invalid_input(path + ": point " + std::to_string(i) +
-                           " has a non-finite coordinate (use drop_non_finite for organised "
-                           "clouds)");
+                           " has a non-finite coordinate (organised clouds mark missing returns "
+                           "so: PcdReadOptions::drop_non_finite, or `concord register "
+                           "--drop-non-finite`, drops them)");
     }
     out.points.push_back(p);
     if (fi) out.intensity.push_back(static_cast<float>(value(i, *fi)));
@@ -330,8 +348,8 @@ Status write_pcd(const PointCloud& cloud, const std::string& path) {
   if (cloud.has_intensity()) fields += " intensity", sizes += " 4", types += " F", counts += " 1";
   if (cloud.has_doppler()) fields += " doppler", sizes += " 4", types += " F", counts += " 1";
   file << "# .PCD v0.7 - Point Cloud Data file format (written by concord)\nVERSION 0.7\n"
-       << "FIELDS " << fields << "\nSIZE " << sizes << "\nTYPE " << types << "\nCOUNT "
-       << counts << "\nWIDTH " << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+       << "FIELDS " << fields << "\nSIZE " << sizes << "\nTYPE " << types << "\nCOUNT " << counts
+       << "\nWIDTH " << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
        << "POINTS " << cloud.size() << "\nDATA binary\n";
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     float record[5];

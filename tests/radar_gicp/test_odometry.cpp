@@ -1,7 +1,9 @@
 // Doppler ego-velocity, the Doppler motion prior, radar odometry and the PCL GICP baseline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "concord/core/random.h"
 #include "concord/radar/measurement_model.h"
@@ -341,6 +343,45 @@ TEST(RadarOdometry, PclGicpPlugsInAsTheAligner) {
   const GicpResult tiny = pcl_gicp_align({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {1, 0, 0}},
                                          Eigen::Isometry3d::Identity(), PclGicpParams{});
   EXPECT_EQ(tiny.status.code(), StatusCode::kTooFewCorrespondences);
+}
+
+// PCL does not return its iterations or matches; the baseline reports them: the matches are the
+// source points within the gate of their nearest target point at the returned pose (checked by
+// brute force), so points far off the target are not counted, and stopping at the iteration
+// limit is reported as not converged (PCL itself flags that run converged).
+TEST(PclGicpBaseline, ReportsItsIterationsAndTheMatchesInsideTheGate) {
+  const sim::SimulatedSequence seq = clean_drive(2);
+  std::vector<Eigen::Vector3d> source = seq.scans[1].points;
+  const std::size_t on_scene = source.size();
+  for (int i = 0; i < 7; ++i) source.push_back(Eigen::Vector3d(500.0 + 3.0 * i, -400.0, 50.0));
+  const std::vector<Eigen::Vector3d>& target = seq.scans[0].points;
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.translation() = Eigen::Vector3d(0.3, -0.2, 0.05);
+  const PclGicpParams params;
+  const GicpResult r = pcl_gicp_align(source, target, guess, params);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_GE(r.iterations, 1);
+  EXPECT_LT(r.iterations, params.max_iterations);
+  std::vector<std::size_t> expected;
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    // PCL registers in single precision: compare the distance with the gate in float too.
+    const Eigen::Vector3f p = (r.T_target_source * source[i]).cast<float>();
+    float nearest = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector3d& q : target)
+      nearest = std::min(nearest, (q.cast<float>() - p).norm());
+    if (nearest < params.max_correspondence_distance_m) expected.push_back(i);
+  }
+  ASSERT_GT(expected.size(), on_scene / 2);
+  EXPECT_LE(expected.back(), on_scene - 1);  // the far points are not matches
+  EXPECT_EQ(r.inliers, expected);
+  EXPECT_EQ(r.correspondences, expected.size());
+
+  PclGicpParams one = params;
+  one.max_iterations = 1;
+  const GicpResult stopped = pcl_gicp_align(source, target, guess, one);
+  EXPECT_EQ(stopped.status.code(), StatusCode::kNotConverged) << stopped.status.message();
+  EXPECT_EQ(stopped.iterations, 1);
+  EXPECT_TRUE(stopped.T_target_source.matrix().allFinite());
 }
 
 // The CLI runs the baseline through the plugin (pcl_gicp_plugin.h): a missing plugin is an

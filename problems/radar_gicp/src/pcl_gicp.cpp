@@ -11,7 +11,31 @@ namespace concord::radar_gicp {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+
+// PCL's GICP with read access to what its public interface does not report: the iterations it
+// ran and its target k-d tree (to count the matches inside the gate at the solution, which PCL
+// computes every iteration but does not return).
+class Gicp final : public pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> {
+ public:
+  int iterations_run() const { return nr_iterations_; }
+
+  // Source indices whose nearest target point, with the source at the final pose (`aligned`,
+  // as align() returns it), is within the correspondence gate: the matches PCL's last iteration
+  // optimised over (its loop re-associates before each solve with this same test).
+  std::vector<std::size_t> gated_sources(const Cloud& aligned) const {
+    std::vector<std::size_t> gated;
+    pcl::Indices index(1);
+    std::vector<float> squared_distance(1);
+    const double gate2 = corr_dist_threshold_ * corr_dist_threshold_;
+    for (std::size_t i = 0; i < aligned.size(); ++i) {
+      if (tree_->nearestKSearch(aligned[i], 1, index, squared_distance) == 1 &&
+          squared_distance[0] < gate2) {
+        gated.push_back(i);
+      }
+    }
+    return gated;
+  }
+};
 
 Cloud::Ptr to_pcl(const std::vector<Eigen::Vector3d>& points) {
   Cloud::Ptr cloud(new Cloud);
@@ -53,14 +77,22 @@ GicpResult run(Gicp& gicp, std::size_t source_size, std::size_t target_size,
     // PCL works in float; re-orthonormalise so the pose is a proper rotation.
     result.T_target_source.linear() =
         Eigen::Quaterniond(result.T_target_source.linear()).normalized().toRotationMatrix();
-    if (!gicp.hasConverged()) {
-      result.status = Status(StatusCode::kNotConverged, "PCL GICP did not converge");
+    // PCL also marks the run converged when it stops at the iteration limit.
+    result.iterations = gicp.iterations_run();
+    if (!gicp.hasConverged() || result.iterations >= params.max_iterations) {
+      result.status = Status(
+          StatusCode::kNotConverged,
+          "PCL GICP did not converge in " + std::to_string(params.max_iterations) + " iterations");
     }
   }
-  result.correspondences = source_size;
   result.timings.total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.timings.solve_s = result.timings.total_s;
+  // Counted after the clock stops: reporting is not part of PCL's registration time.
+  if (result.status.code() != StatusCode::kDiverged) {
+    result.inliers = gicp.gated_sources(aligned);
+    result.correspondences = result.inliers.size();
+  }
   return result;
 }
 
