@@ -70,7 +70,7 @@ target_link_libraries(eval_tests PRIVATE concord_eval)
 
 concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp
                         radar_gicp/test_odometry.cpp radar_gicp/test_simulated_pairs.cpp)
-target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io)
+target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io concord_eval)
 target_compile_definitions(radar_gicp_tests PRIVATE
   CONCORD_TEST_PLUGIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(radar_gicp_tests concord_pcl_gicp_plugin)

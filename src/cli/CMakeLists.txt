@@ -20,6 +20,7 @@ add_library(concord_cli MODULE
   cmd_info.cpp
   cmd_bench_clique.cpp
   cmd_simulate.cpp
+  cmd_import.cpp
   cmd_eval.cpp
   cmd_register.cpp
   cmd_match.cpp

@@ -44,6 +44,7 @@ void add_sweep_command(CLI::App& app, Action& action);
 void add_match_command(CLI::App& app, Action& action);
 void add_bench_match_command(CLI::App& app, Action& action);
 void add_posegraph_command(CLI::App& app, Action& action);
+void add_import_command(CLI::App& app, Action& action);
 
 // Parses the command line with the given subcommands, runs the chosen one and maps failures to
 // exit codes (usage errors 2, failures and internal errors 1); --help and --version as CLI11

@@ -16,6 +16,8 @@
 #include "compare_plots.h"
 #include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
+#include "concord/eval/trajectory_metrics.h"
+#include "concord/radar_gicp/ego_velocity.h"
 #include "concord/sim/sim_source.h"
 #include "evaluated_run.h"
 #include "interrupt.h"
@@ -42,6 +44,7 @@ struct StrategySummary {
   std::vector<Stat> rpe_trans, rpe_rot;  // per length: trans RMSE m, rot deg/m
   std::vector<eval::SegmentErrors> mean_rpe;
   Stat ate, ms, inlier;
+  Stat path_m;  // distance travelled by the estimate: a sanity check without ground truth
   std::size_t failed_scans = 0;
   bool has_metrics = false;
 };
@@ -50,15 +53,17 @@ StrategySummary summarise(const std::string& name, const std::vector<const Cell*
                           const std::vector<double>& lengths) {
   StrategySummary s;
   s.name = name;
-  std::vector<double> ate, ms, inlier;
+  std::vector<double> ate, ms, inlier, path;
   for (const Cell* c : cells) {
     ms.push_back(c->result->odometry.ms_per_scan());
+    path.push_back(eval::path_length_m(c->result->odometry.trajectory));
     inlier.push_back(c->result->odometry.mean_inlier_ratio());
     s.failed_scans += c->result->odometry.failed_frames;
     if (!c->result->rpe.empty()) ate.push_back(c->result->ate_rmse_m);
   }
   s.ms = stat(ms);
   s.inlier = stat(inlier);
+  s.path_m = stat(path);
   s.has_metrics = !ate.empty();
   if (!s.has_metrics) return s;
   s.ate = stat(ate);
@@ -157,8 +162,15 @@ int run_compare(const CompareArgs& args) {
   const bool has_groundtruth = reference.groundtruth.has_value();
   if (!has_groundtruth) {
     report_warning(args.sequence +
-                   " has no ground truth: metrics are omitted, only timings and "
-                   "inlier ratios are reported");
+                   " has no ground truth: metrics are omitted, only timings, inlier ratios and "
+                   "path lengths are reported");
+  }
+  // Without ground truth the Doppler alone, with no scan matching, says how far the sensor went.
+  std::optional<radar_gicp::DopplerDistance> doppler;
+  if (!has_groundtruth && !reference.scans.empty() && reference.scans.front().has_doppler()) {
+    Result<radar_gicp::DopplerDistance> d =
+        radar_gicp::doppler_distance(reference.scans, reference.times, params->filter.ego_velocity);
+    if (d.ok()) doppler = *d;
   }
 
   // Run the matrix: cells pulled by workers; each result lands in its own slot, so the output
@@ -238,6 +250,7 @@ int run_compare(const CompareArgs& args) {
   }
   summary["seeds"] = seed_list;
   summary["scans"] = reference.size();
+  if (doppler) summary["doppler_distance_m"] = doppler->distance_m;
   summary["lengths"] = io::Json::array_of(args.lengths);
   summary["odometry"] = odometry_settings_json(*params);
   io::Json list = io::Json::array();
@@ -259,6 +272,7 @@ int run_compare(const CompareArgs& args) {
     j["ms_per_scan"] = s.ms.mean;
     j["inlier_ratio"] = s.inlier.mean;
     j["failed_scans"] = s.failed_scans;
+    j["path_length_m"] = s.path_m.mean;
     j["folder"] = folder_name(s.name);
     list.push_back(std::move(j));
   }
@@ -319,6 +333,10 @@ int run_compare(const CompareArgs& args) {
   }
   header.push_back("ms/scan");
   header.push_back("inliers");
+  if (!has_groundtruth) {
+    header.push_back("path m");
+    header.push_back("failed");
+  }
   if (has_groundtruth && baseline) {
     header.push_back("vs none @" + format_length(args.lengths.front()));
     header.push_back("vs none @" + format_length(args.lengths.back()));
@@ -359,6 +377,10 @@ int run_compare(const CompareArgs& args) {
     }
     row.push_back(mark(fixed(s.ms.mean, 1), s.ms.mean, best_ms));
     row.push_back(s.name == "pcl-gicp" ? "-" : fixed(100.0 * s.inlier.mean, 1) + "%");
+    if (!has_groundtruth) {
+      row.push_back(cell_text(s.path_m, 2, repeated));
+      row.push_back(std::to_string(s.failed_scans));
+    }
     if (has_groundtruth && baseline) {
       row.push_back(percent_change(s.rpe_trans[0].mean, baseline->rpe_trans[0].mean));
       row.push_back(percent_change(s.rpe_trans[nl - 1].mean, baseline->rpe_trans[nl - 1].mean));
@@ -374,6 +396,11 @@ int run_compare(const CompareArgs& args) {
     std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
   }
   std::cout << table.to_string();
+  if (doppler) {
+    std::cout << "Doppler alone (no scan matching): " << fixed(doppler->distance_m, 2)
+              << " m travelled (" << doppler->scans_estimated << " of " << reference.size()
+              << " scans with an ego-velocity)\n";
+  }
   std::cout << "wrote " << (out / "summary.json").string() << ", " << (out / "summary.csv").string()
             << "\nplots:";
   for (const std::string& p : plots) std::cout << " " << p;

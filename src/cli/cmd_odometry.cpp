@@ -61,6 +61,7 @@ int run_odometry_command(const OdometryArgs& args) {
   out["degenerate_scans"] = run->degenerate_frames;
   out["clique_time_limit_scans"] = run->clique_time_limit_frames;
   out["inlier_ratio"] = run->mean_inlier_ratio();
+  out["path_length_m"] = eval::path_length_m(run->trajectory);
   std::optional<TrajectoryMetrics> metrics;
   if (sequence->groundtruth) {
     // A failed evaluation (e.g. a drive shorter than every segment) omits the metrics.
@@ -78,7 +79,8 @@ int run_odometry_command(const OdometryArgs& args) {
   }
   std::cout << run->frames.size() << " scans, " << fixed(run->ms_per_scan(), 2) << " ms/scan, "
             << run->failed_frames << " failed, " << run->degenerate_frames << " degenerate, "
-            << "inlier ratio " << fixed(run->mean_inlier_ratio(), 3) << "\n";
+            << "inlier ratio " << fixed(run->mean_inlier_ratio(), 3) << ", path "
+            << fixed(eval::path_length_m(run->trajectory), 2) << " m\n";
   if (run->clique_time_limit_frames > 0) {
     report_warning(std::to_string(run->clique_time_limit_frames) +
                    " scans used a clique cut short by its time limit (best found so far)");

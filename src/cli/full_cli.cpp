@@ -9,5 +9,6 @@ extern "C" __attribute__((visibility("default"))) int concord_cli_main(int argc,
       argc, argv,
       {add_info_command, add_clique_command, add_bench_clique_command, add_simulate_command,
        add_eval_command, add_register_command, add_odometry_command, add_compare_command,
-       add_sweep_command, add_match_command, add_bench_match_command, add_posegraph_command});
+       add_sweep_command, add_match_command, add_bench_match_command, add_posegraph_command,
+       add_import_command});
 }

@@ -49,16 +49,25 @@ Status check_pair(const io::Trajectory& gt, const io::Trajectory& est) {
 
 }  // namespace
 
+std::vector<double> path_distances(const io::Trajectory& trajectory) {
+  std::vector<double> distance(trajectory.size(), 0.0);
+  for (std::size_t i = 1; i < trajectory.size(); ++i) {
+    distance[i] = distance[i - 1] + (trajectory[i].T_world_sensor.translation() -
+                                     trajectory[i - 1].T_world_sensor.translation())
+                                        .norm();
+  }
+  return distance;
+}
+
+double path_length_m(const io::Trajectory& trajectory) {
+  return trajectory.empty() ? 0.0 : path_distances(trajectory).back();
+}
+
 Result<std::vector<SegmentErrors>> relative_pose_error(const io::Trajectory& gt,
                                                        const io::Trajectory& est,
                                                        const std::vector<double>& lengths) {
   if (Status s = check_pair(gt, est); !s.ok()) return s;
-  std::vector<double> distance(gt.size(), 0.0);  // ground-truth path length from frame 0
-  for (std::size_t i = 1; i < gt.size(); ++i) {
-    distance[i] =
-        distance[i - 1] +
-        (gt[i].T_world_sensor.translation() - gt[i - 1].T_world_sensor.translation()).norm();
-  }
+  const std::vector<double> distance = path_distances(gt);
   std::vector<SegmentErrors> out;
   for (const double length : lengths) {
     if (!(length > 0.0)) return invalid_argument("segment lengths must be > 0");

@@ -56,12 +56,23 @@ Status add_point(PointCloud& cloud, const std::vector<Role>& roles, const double
     if (roles[k] == Role::kIgnored) continue;
     if (!std::isfinite(values[k])) return invalid_input(where + ": non-finite value");
     switch (roles[k]) {
-      case Role::kX: p.x() = values[k]; break;
-      case Role::kY: p.y() = values[k]; break;
-      case Role::kZ: p.z() = values[k]; break;
-      case Role::kDoppler: doppler = static_cast<float>(values[k]); break;
-      case Role::kIntensity: intensity = static_cast<float>(values[k]); break;
-      case Role::kIgnored: break;
+      case Role::kX:
+        p.x() = values[k];
+        break;
+      case Role::kY:
+        p.y() = values[k];
+        break;
+      case Role::kZ:
+        p.z() = values[k];
+        break;
+      case Role::kDoppler:
+        doppler = static_cast<float>(values[k]);
+        break;
+      case Role::kIntensity:
+        intensity = static_cast<float>(values[k]);
+        break;
+      case Role::kIgnored:
+        break;
     }
   }
   cloud.points.push_back(p);
@@ -96,8 +107,8 @@ Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std:
   if (bytes % record != 0) {
     return invalid_input(path + ": truncated record " + std::to_string(bytes / record) + ": " +
                          std::to_string(bytes) + " bytes is not a multiple of the " +
-                         std::to_string(record) + "-byte record (" +
-                         std::to_string(fields.size()) + " float32 fields)");
+                         std::to_string(record) + "-byte record (" + std::to_string(fields.size()) +
+                         " float32 fields)");
   }
   std::vector<char> data(bytes);
   file.seekg(0);
@@ -114,8 +125,7 @@ Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std:
       std::memcpy(&v, data.data() + i * record + 4 * k, 4);  // little-endian hosts only
       values[k] = v;
     }
-    if (Status s = add_point(cloud, *roles, values.data(),
-                             path + ": record " + std::to_string(i));
+    if (Status s = add_point(cloud, *roles, values.data(), path + ": record " + std::to_string(i));
         !s.ok()) {
       return s;
     }
@@ -134,14 +144,24 @@ Status write_bin_scan(const PointCloud& cloud, const std::string& path,
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     for (std::size_t k = 0; k < fields.size(); ++k) {
       switch ((*roles)[k]) {
-        case Role::kX: record[k] = static_cast<float>(cloud.points[i].x()); break;
-        case Role::kY: record[k] = static_cast<float>(cloud.points[i].y()); break;
-        case Role::kZ: record[k] = static_cast<float>(cloud.points[i].z()); break;
-        case Role::kDoppler: record[k] = cloud.has_doppler() ? cloud.doppler[i] : 0.0f; break;
+        case Role::kX:
+          record[k] = static_cast<float>(cloud.points[i].x());
+          break;
+        case Role::kY:
+          record[k] = static_cast<float>(cloud.points[i].y());
+          break;
+        case Role::kZ:
+          record[k] = static_cast<float>(cloud.points[i].z());
+          break;
+        case Role::kDoppler:
+          record[k] = cloud.has_doppler() ? cloud.doppler[i] : 0.0f;
+          break;
         case Role::kIntensity:
           record[k] = cloud.has_intensity() ? cloud.intensity[i] : 0.0f;
           break;
-        case Role::kIgnored: record[k] = 0.0f; break;
+        case Role::kIgnored:
+          record[k] = 0.0f;
+          break;
       }
     }
     file.write(reinterpret_cast<const char*>(record.data()),
@@ -151,8 +171,68 @@ Status write_bin_scan(const PointCloud& cloud, const std::string& path,
   return ok_status();
 }
 
-Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
-                                               const std::string& group_column) {
+namespace {
+
+Result<std::size_t> column_index(const std::vector<std::string>& header, const std::string& name,
+                                 const std::string& path) {
+  for (std::size_t k = 0; k < header.size(); ++k) {
+    if (header[k] == name) return k;
+  }
+  return invalid_input(path + ":1: header has no column '" + name + "'");
+}
+
+Result<std::vector<std::size_t>> time_column_indices(const std::vector<std::string>& header,
+                                                     const std::vector<std::string>& names,
+                                                     const std::string& path) {
+  if (names.size() > 2) {
+    return invalid_argument("time columns: one (seconds) or two (seconds, nanoseconds), got " +
+                            std::to_string(names.size()));
+  }
+  std::vector<std::size_t> indices;
+  for (const std::string& name : names) {
+    Result<std::size_t> k = column_index(header, name, path);
+    if (!k.ok()) return k.status();
+    indices.push_back(*k);
+  }
+  return indices;
+}
+
+Result<double> parse_number(const std::string& cell, const std::string& column,
+                            const std::string& where) {
+  double value = 0.0;
+  const char* begin = cell.data();
+  const char* end = begin + cell.size();
+  const auto r = std::from_chars(begin, end, value);
+  if (r.ec != std::errc() || r.ptr != end) {
+    return invalid_input(where + ": column '" + column + "': '" + cell + "' is not a number");
+  }
+  return value;  // may be NaN or Inf ("nan", "inf"): the caller decides
+}
+
+// A row's time from its time columns: seconds, or seconds + nanoseconds in [0, 1e9).
+Result<double> row_time(const std::vector<std::string>& cells,
+                        const std::vector<std::size_t>& time_index,
+                        const std::vector<std::string>& header, const std::string& where) {
+  double time = 0.0;
+  for (std::size_t c = 0; c < time_index.size(); ++c) {
+    const std::size_t k = time_index[c];
+    Result<double> v = parse_number(cells[k], header[k], where);
+    if (!v.ok()) return v.status();
+    if (!std::isfinite(*v))
+      return invalid_input(where + ": column '" + header[k] + "': non-finite");
+    if (c == 1 && (*v < 0.0 || *v >= 1e9)) {
+      return invalid_input(where + ": column '" + header[k] + "': nanoseconds " + cells[k] +
+                           " outside [0, 1e9)");
+    }
+    time += c == 0 ? *v : *v * 1e-9;
+  }
+  return time;
+}
+
+}  // namespace
+
+Result<CsvRecording> read_csv_recording(const std::string& path,
+                                        const CsvRecordingColumns& columns) {
   std::ifstream file(path);
   if (!file) return io_error(path + ": cannot open file");
   std::string line;
@@ -160,17 +240,25 @@ Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
   const std::vector<std::string> header = split_csv(line);
   Result<std::vector<Role>> roles = roles_for(header, path + ":1: header");
   if (!roles.ok()) return roles.status();
-  std::size_t group_index = header.size();
-  if (!group_column.empty()) {
-    for (std::size_t k = 0; k < header.size(); ++k) {
-      if (header[k] == group_column) group_index = k;
-    }
-    if (group_index == header.size()) {
-      return invalid_input(path + ":1: header has no column '" + group_column + "'");
-    }
+  std::size_t scan_index = header.size();
+  if (!columns.scan_column.empty()) {
+    Result<std::size_t> k = column_index(header, columns.scan_column, path);
+    if (!k.ok()) return k.status();
+    scan_index = *k;
   }
-  std::vector<PointCloud> clouds;
-  std::map<std::string, std::size_t> cloud_of_group;
+  Result<std::vector<std::size_t>> time_index =
+      time_column_indices(header, columns.time_columns, path);
+  if (!time_index.ok()) return time_index.status();
+  std::size_t join_index = header.size();
+  if (!columns.join_column.empty()) {
+    Result<std::size_t> k = column_index(header, columns.join_column, path);
+    if (!k.ok()) return k.status();
+    join_index = *k;
+  }
+
+  CsvRecording out;
+  std::map<std::string, std::size_t> scan_of_key;
+  std::vector<std::size_t> first_line;  // per scan, for time mismatch errors
   std::vector<double> values(header.size());
   std::size_t line_number = 1;
   while (std::getline(file, line)) {
@@ -184,27 +272,95 @@ Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
     }
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if ((*roles)[k] == Role::kIgnored) continue;
-      const char* begin = cells[k].data();
-      const char* end = begin + cells[k].size();
-      const auto r = std::from_chars(begin, end, values[k]);
-      if (r.ec != std::errc() || r.ptr != end) {
-        return invalid_input(where + ": column '" + header[k] + "': '" + cells[k] +
-                             "' is not a number");
+      Result<double> v = parse_number(cells[k], header[k], where);
+      if (!v.ok()) return v.status();
+      values[k] = *v;  // add_point rejects non-finite values, as for binary scans
+    }
+    const std::string key = scan_index < cells.size() ? cells[scan_index] : "";
+    auto [it, inserted] = scan_of_key.try_emplace(key, out.scans.size());
+    if (inserted) {
+      out.scans.emplace_back();
+      out.scan_keys.push_back(key);
+      first_line.push_back(line_number);
+      if (join_index < header.size()) out.join_keys.push_back(cells[join_index]);
+    }
+    const std::size_t scan = it->second;
+    if (join_index < header.size() && cells[join_index] != out.join_keys[scan]) {
+      return invalid_input(where + ": scan '" + key + "' has another " + columns.join_column +
+                           " than on line " + std::to_string(first_line[scan]) +
+                           " (every row of a scan must carry the scan's " + columns.join_column +
+                           ")");
+    }
+    if (!time_index->empty()) {
+      Result<double> time = row_time(cells, *time_index, header, where);
+      if (!time.ok()) return time.status();
+      if (inserted) {
+        out.times.push_back(*time);
+      } else if (*time != out.times[scan]) {
+        return invalid_input(where + ": scan '" + key + "' has another time than on line " +
+                             std::to_string(first_line[scan]) +
+                             " (every row of a scan must carry the scan's time)");
       }
     }
-    const std::string group = group_index < cells.size() ? cells[group_index] : "";
-    auto [it, inserted] = cloud_of_group.try_emplace(group, clouds.size());
-    if (inserted) clouds.emplace_back();
-    if (Status s = add_point(clouds[it->second], *roles, values.data(), where); !s.ok()) return s;
+    if (Status s = add_point(out.scans[scan], *roles, values.data(), where); !s.ok()) return s;
   }
-  if (clouds.empty()) clouds.emplace_back();
-  return clouds;
+  if (out.scans.empty()) {
+    out.scans.emplace_back();
+    out.scan_keys.emplace_back();
+    if (join_index < header.size()) out.join_keys.emplace_back();
+  }
+  return out;
+}
+
+Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
+                                               const std::string& group_column) {
+  Result<CsvRecording> recording = read_csv_recording(path, {.scan_column = group_column});
+  if (!recording.ok()) return recording.status();
+  return std::move(recording->scans);
 }
 
 Result<PointCloud> read_csv_scan(const std::string& path) {
   Result<std::vector<PointCloud>> clouds = read_csv_scans(path);
   if (!clouds.ok()) return clouds.status();
   return std::move(clouds->front());
+}
+
+Result<std::map<std::string, double>> read_csv_times(const std::string& path,
+                                                     const std::string& key_column,
+                                                     const std::vector<std::string>& time_columns) {
+  if (time_columns.empty()) return invalid_argument("read_csv_times: no time column named");
+  std::ifstream file(path);
+  if (!file) return io_error(path + ": cannot open file");
+  std::string line;
+  if (!std::getline(file, line)) return invalid_input(path + ": empty file (no header line)");
+  const std::vector<std::string> header = split_csv(line);
+  Result<std::size_t> key_index = column_index(header, key_column, path);
+  if (!key_index.ok()) return key_index.status();
+  Result<std::vector<std::size_t>> time_index = time_column_indices(header, time_columns, path);
+  if (!time_index.ok()) return time_index.status();
+  std::map<std::string, double> times;
+  std::map<std::string, std::size_t> line_of_key;
+  std::size_t line_number = 1;
+  while (std::getline(file, line)) {
+    ++line_number;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = split_csv(line);
+    const std::string where = path + ":" + std::to_string(line_number);
+    if (cells.size() != header.size()) {
+      return invalid_input(where + ": " + std::to_string(cells.size()) + " values, header has " +
+                           std::to_string(header.size()) + " columns");
+    }
+    Result<double> time = row_time(cells, *time_index, header, where);
+    if (!time.ok()) return time.status();
+    const std::string& key = cells[*key_index];
+    auto [it, inserted] = times.try_emplace(key, *time);
+    if (!inserted && it->second != *time) {
+      return invalid_input(where + ": key '" + key + "' has another time than on line " +
+                           std::to_string(line_of_key[key]));
+    }
+    line_of_key.try_emplace(key, line_number);
+  }
+  return times;
 }
 
 }  // namespace concord::io

@@ -79,14 +79,14 @@ TEST(Cli, HelpListsEverySubcommand) {
   const CliRun r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
   for (const char* cmd : {"simulate", "odometry", "compare", "sweep", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
+                          "clique", "posegraph", "bench-clique", "bench-match", "info", "import"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
   for (const char* cmd : {"simulate", "odometry", "compare", "sweep", "eval", "register", "match",
-                          "clique", "posegraph", "bench-clique", "bench-match", "info"}) {
+                          "clique", "posegraph", "bench-clique", "bench-match", "info", "import"}) {
     const CliRun r = run_cli(std::string(cmd) + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -445,6 +445,80 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
   expect_one_line_error(bad, "pcl-gicp, oracle");
   bad = run_cli("odometry --sequence " + (dir / "missing").string() + " --out " + dir.string());
   EXPECT_EQ(bad.code, 1);
+  std::filesystem::remove_all(dir);
+}
+
+// The real TI mmWave recording (shared/data/radar_real), exported as one CSV row per detection
+// with its scan times in a trigger table joined on header_seq, becomes a sequence folder that
+// odometry runs on (no ground truth: metrics omitted, the path length reported).
+TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("concord_cli_import_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string data = test::shared_data("radar_real/rio_ti_mmwave/");
+  const std::string import = "import --csv " + data + "radar_scans.csv --scan-column scan_idx ";
+  const CliRun r = run_cli(import + "--times-csv " + data +
+                           "radar_triggers.csv --join header_seq --time-columns "
+                           "header_stamp_sec,header_stamp_nsec --out " +
+                           (dir / "seq").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  // The data's README: 412 scans, 17872 detections, 19..87 per scan, ~40 s.
+  EXPECT_EQ(field(j, "scans").as_number(), 412);
+  EXPECT_EQ(field(j, "detections").as_number(), 17872);
+  EXPECT_EQ(field(j, "min_per_scan").as_number(), 19);
+  EXPECT_EQ(field(j, "max_per_scan").as_number(), 87);
+  EXPECT_TRUE(field(j, "doppler").as_bool());
+  EXPECT_NEAR(field(j, "duration_s").as_number(), 40.2, 0.5);
+  // The first scan (header_seq 109) is at the stamp of the trigger with seq 109, its first row.
+  const std::string times = read_text(dir / "seq" / "times.txt");
+  EXPECT_EQ(times.substr(0, times.find('\n')), "1631895353.920825");
+
+  const CliRun odometry = run_cli("odometry --sequence " + (dir / "seq").string() +
+                                  " --strategy pcm:mahalanobis:exact --doppler-prior --out " +
+                                  (dir / "odo").string() + " --json");
+  ASSERT_EQ(odometry.code, 0) << odometry.err;
+  const io::Json o = parse_json_line(odometry.out);
+  EXPECT_EQ(field(o, "scans").as_number(), 412);
+  EXPECT_EQ(o.find("rpe"), nullptr);
+  // A hand-carried sensor over 40 s: a path of metres, not kilometres.
+  EXPECT_GT(field(o, "path_length_m").as_number(), 5.0);
+  EXPECT_LT(field(o, "path_length_m").as_number(), 100.0);
+  const Result<io::Trajectory> tum = io::read_tum((dir / "odo" / "trajectory.tum").string());
+  ASSERT_TRUE(tum.ok()) << tum.status().message();
+  EXPECT_EQ(tum->size(), 412u);
+  // compare without ground truth: path lengths and failed scans instead of metrics, and the
+  // distance the Doppler alone integrates to, as the reference for the path lengths.
+  const CliRun compare =
+      run_cli("compare --sequence " + (dir / "seq").string() +
+              " --strategies none,mest:tukey --doppler-prior --out " + (dir / "compare").string());
+  ASSERT_EQ(compare.code, 0) << compare.err;
+  EXPECT_NE(compare.out.find("path m"), std::string::npos) << compare.out;
+  EXPECT_EQ(compare.out.find("RPE"), std::string::npos) << compare.out;
+  EXPECT_NE(compare.out.find("Doppler alone (no scan matching): "), std::string::npos)
+      << compare.out;
+  const std::optional<io::Json> summary =
+      io::Json::parse(read_text(dir / "compare" / "summary.json"));
+  ASSERT_TRUE(summary.has_value());
+  EXPECT_GT(field(*summary, "doppler_distance_m").as_number(), 5.0);
+  EXPECT_GT(field(field(*summary, "strategies").as_array()[0], "path_length_m").as_number(), 5.0);
+
+  // Times that do not increase, and options that go together.
+  const auto backwards = dir / "backwards.csv";
+  std::ofstream(backwards) << "scan,t,x,y,z\na,2.0,1,0,0\nb,1.0,2,0,0\n";
+  CliRun bad = run_cli("import --csv " + backwards.string() +
+                       " --scan-column scan --time-columns t --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "scan 1 ('b') at 1.000000 s is not after scan 0 ('a')");
+  bad = run_cli(import + "--times-csv " + data + "radar_triggers.csv --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--times-csv and --join go together");
+  bad = run_cli(import + "--times-csv " + data +
+                "radar_triggers.csv --join point_idx --time-columns header_stamp_sec --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, ":3: scan '0' has another point_idx than on line 2");
   std::filesystem::remove_all(dir);
 }
 

@@ -76,6 +76,23 @@ TEST(Rpe, IdenticalTrajectoriesHaveZeroError) {
   }
 }
 
+// Path length: the sum of the position steps, whatever the orientation (a 3-4-5 zig-zag).
+TEST(PathLength, SumsThePositionSteps) {
+  EXPECT_EQ(path_length_m({}), 0.0);
+  EXPECT_EQ(path_length_m(straight_line(1, 1.0)), 0.0);
+  EXPECT_DOUBLE_EQ(path_length_m(straight_line(11, 0.5)), 5.0);
+  io::Trajectory zigzag;
+  for (int i = 0; i < 5; ++i) {
+    io::StampedPose p;
+    p.time = i;
+    p.T_world_sensor.translation() = Eigen::Vector3d(3.0 * i, i % 2 ? 4.0 : 0.0, 0.0);
+    p.T_world_sensor.linear() = Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d::UnitZ()).matrix();
+    zigzag.push_back(p);
+  }
+  EXPECT_DOUBLE_EQ(path_length_m(zigzag), 20.0);
+  EXPECT_EQ(path_distances(zigzag), (std::vector<double>{0, 5, 10, 15, 20}));
+}
+
 TEST(Rpe, BadInput) {
   const io::Trajectory a = straight_line(10, 1.0), b = straight_line(9, 1.0);
   EXPECT_NE(relative_pose_error(a, b, {1.0}).status().message().find("associate them first"),

@@ -49,8 +49,8 @@ TEST(BinScan, VodAndKittiLayouts) {
   const Result<PointCloud> vod = read_bin_scan(path, vod_radar_bin_fields());
   ASSERT_TRUE(vod.ok());
   EXPECT_EQ(vod->points[0], Eigen::Vector3d(10, -2, 0.5));
-  EXPECT_EQ(vod->doppler[0], -4.25f);   // v_r
-  EXPECT_EQ(vod->intensity[0], 3.0f);   // rcs
+  EXPECT_EQ(vod->doppler[0], -4.25f);  // v_r
+  EXPECT_EQ(vod->intensity[0], 3.0f);  // rcs
   // The same 28 bytes are not a whole number of 16-byte KITTI records.
   const Result<PointCloud> kitti = read_bin_scan(path, kitti_bin_fields());
   EXPECT_EQ(kitti.status().code(), StatusCode::kInvalidInput);
@@ -113,11 +113,12 @@ TEST(CsvScan, ErrorsNameTheLine) {
     const char* text;
     const char* expected;
   };
-  for (const Case& c : {Case{"", "empty file"}, Case{"a,b,c\n1,2,3\n", ":1: header: fields must include x"},
-                        Case{"x,y,z\n1,2\n", ":2: 2 values, header has 3 columns"},
-                        Case{"x,y,z\n1,2,3\n4,five,6\n", ":3: column 'y': 'five' is not a number"},
-                        Case{"x,y,z,doppler\n1,2,3,nan\n", ":2: non-finite value"},
-                        Case{"x,x,y,z\n", "field 'x' repeats"}}) {
+  for (const Case& c :
+       {Case{"", "empty file"}, Case{"a,b,c\n1,2,3\n", ":1: header: fields must include x"},
+        Case{"x,y,z\n1,2\n", ":2: 2 values, header has 3 columns"},
+        Case{"x,y,z\n1,2,3\n4,five,6\n", ":3: column 'y': 'five' is not a number"},
+        Case{"x,y,z,doppler\n1,2,3,nan\n", ":2: non-finite value"},
+        Case{"x,x,y,z\n", "field 'x' repeats"}}) {
     std::ofstream(path) << c.text;
     const Result<PointCloud> r = read_csv_scan(path);
     ASSERT_FALSE(r.ok()) << c.text;
@@ -130,6 +131,71 @@ TEST(CsvScan, ErrorsNameTheLine) {
   EXPECT_FALSE(ok->has_intensity());
   EXPECT_NE(read_csv_scans(path, "scan").status().message().find("no column 'scan'"),
             std::string::npos);
+  std::filesystem::remove(path);
+}
+
+// A recording as one table: scans by a column, times from seconds + nanoseconds columns, every
+// row of a scan at the scan's time; a times table keyed by another column.
+TEST(CsvRecording, ScansAndTimesFromColumns) {
+  const std::string path = temp_path("concord_recording.csv");
+  std::ofstream(path) << "scan,sec,nsec,x,y,z,velocity\n"
+                         "7,100,500000000,1,2,3,-0.5\n"
+                         "7,100,500000000,4,5,6,0.25\n"
+                         "9,100,600000000,7,8,9,0\n"
+                         "7,100,500000000,1,1,1,1\n";
+  const Result<CsvRecording> r =
+      read_csv_recording(path, {.scan_column = "scan", .time_columns = {"sec", "nsec"}});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->scans.size(), 2u);
+  EXPECT_EQ(r->scan_keys, (std::vector<std::string>{"7", "9"}));
+  EXPECT_EQ(r->scans[0].size(), 3u);  // rows need not be contiguous
+  EXPECT_EQ(r->scans[1].points[0], Eigen::Vector3d(7, 8, 9));
+  ASSERT_EQ(r->times.size(), 2u);
+  EXPECT_DOUBLE_EQ(r->times[0], 100.5);
+  EXPECT_DOUBLE_EQ(r->times[1], 100.6);
+  const Result<CsvRecording> seconds =
+      read_csv_recording(path, {.scan_column = "scan", .time_columns = {"sec"}});
+  ASSERT_TRUE(seconds.ok());
+  EXPECT_EQ(seconds->times, (std::vector<double>{100.0, 100.0}));
+  EXPECT_TRUE(read_csv_recording(path, {.scan_column = "scan"})->times.empty());
+
+  struct Case {
+    const char* text;
+    std::vector<std::string> time_columns;
+    const char* expected;
+  };
+  for (const Case& c :
+       {Case{"scan,t,x,y,z\n1,0.1,0,0,0\n1,0.2,0,0,0\n",
+             {"t"},
+             ":3: scan '1' has another time than on line 2"},
+        Case{"scan,t,x,y,z\n1,soon,0,0,0\n", {"t"}, ":2: column 't': 'soon' is not a number"},
+        Case{"scan,t,x,y,z\n1,inf,0,0,0\n", {"t"}, ":2: column 't': non-finite"},
+        Case{"scan,s,ns,x,y,z\n1,5,1000000000,0,0,0\n", {"s", "ns"}, "outside [0, 1e9)"},
+        Case{"scan,x,y,z\n1,0,0,0\n", {"stamp"}, ":1: header has no column 'stamp'"},
+        Case{"scan,t,x,y,z\n1,0,0,0,0\n", {"t", "t", "t"}, "one (seconds) or two"}}) {
+    std::ofstream(path) << c.text;
+    const Result<CsvRecording> bad =
+        read_csv_recording(path, {.scan_column = "scan", .time_columns = c.time_columns});
+    ASSERT_FALSE(bad.ok()) << c.text;
+    EXPECT_NE(bad.status().message().find(c.expected), std::string::npos) << bad.status().message();
+  }
+
+  std::ofstream(path) << "seq,stamp_sec,stamp_nsec,other\n3,10,250000000,a\n4,10,350000000,b\n"
+                         "3,10,250000000,c\n";
+  const Result<std::map<std::string, double>> times =
+      read_csv_times(path, "seq", {"stamp_sec", "stamp_nsec"});
+  ASSERT_TRUE(times.ok()) << times.status().message();
+  EXPECT_EQ(times->size(), 2u);
+  EXPECT_DOUBLE_EQ(times->at("3"), 10.25);
+  EXPECT_DOUBLE_EQ(times->at("4"), 10.35);
+  std::ofstream(path) << "seq,t\n3,1.0\n4,2.0\n3,1.5\n";
+  const Result<std::map<std::string, double>> clash = read_csv_times(path, "seq", {"t"});
+  ASSERT_FALSE(clash.ok());
+  EXPECT_NE(clash.status().message().find(":4: key '3' has another time than on line 2"),
+            std::string::npos)
+      << clash.status().message();
+  EXPECT_FALSE(read_csv_times(path, "seq", {}).ok());
+  EXPECT_EQ(read_csv_times("/nonexistent.csv", "seq", {"t"}).status().code(), StatusCode::kIoError);
   std::filesystem::remove(path);
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "concord/core/random.h"
+#include "concord/eval/trajectory_metrics.h"
 #include "concord/radar/measurement_model.h"
 #include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
@@ -226,6 +227,38 @@ sim::SimulatedSequence clean_drive(int frames) {
   Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
   EXPECT_TRUE(seq.ok());
   return std::move(*seq);
+}
+
+// The Doppler alone integrates to the distance the ground truth travelled (the simulated drive:
+// radial Doppler noise, no outliers), with no scan matching; a scan without Doppler is named.
+TEST(DopplerDistance, MatchesTheGroundTruthPathLength) {
+  const sim::SimulatedSequence seq = clean_drive(40);
+  const Result<DopplerDistance> d = doppler_distance(seq.scans, seq.times, EgoVelocityParams{});
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  const double truth = eval::path_length_m(seq.groundtruth);
+  ASSERT_GT(truth, 20.0);
+  EXPECT_NEAR(d->distance_m, truth, 0.02 * truth);
+  EXPECT_EQ(d->scans_estimated, seq.scans.size());
+  EXPECT_EQ(d->intervals_skipped, 0u);
+
+  // Two empty scans in a row: the interval between them is skipped, the ones around them use the
+  // neighbouring estimate.
+  std::vector<PointCloud> gappy = seq.scans;
+  gappy[10] = PointCloud{};
+  gappy[11] = PointCloud{};
+  const Result<DopplerDistance> gap = doppler_distance(gappy, seq.times, EgoVelocityParams{});
+  ASSERT_TRUE(gap.ok()) << gap.status().message();
+  EXPECT_EQ(gap->scans_estimated, seq.scans.size() - 2);
+  EXPECT_EQ(gap->intervals_skipped, 1u);
+  EXPECT_LT(gap->distance_m, d->distance_m);
+
+  std::vector<PointCloud> stripped = seq.scans;
+  stripped[3].doppler.clear();
+  const Result<DopplerDistance> bad = doppler_distance(stripped, seq.times, EgoVelocityParams{});
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidInput);
+  EXPECT_NE(bad.status().message().find("scan 3"), std::string::npos);
+  EXPECT_EQ(doppler_distance(seq.scans, {}, EgoVelocityParams{}).status().code(),
+            StatusCode::kInvalidArgument);
 }
 
 OdometryParams odometry_params(const sim::SimulatedSequence& seq) {

@@ -26,6 +26,11 @@ struct SegmentErrors {
   double rot_deg_per_m = 0.0;  // mean of angle(E) / L
 };
 
+// Distance travelled from the first pose to each pose (sum of the position steps); its last
+// value is the path length. RPE measures segments along the ground truth's.
+std::vector<double> path_distances(const io::Trajectory& trajectory);
+double path_length_m(const io::Trajectory& trajectory);
+
 // gt and est must be associated pose for pose (same size). Lengths with no complete segment get
 // segments = 0 (and zero errors).
 Result<std::vector<SegmentErrors>> relative_pose_error(const io::Trajectory& gt,

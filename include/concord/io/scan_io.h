@@ -6,6 +6,7 @@
 // truncated records, NaN/Inf values, header/field mismatches.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ inline const std::vector<std::string>& kitti_bin_fields() {
 }
 // View-of-Delft radar: x y z rcs v_r v_r_compensated time (rcs -> intensity, v_r -> doppler).
 inline const std::vector<std::string>& vod_radar_bin_fields() {
-  static const std::vector<std::string> fields{"x", "y", "z", "rcs", "v_r", "v_r_compensated",
+  static const std::vector<std::string> fields{"x",   "y", "z", "rcs", "v_r", "v_r_compensated",
                                                "time"};
   return fields;
 }
@@ -37,5 +38,32 @@ inline const std::vector<std::string>& vod_radar_bin_fields() {
 Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
                                                const std::string& group_column = "");
 Result<PointCloud> read_csv_scan(const std::string& path);
+
+// A recording exported as one CSV table (a bag converted row by row, one row per detection):
+// one scan per distinct value of `scan_column`, in order of first appearance. With
+// `time_columns`, each scan's time is read from its rows: one column of seconds, or two, seconds
+// and nanoseconds (ROS stamps); every row of a scan must carry the same time (else an error
+// naming the line). Likewise `join_column`, a per-scan key to look the time up elsewhere
+// (read_csv_times).
+struct CsvRecordingColumns {
+  std::string scan_column = {};
+  std::vector<std::string> time_columns = {};  // empty, {seconds} or {seconds, nanoseconds}
+  std::string join_column = {};                // optional
+};
+struct CsvRecording {
+  std::vector<PointCloud> scans;
+  std::vector<std::string> scan_keys;  // the scan column's text, one per scan
+  std::vector<double> times;           // one per scan when time_columns is set, else empty
+  std::vector<std::string> join_keys;  // one per scan when join_column is set, else empty
+};
+Result<CsvRecording> read_csv_recording(const std::string& path,
+                                        const CsvRecordingColumns& columns);
+
+// A CSV table of times keyed by a column (e.g. a trigger topic: sequence number -> stamp): maps
+// each key's text to its time from `time_columns` (as above). A key given twice with different
+// times is an error naming both lines.
+Result<std::map<std::string, double>> read_csv_times(const std::string& path,
+                                                     const std::string& key_column,
+                                                     const std::vector<std::string>& time_columns);
 
 }  // namespace concord::io

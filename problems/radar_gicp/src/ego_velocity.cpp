@@ -202,4 +202,47 @@ Result<EgoVelocity> estimate_ego_velocity(const PointCloud& cloud, const EgoVelo
   return out;
 }
 
+Result<DopplerDistance> doppler_distance(const std::vector<PointCloud>& scans,
+                                         const std::vector<double>& times,
+                                         const EgoVelocityParams& params) {
+  if (scans.size() != times.size()) {
+    return invalid_argument("doppler_distance: " + std::to_string(times.size()) + " times for " +
+                            std::to_string(scans.size()) + " scans");
+  }
+  DopplerDistance out;
+  std::optional<double> last_speed;              // of the previous scan, when estimated
+  std::optional<Eigen::Vector3d> last_velocity;  // the last estimate, to gate the next
+  double last_velocity_time = 0.0;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (!scans[i].has_doppler() && !scans[i].empty()) {
+      return invalid_input("scan " + std::to_string(i) + " has no Doppler");
+    }
+    std::optional<VelocityPrediction> prediction;
+    if (last_velocity)
+      prediction = VelocityPrediction{*last_velocity, times[i] - last_velocity_time};
+    std::optional<double> speed;
+    if (!scans[i].empty()) {
+      Result<EgoVelocity> v = estimate_ego_velocity(scans[i], params, prediction);
+      if (v.ok()) {
+        speed = v->velocity.norm();
+        last_velocity = v->velocity;
+        last_velocity_time = times[i];
+        ++out.scans_estimated;
+      }
+    }
+    if (i > 0) {
+      const double dt = times[i] - times[i - 1];
+      if (speed && last_speed) {
+        out.distance_m += 0.5 * (*speed + *last_speed) * dt;
+      } else if (speed || last_speed) {
+        out.distance_m += (speed ? *speed : *last_speed) * dt;
+      } else {
+        ++out.intervals_skipped;
+      }
+    }
+    last_speed = speed;
+  }
+  return out;
+}
+
 }  // namespace concord::radar_gicp

@@ -367,7 +367,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
       result.status = Status(StatusCode::kTooFewCorrespondences,
                              std::to_string(matches.size()) + " matches within " +
-                                 std::to_string(params.max_correspondence_distance_m) +
+                                 format_number(params.max_correspondence_distance_m) +
                                  " m (need " + std::to_string(params.min_correspondences) + ")");
       break;
     }

@@ -68,4 +68,21 @@ Result<EgoVelocity> estimate_ego_velocity(
     const PointCloud& cloud, const EgoVelocityParams& params,
     const std::optional<VelocityPrediction>& prediction = std::nullopt);
 
+// The distance travelled by the Doppler alone, with no scan matching: each scan's ego-speed
+// (gated by the previous scan's estimate, which is not rotated into the new frame: the 30-degree
+// direction gate covers a frame's turn) integrated over the scan intervals by the trapezoid
+// rule; an interval with one estimate uses it, one with none is skipped and counted. On a
+// recording without ground truth it is the reference for odometry's path length (a strategy
+// that jitters travels much further).
+struct DopplerDistance {
+  double distance_m = 0.0;
+  std::size_t scans_estimated = 0;    // scans with an ego-velocity
+  std::size_t intervals_skipped = 0;  // intervals with an estimate at neither end
+};
+// Fails with kInvalidArgument when times and scans differ in number, kInvalidInput when a scan
+// has no Doppler (naming it).
+Result<DopplerDistance> doppler_distance(const std::vector<PointCloud>& scans,
+                                         const std::vector<double>& times,
+                                         const EgoVelocityParams& params);
+
 }  // namespace concord::radar_gicp

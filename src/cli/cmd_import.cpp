@@ -1,0 +1,171 @@
+// `concord import --csv FILE --scan-column COL --out DIR [--time-columns SEC[,NSEC]]
+//  [--times-csv FILE --join COL] [sensor options] [--json]`: a recording exported as one CSV
+// table (one row per detection) becomes a sequence folder that odometry and compare read.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+
+#include "cli_common.h"
+#include "concord/io/scan_io.h"
+#include "concord/io/sequence.h"
+#include "table.h"
+
+namespace concord::cli {
+namespace {
+
+struct ImportArgs {
+  std::string csv;
+  std::string scan_column;
+  std::vector<std::string> time_columns;
+  std::string times_csv;
+  std::string join;
+  std::string out;
+  io::SequenceMeta meta;
+  bool json = false;
+};
+
+// One time per scan: from the scan table's own columns, from a second table joined on a key
+// column, or (neither given) i / rate_hz.
+Result<std::vector<double>> scan_times(const ImportArgs& args, const io::CsvRecording& recording,
+                                       std::string* source) {
+  if (!args.times_csv.empty()) {
+    Result<std::map<std::string, double>> table =
+        io::read_csv_times(args.times_csv, args.join, args.time_columns);
+    if (!table.ok()) return table.status();
+    std::vector<double> times;
+    for (std::size_t i = 0; i < recording.scans.size(); ++i) {
+      const auto it = table->find(recording.join_keys[i]);
+      if (it == table->end()) {
+        return invalid_input(args.times_csv + ": no row with " + args.join + " = '" +
+                             recording.join_keys[i] + "' (scan " + std::to_string(i) + " of " +
+                             args.csv + ")");
+      }
+      times.push_back(it->second);
+    }
+    *source = args.times_csv + " joined on " + args.join;
+    return times;
+  }
+  if (!args.time_columns.empty()) {
+    *source = args.csv + " columns";
+    return recording.times;
+  }
+  std::vector<double> times;
+  for (std::size_t i = 0; i < recording.scans.size(); ++i) {
+    times.push_back(static_cast<double>(i) / args.meta.rate_hz);
+  }
+  *source = "the rate (" + fixed(args.meta.rate_hz, 1) + " Hz)";
+  return times;
+}
+
+int run_import(ImportArgs args) {
+  if (args.times_csv.empty() != args.join.empty()) {
+    return report_error("--times-csv and --join go together (the column both tables share)");
+  }
+  if (!args.times_csv.empty() && args.time_columns.empty()) {
+    return report_error("--times-csv needs --time-columns (the time columns of that table)");
+  }
+  if (Status s = args.meta.validate("import: "); !s.ok()) return report_error(s);
+
+  // With a times table the scan table's time columns are not read; its join column is.
+  io::CsvRecordingColumns columns;
+  columns.scan_column = args.scan_column;
+  if (args.times_csv.empty()) columns.time_columns = args.time_columns;
+  columns.join_column = args.join;
+  Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
+  if (!recording.ok()) return report_error(recording.status());
+  std::string time_source;
+  Result<std::vector<double>> times = scan_times(args, *recording, &time_source);
+  if (!times.ok()) return report_error(times.status());
+  for (std::size_t i = 1; i < times->size(); ++i) {
+    if (!((*times)[i] > (*times)[i - 1])) {
+      return report_error(args.csv + ": scan " + std::to_string(i) + " ('" +
+                          recording->scan_keys[i] + "') at " + fixed((*times)[i], 6) +
+                          " s is not after scan " + std::to_string(i - 1) + " ('" +
+                          recording->scan_keys[i - 1] + "') at " + fixed((*times)[i - 1], 6) +
+                          " s (times must increase strictly; from " + time_source + ")");
+    }
+  }
+  if (args.time_columns.empty() && args.times_csv.empty()) {
+    report_warning("no --time-columns or --times-csv: scan i is given the time i / rate_hz");
+  }
+
+  const std::vector<PointCloud>& scans = recording->scans;
+  const bool doppler = scans.front().has_doppler();
+  const bool intensity = scans.front().has_intensity();
+  args.meta.scan_format = "bin";
+  args.meta.scan_fields = {"x", "y", "z"};
+  if (doppler) args.meta.scan_fields.push_back("doppler");
+  if (intensity) args.meta.scan_fields.push_back("intensity");
+  if (Status s = io::write_sequence(args.out, args.meta, *times, scans, {}, {}); !s.ok()) {
+    return report_error(s);
+  }
+
+  std::size_t detections = 0, fewest = scans.front().size(), most = 0;
+  for (const PointCloud& scan : scans) {
+    detections += scan.size();
+    fewest = std::min(fewest, scan.size());
+    most = std::max(most, scan.size());
+  }
+  const double duration = times->back() - times->front();
+  if (args.json) {
+    io::Json out = io::Json::object();
+    out["sequence"] = args.out;
+    out["scans"] = scans.size();
+    out["detections"] = detections;
+    out["min_per_scan"] = fewest;
+    out["max_per_scan"] = most;
+    out["duration_s"] = duration;
+    out["doppler"] = doppler;
+    out["intensity"] = intensity;
+    out["times"] = time_source;
+    print_json(out);
+    return kExitOk;
+  }
+  std::cout << "wrote " << args.out << ": " << scans.size() << " scans over " << fixed(duration, 2)
+            << " s (times from " << time_source << "), " << detections << " detections, " << fewest
+            << ".." << most << " per scan, " << (doppler ? "with" : "without") << " Doppler\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_import_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "import", "Turn a recording exported as one CSV table into a sequence folder");
+  auto args = std::make_shared<ImportArgs>();
+  cmd->add_option("--csv", args->csv,
+                  "CSV, header line naming the columns (x, y, z; doppler/velocity/v_r; "
+                  "intensity/rcs), one row per detection")
+      ->required();
+  cmd->add_option("--scan-column", args->scan_column,
+                  "Column whose value names each row's scan (rows of one scan share it)")
+      ->required();
+  cmd->add_option("--out", args->out, "Sequence folder to write")->required();
+  cmd->add_option("--time-columns", args->time_columns,
+                  "Time of each scan: one column of seconds, or seconds,nanoseconds (of the "
+                  "--times-csv table when given)")
+      ->delimiter(',')
+      ->expected(1, 2);
+  cmd->add_option("--times-csv", args->times_csv,
+                  "Second CSV holding the scan times (e.g. a trigger topic), joined on --join");
+  cmd->add_option("--join", args->join, "Column both tables share, one value per scan");
+  io::SequenceMeta& meta = args->meta;
+  cmd->add_option("--sensor", meta.sensor_type, "radar4d | lidar")
+      ->check(CLI::IsMember({"radar4d", "lidar"}))
+      ->capture_default_str();
+  cmd->add_option("--rate", meta.rate_hz, "Scan rate (Hz)")->capture_default_str();
+  cmd->add_option("--sigma-range", meta.sigma_range_m, "Range noise (m)")->capture_default_str();
+  cmd->add_option("--sigma-azimuth", meta.sigma_azimuth_deg, "Azimuth noise (deg)")
+      ->capture_default_str();
+  cmd->add_option("--sigma-elevation", meta.sigma_elevation_deg, "Elevation noise (deg)")
+      ->capture_default_str();
+  cmd->add_option("--max-range", meta.max_range_m, "Maximum range (m)")->capture_default_str();
+  cmd->add_option("--fov-azimuth", meta.fov_azimuth_deg, "Azimuth field of view (deg)")
+      ->capture_default_str();
+  cmd->add_option("--fov-elevation", meta.fov_elevation_deg, "Elevation field of view (deg)")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->callback([&action, args] { action = [args] { return run_import(*args); }; });
+}
+
+}  // namespace concord::cli
