@@ -118,8 +118,9 @@ Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path
     return invalid_input(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT lengths differ");
   }
   if (!have_height && have_width) h.height = 1, have_height = true;  // PCD v.5 files
-  if (!have_width || !have_height)
+  if (!have_width || !have_height) {
     return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
+  }
   if (have_points && points != h.points()) {
     return invalid_input(path + ": PCD header: POINTS " + std::to_string(points) +
                          " != WIDTH x HEIGHT " + std::to_string(h.points()));

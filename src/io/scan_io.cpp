@@ -218,8 +218,9 @@ Result<double> row_time(const std::vector<std::string>& cells,
     const std::size_t k = time_index[c];
     Result<double> v = parse_number(cells[k], header[k], where);
     if (!v.ok()) return v.status();
-    if (!std::isfinite(*v))
+    if (!std::isfinite(*v)) {
       return invalid_input(where + ": column '" + header[k] + "': non-finite");
+    }
     if (c == 1 && (*v < 0.0 || *v >= 1e9)) {
       return invalid_input(where + ": column '" + header[k] + "': nanoseconds " + cells[k] +
                            " outside [0, 1e9)");

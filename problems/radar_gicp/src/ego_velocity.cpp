@@ -218,8 +218,9 @@ Result<DopplerDistance> doppler_distance(const std::vector<PointCloud>& scans,
       return invalid_input("scan " + std::to_string(i) + " has no Doppler");
     }
     std::optional<VelocityPrediction> prediction;
-    if (last_velocity)
+    if (last_velocity) {
       prediction = VelocityPrediction{*last_velocity, times[i] - last_velocity_time};
+    }
     std::optional<double> speed;
     if (!scans[i].empty()) {
       Result<EgoVelocity> v = estimate_ego_velocity(scans[i], params, prediction);
