@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -230,37 +231,19 @@ Result<double> row_time(const std::vector<std::string>& cells,
   return time;
 }
 
-}  // namespace
-
-Result<CsvRecording> read_csv_recording(const std::string& path,
-                                        const CsvRecordingColumns& columns) {
+// A CSV file with a header line: `on_header(header)` once, then `on_row(cells, where)` for every
+// non-blank line, each with as many cells as the header (else an error naming the line).
+Status read_csv_rows(
+    const std::string& path,
+    const std::function<Status(const std::vector<std::string>& header)>& on_header,
+    const std::function<Status(const std::vector<std::string>& cells, std::size_t line,
+                               const std::string& where)>& on_row) {
   std::ifstream file(path);
   if (!file) return io_error(path + ": cannot open file");
   std::string line;
   if (!std::getline(file, line)) return invalid_input(path + ": empty file (no header line)");
   const std::vector<std::string> header = split_csv(line);
-  Result<std::vector<Role>> roles = roles_for(header, path + ":1: header");
-  if (!roles.ok()) return roles.status();
-  std::size_t scan_index = header.size();
-  if (!columns.scan_column.empty()) {
-    Result<std::size_t> k = column_index(header, columns.scan_column, path);
-    if (!k.ok()) return k.status();
-    scan_index = *k;
-  }
-  Result<std::vector<std::size_t>> time_index =
-      time_column_indices(header, columns.time_columns, path);
-  if (!time_index.ok()) return time_index.status();
-  std::size_t join_index = header.size();
-  if (!columns.join_column.empty()) {
-    Result<std::size_t> k = column_index(header, columns.join_column, path);
-    if (!k.ok()) return k.status();
-    join_index = *k;
-  }
-
-  CsvRecording out;
-  std::map<std::string, std::size_t> scan_of_key;
-  std::vector<std::size_t> first_line;  // per scan, for time mismatch errors
-  std::vector<double> values(header.size());
+  if (Status s = on_header(header); !s.ok()) return s;
   std::size_t line_number = 1;
   while (std::getline(file, line)) {
     ++line_number;
@@ -271,8 +254,50 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
       return invalid_input(where + ": " + std::to_string(cells.size()) + " values, header has " +
                            std::to_string(header.size()) + " columns");
     }
+    if (Status s = on_row(cells, line_number, where); !s.ok()) return s;
+  }
+  return ok_status();
+}
+
+}  // namespace
+
+Result<CsvRecording> read_csv_recording(const std::string& path,
+                                        const CsvRecordingColumns& columns) {
+  std::vector<std::string> header;
+  std::vector<Role> roles;
+  std::size_t scan_index = 0, join_index = 0;
+  std::vector<std::size_t> time_index;
+  auto on_header = [&](const std::vector<std::string>& names) -> Status {
+    header = names;
+    Result<std::vector<Role>> r = roles_for(header, path + ":1: header");
+    if (!r.ok()) return r.status();
+    roles = std::move(*r);
+    scan_index = join_index = header.size();  // "no such column"
+    if (!columns.scan_column.empty()) {
+      Result<std::size_t> k = column_index(header, columns.scan_column, path);
+      if (!k.ok()) return k.status();
+      scan_index = *k;
+    }
+    if (!columns.join_column.empty()) {
+      Result<std::size_t> k = column_index(header, columns.join_column, path);
+      if (!k.ok()) return k.status();
+      join_index = *k;
+    }
+    Result<std::vector<std::size_t>> t = time_column_indices(header, columns.time_columns, path);
+    if (!t.ok()) return t.status();
+    time_index = std::move(*t);
+    return ok_status();
+  };
+
+  CsvRecording out;
+  std::map<std::string, std::size_t> scan_of_key;
+  std::vector<std::size_t> first_line;  // per scan, for mismatch errors
+  std::vector<double> values;
+  auto on_row = [&](const std::vector<std::string>& cells, std::size_t line,
+                    const std::string& where) -> Status {
+    values.resize(header.size());
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      if ((*roles)[k] == Role::kIgnored) continue;
+      if (roles[k] == Role::kIgnored) continue;
       Result<double> v = parse_number(cells[k], header[k], where);
       if (!v.ok()) return v.status();
       values[k] = *v;  // add_point rejects non-finite values, as for binary scans
@@ -282,7 +307,7 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
     if (inserted) {
       out.scans.emplace_back();
       out.scan_keys.push_back(key);
-      first_line.push_back(line_number);
+      first_line.push_back(line);
       if (join_index < header.size()) out.join_keys.push_back(cells[join_index]);
     }
     const std::size_t scan = it->second;
@@ -292,8 +317,8 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
                            " (every row of a scan must carry the scan's " + columns.join_column +
                            ")");
     }
-    if (!time_index->empty()) {
-      Result<double> time = row_time(cells, *time_index, header, where);
+    if (!time_index.empty()) {
+      Result<double> time = row_time(cells, time_index, header, where);
       if (!time.ok()) return time.status();
       if (inserted) {
         out.times.push_back(*time);
@@ -303,8 +328,9 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
                              " (every row of a scan must carry the scan's time)");
       }
     }
-    if (Status s = add_point(out.scans[scan], *roles, values.data(), where); !s.ok()) return s;
-  }
+    return add_point(out.scans[scan], roles, values.data(), where);
+  };
+  if (Status s = read_csv_rows(path, on_header, on_row); !s.ok()) return s;
   if (out.scans.empty()) {
     out.scans.emplace_back();
     out.scan_keys.emplace_back();
@@ -330,37 +356,36 @@ Result<std::map<std::string, double>> read_csv_times(const std::string& path,
                                                      const std::string& key_column,
                                                      const std::vector<std::string>& time_columns) {
   if (time_columns.empty()) return invalid_argument("read_csv_times: no time column named");
-  std::ifstream file(path);
-  if (!file) return io_error(path + ": cannot open file");
-  std::string line;
-  if (!std::getline(file, line)) return invalid_input(path + ": empty file (no header line)");
-  const std::vector<std::string> header = split_csv(line);
-  Result<std::size_t> key_index = column_index(header, key_column, path);
-  if (!key_index.ok()) return key_index.status();
-  Result<std::vector<std::size_t>> time_index = time_column_indices(header, time_columns, path);
-  if (!time_index.ok()) return time_index.status();
+  std::vector<std::string> header;
+  std::size_t key_index = 0;
+  std::vector<std::size_t> time_index;
+  auto on_header = [&](const std::vector<std::string>& names) -> Status {
+    header = names;
+    Result<std::size_t> k = column_index(header, key_column, path);
+    if (!k.ok()) return k.status();
+    key_index = *k;
+    Result<std::vector<std::size_t>> t = time_column_indices(header, time_columns, path);
+    if (!t.ok()) return t.status();
+    time_index = std::move(*t);
+    return ok_status();
+  };
   std::map<std::string, double> times;
   std::map<std::string, std::size_t> line_of_key;
-  std::size_t line_number = 1;
-  while (std::getline(file, line)) {
-    ++line_number;
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split_csv(line);
-    const std::string where = path + ":" + std::to_string(line_number);
-    if (cells.size() != header.size()) {
-      return invalid_input(where + ": " + std::to_string(cells.size()) + " values, header has " +
-                           std::to_string(header.size()) + " columns");
-    }
-    Result<double> time = row_time(cells, *time_index, header, where);
+  auto on_row = [&](const std::vector<std::string>& cells, std::size_t line,
+                    const std::string& where) -> Status {
+    Result<double> time = row_time(cells, time_index, header, where);
     if (!time.ok()) return time.status();
-    const std::string& key = cells[*key_index];
+    const std::string& key = cells[key_index];
     auto [it, inserted] = times.try_emplace(key, *time);
-    if (!inserted && it->second != *time) {
+    if (inserted) {
+      line_of_key[key] = line;
+    } else if (it->second != *time) {
       return invalid_input(where + ": key '" + key + "' has another time than on line " +
                            std::to_string(line_of_key[key]));
     }
-    line_of_key.try_emplace(key, line_number);
-  }
+    return ok_status();
+  };
+  if (Status s = read_csv_rows(path, on_header, on_row); !s.ok()) return s;
   return times;
 }
 
