@@ -1,13 +1,16 @@
 // `concord import --csv FILE --scan-column COL --out DIR [--time-columns SEC[,NSEC]]
-//  [--times-csv FILE --join COL] [sensor options] [--json]`: a recording exported as one CSV
+//  [--times-csv FILE --join COL] [--groundtruth TUM [--T-base-sensor 16 numbers]] [sensor
+//  options] [--json]`: a recording exported as one CSV
 // table (one row per detection) becomes a sequence folder that odometry and compare read.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
 
 #include "cli_common.h"
+#include "concord/eval/trajectory_metrics.h"
 #include "concord/io/scan_io.h"
 #include "concord/io/sequence.h"
+#include "concord/io/trajectory.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -21,8 +24,50 @@ struct ImportArgs {
   std::string join;
   std::string out;
   io::SequenceMeta meta;
+  std::vector<double> T_base_sensor;  // 16 numbers, row-major
+  std::string groundtruth;            // TUM, poses of the base
+  double groundtruth_max_gap_s = 0.2;
+  bool trim_to_groundtruth = false;
   bool json = false;
 };
+
+// The ground truth at the scan times (interpolated), as poses of the sensor. With `trim`, scans
+// outside the ground truth's span are dropped first (a motion-capture recording usually starts
+// after the sensor and stops before it); the count dropped goes to `trimmed`.
+Result<io::Trajectory> groundtruth_at_scans(const ImportArgs& args, std::vector<double>& times,
+                                            std::vector<PointCloud>& scans, std::size_t* trimmed) {
+  Result<io::Trajectory> gt = io::read_tum(args.groundtruth);
+  if (!gt.ok()) return gt.status();
+  if (gt->empty()) return invalid_input(args.groundtruth + ": no pose");
+  *trimmed = 0;
+  if (args.trim_to_groundtruth) {
+    std::vector<double> kept_times;
+    std::vector<PointCloud> kept_scans;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (times[i] >= gt->front().time && times[i] <= gt->back().time) {
+        kept_times.push_back(times[i]);
+        kept_scans.push_back(std::move(scans[i]));
+      }
+    }
+    *trimmed = times.size() - kept_times.size();
+    if (kept_times.size() < 2) {
+      return invalid_input(args.groundtruth +
+                           ": its span holds fewer than 2 scans (are both on "
+                           "the same clock?)");
+    }
+    times = std::move(kept_times);
+    scans = std::move(kept_scans);
+  }
+  Result<io::Trajectory> at = eval::interpolate_poses(*gt, times, args.groundtruth_max_gap_s);
+  if (!at.ok()) {
+    return Status(
+        at.status().code(),
+        args.groundtruth + ": " + at.status().message() +
+            (args.trim_to_groundtruth ? "" : " (--trim-to-groundtruth drops such scans)"));
+  }
+  for (io::StampedPose& p : *at) p.T_world_sensor = p.T_world_sensor * args.meta.T_base_sensor;
+  return at;
+}
 
 // One time per scan: from the scan table's own columns, from a second table joined on a key
 // column, or (neither given) i / rate_hz.
@@ -64,6 +109,21 @@ int run_import(ImportArgs args) {
   if (!args.times_csv.empty() && args.time_columns.empty()) {
     return report_error("--times-csv needs --time-columns (the time columns of that table)");
   }
+  if (!args.T_base_sensor.empty()) {
+    if (args.T_base_sensor.size() != 16) {
+      return report_error("--T-base-sensor needs 16 numbers (a row-major 4x4), got " +
+                          std::to_string(args.T_base_sensor.size()));
+    }
+    const Eigen::Matrix4d m =
+        Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(args.T_base_sensor.data());
+    if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+      return report_error("--T-base-sensor: the last row must be 0 0 0 1");
+    }
+    args.meta.T_base_sensor.matrix() = m;
+  }
+  if (args.trim_to_groundtruth && args.groundtruth.empty()) {
+    return report_error("--trim-to-groundtruth needs --groundtruth");
+  }
   if (Status s = args.meta.validate("import: "); !s.ok()) return report_error(s);
 
   // With a times table the scan table's time columns are not read; its join column is.
@@ -89,14 +149,25 @@ int run_import(ImportArgs args) {
     report_warning("no --time-columns or --times-csv: scan i is given the time i / rate_hz");
   }
 
-  const std::vector<PointCloud>& scans = recording->scans;
+  std::vector<PointCloud>& scans = recording->scans;
+  io::Trajectory groundtruth;
+  std::size_t trimmed = 0;
+  if (!args.groundtruth.empty()) {
+    Result<io::Trajectory> gt = groundtruth_at_scans(args, *times, scans, &trimmed);
+    if (!gt.ok()) return report_error(gt.status());
+    groundtruth = std::move(*gt);
+    if (trimmed > 0) {
+      report_warning(std::to_string(trimmed) + " scans outside the ground truth's time span " +
+                     "dropped (--trim-to-groundtruth)");
+    }
+  }
   const bool doppler = scans.front().has_doppler();
   const bool intensity = scans.front().has_intensity();
   args.meta.scan_format = "bin";
   args.meta.scan_fields = {"x", "y", "z"};
   if (doppler) args.meta.scan_fields.push_back("doppler");
   if (intensity) args.meta.scan_fields.push_back("intensity");
-  if (Status s = io::write_sequence(args.out, args.meta, *times, scans, {}, {}); !s.ok()) {
+  if (Status s = io::write_sequence(args.out, args.meta, *times, scans, groundtruth, {}); !s.ok()) {
     return report_error(s);
   }
 
@@ -118,6 +189,8 @@ int run_import(ImportArgs args) {
     out["doppler"] = doppler;
     out["intensity"] = intensity;
     out["times"] = time_source;
+    out["groundtruth"] = !groundtruth.empty();
+    out["trimmed_scans"] = trimmed;
     print_json(out);
     return kExitOk;
   }
@@ -164,6 +237,18 @@ void add_import_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--fov-elevation", meta.fov_elevation_deg, "Elevation field of view (deg)")
       ->capture_default_str();
+  cmd->add_option("--T-base-sensor", args->T_base_sensor,
+                  "Sensor pose in the base frame the ground truth is of: 16 numbers, row-major "
+                  "(default identity)")
+      ->delimiter(',');
+  cmd->add_option("--groundtruth", args->groundtruth,
+                  "TUM trajectory of the base, on the scans' clock: interpolated to the scan "
+                  "times (position linear, rotation slerp)");
+  cmd->add_option("--groundtruth-max-gap", args->groundtruth_max_gap_s,
+                  "Interpolate only between ground-truth poses at most this far apart (s)")
+      ->capture_default_str();
+  cmd->add_flag("--trim-to-groundtruth", args->trim_to_groundtruth,
+                "Drop the scans outside the ground truth's time span");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_import(*args); }; });
 }

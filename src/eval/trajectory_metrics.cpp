@@ -171,4 +171,49 @@ Result<std::pair<io::Trajectory, io::Trajectory>> associate(const io::Trajectory
   return std::pair{matched_gt, matched_est};
 }
 
+Result<io::Trajectory> interpolate_poses(const io::Trajectory& gt, const std::vector<double>& times,
+                                         double max_gap_s) {
+  if (gt.empty()) return invalid_input("the ground truth has no pose");
+  for (std::size_t k = 1; k < gt.size(); ++k) {
+    if (!(gt[k].time > gt[k - 1].time)) {
+      return invalid_input("ground-truth times must increase strictly (pose " + std::to_string(k) +
+                           " at " + std::to_string(gt[k].time) + " s)");
+    }
+  }
+  io::Trajectory out;
+  std::size_t k = 0;  // gt[k].time <= t < gt[k + 1].time, advanced as the times ascend
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
+    if (i > 0 && t < times[i - 1]) return invalid_argument("interpolate_poses: times must ascend");
+    if (t < gt.front().time || t > gt.back().time) {
+      return invalid_input("no ground truth at " + std::to_string(t) + " s: it spans " +
+                           std::to_string(gt.front().time) + " .. " +
+                           std::to_string(gt.back().time) + " s");
+    }
+    while (k + 1 < gt.size() && gt[k + 1].time <= t) ++k;
+    io::StampedPose pose;
+    pose.time = t;
+    if (gt[k].time == t || k + 1 == gt.size()) {
+      pose.T_world_sensor = gt[k].T_world_sensor;
+    } else {
+      const io::StampedPose& a = gt[k];
+      const io::StampedPose& b = gt[k + 1];
+      if (b.time - a.time > max_gap_s) {
+        return invalid_input("no ground truth at " + std::to_string(t) +
+                             " s: the poses around it, " + std::to_string(a.time) + " and " +
+                             std::to_string(b.time) + " s, are more than " +
+                             std::to_string(max_gap_s) + " s apart");
+      }
+      const double f = (t - a.time) / (b.time - a.time);
+      const Eigen::Quaterniond qa(a.T_world_sensor.linear());
+      const Eigen::Quaterniond qb(b.T_world_sensor.linear());
+      pose.T_world_sensor.linear() = qa.slerp(f, qb).normalized().toRotationMatrix();
+      pose.T_world_sensor.translation() =
+          (1.0 - f) * a.T_world_sensor.translation() + f * b.T_world_sensor.translation();
+    }
+    out.push_back(pose);
+  }
+  return out;
+}
+
 }  // namespace concord::eval

@@ -10,12 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <regex>
 #include <sstream>
 #include <utility>
 
 #include "concord/io/dimacs.h"
 #include "concord/io/json.h"
+#include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
 #include "support/test_support.h"
 
@@ -519,6 +521,100 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
                 (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, ":3: scan '0' has another point_idx than on line 2");
+  std::filesystem::remove_all(dir);
+}
+
+// A simulated sequence exported as one CSV table and its ground truth as TUM comes back through
+// import as the same sequence: odometry on it gives the original's trajectory and metrics; the
+// ground truth is moved by --T-base-sensor and trimmed to its span on request.
+TEST(Cli, ImportWithGroundTruthReproducesTheSequence) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("concord_cli_import_gt_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run_cli("simulate --frames 40 --seed 2 --out " + (dir / "sim").string()).code, 0);
+  const Result<io::Sequence> sim = io::Sequence::open((dir / "sim").string());
+  ASSERT_TRUE(sim.ok()) << sim.status().message();
+  {
+    std::ofstream csv(dir / "scans.csv");
+    csv << "scan,stamp,x,y,z,doppler,intensity\n" << std::setprecision(17);
+    for (std::size_t i = 0; i < sim->size(); ++i) {
+      const Result<PointCloud> scan = sim->load_scan(i);
+      ASSERT_TRUE(scan.ok());
+      for (std::size_t k = 0; k < scan->size(); ++k) {
+        const Eigen::Vector3d& p = scan->points[k];
+        csv << i << "," << sim->times()[i] << "," << p.x() << "," << p.y() << "," << p.z() << ","
+            << scan->doppler[k] << "," << scan->intensity[k] << "\n";
+      }
+    }
+  }
+  const std::string import = "import --csv " + (dir / "scans.csv").string() +
+                             " --scan-column scan --time-columns stamp --groundtruth " +
+                             (dir / "sim" / "groundtruth.txt").string();
+  ASSERT_EQ(run_cli(import + " --out " + (dir / "seq").string()).code, 0);
+  const std::string odometry = " --strategy none --doppler-prior --json --out ";
+  const CliRun original =
+      run_cli("odometry --sequence " + (dir / "sim").string() + odometry + (dir / "a").string());
+  const CliRun imported =
+      run_cli("odometry --sequence " + (dir / "seq").string() + odometry + (dir / "b").string());
+  ASSERT_EQ(original.code, 0) << original.err;
+  ASSERT_EQ(imported.code, 0) << imported.err;
+  // Equal up to the ground truth's round trip through TUM (quaternion -> matrix -> quaternion,
+  // last bits), which moves the trajectory's starting pose by ~1e-16.
+  const Result<io::Trajectory> ta = io::read_tum((dir / "a" / "trajectory.tum").string());
+  const Result<io::Trajectory> tb = io::read_tum((dir / "b" / "trajectory.tum").string());
+  ASSERT_TRUE(ta.ok() && tb.ok());
+  ASSERT_EQ(ta->size(), 40u);
+  ASSERT_EQ(tb->size(), 40u);
+  for (std::size_t i = 0; i < ta->size(); ++i) {
+    EXPECT_EQ((*ta)[i].time, (*tb)[i].time);
+    EXPECT_TRUE((*ta)[i].T_world_sensor.isApprox((*tb)[i].T_world_sensor, 1e-9)) << i;
+  }
+  const io::Json a = parse_json_line(original.out), b = parse_json_line(imported.out);
+  for (const char* length : {"1", "10"}) {
+    EXPECT_NEAR(field(field(field(a, "rpe"), length), "trans_rmse_m").as_number(),
+                field(field(field(b, "rpe"), length), "trans_rmse_m").as_number(), 1e-9);
+  }
+  EXPECT_NEAR(field(a, "ate_rmse_m").as_number(), field(b, "ate_rmse_m").as_number(), 1e-9);
+
+  // The ground truth is of the base: the sensor sits 1 m ahead and 0.5 m up, turned 90 degrees.
+  const CliRun moved =
+      run_cli(import + " --T-base-sensor 0,-1,0,1,1,0,0,0,0,0,1,0.5,0,0,0,1 --out " +
+              (dir / "moved").string());
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  const Result<io::Sequence> moved_seq = io::Sequence::open((dir / "moved").string());
+  ASSERT_TRUE(moved_seq.ok()) << moved_seq.status().message();
+  Eigen::Isometry3d base_sensor = Eigen::Isometry3d::Identity();
+  base_sensor.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).matrix();
+  base_sensor.translation() = Eigen::Vector3d(1.0, 0.0, 0.5);
+  for (const std::size_t i : {0u, 17u, 39u}) {
+    const Eigen::Isometry3d expected = (*sim->groundtruth())[i].T_world_sensor * base_sensor;
+    EXPECT_TRUE((*moved_seq->groundtruth())[i].T_world_sensor.isApprox(expected, 1e-6)) << i;
+  }
+  EXPECT_TRUE(moved_seq->meta().T_base_sensor.isApprox(base_sensor));
+
+  // A ground truth covering scans 5..34 only: an error naming the first scan outside it, or,
+  // with --trim-to-groundtruth, the 30 scans inside.
+  {
+    const io::Trajectory& gt = *sim->groundtruth();
+    ASSERT_TRUE(
+        io::write_tum(io::Trajectory(gt.begin() + 5, gt.begin() + 35), (dir / "part.tum").string())
+            .ok());
+  }
+  const std::string partial = "import --csv " + (dir / "scans.csv").string() +
+                              " --scan-column scan --time-columns stamp --groundtruth " +
+                              (dir / "part.tum").string() + " --out " + (dir / "part").string();
+  CliRun bad = run_cli(partial);
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "no ground truth at");
+  EXPECT_NE(bad.err.find("--trim-to-groundtruth"), std::string::npos) << bad.err;
+  const CliRun trimmed = run_cli(partial + " --trim-to-groundtruth --json");
+  ASSERT_EQ(trimmed.code, 0) << trimmed.err;
+  EXPECT_EQ(field(parse_json_line(trimmed.out), "scans").as_number(), 30);
+  EXPECT_EQ(field(parse_json_line(trimmed.out), "trimmed_scans").as_number(), 10);
+  EXPECT_TRUE(io::Sequence::open((dir / "part").string()).ok());
+  bad = run_cli(import + " --T-base-sensor 1,0,0 --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "16 numbers");
   std::filesystem::remove_all(dir);
 }
 

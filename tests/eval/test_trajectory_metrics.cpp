@@ -93,6 +93,57 @@ TEST(PathLength, SumsThePositionSteps) {
   EXPECT_EQ(path_distances(zigzag), (std::vector<double>{0, 5, 10, 15, 20}));
 }
 
+// A constant-rate yaw and a straight drive: position and rotation are linear in time, so linear
+// interpolation and slerp between 100 Hz poses reproduce them exactly at any time between.
+TEST(InterpolatePoses, ReproducesAConstantTwistBetweenSamples) {
+  auto pose_at = [](double t) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.4 * t, Eigen::Vector3d(0.2, -0.3, 1.0).normalized()).matrix();
+    T.translation() = Eigen::Vector3d(2.0 * t, -0.5 * t, 0.1 * t);
+    return T;
+  };
+  io::Trajectory gt;
+  for (int k = 0; k <= 500; ++k) {
+    io::StampedPose p;
+    p.time = 1000.0 + 0.01 * k;
+    p.T_world_sensor = pose_at(0.01 * k);
+    gt.push_back(p);
+  }
+  std::vector<double> times;
+  for (int i = 0; i < 40; ++i) times.push_back(1000.0 + 0.1234 * i + 0.003);
+  const Result<io::Trajectory> at = interpolate_poses(gt, times, 0.05);
+  ASSERT_TRUE(at.ok()) << at.status().message();
+  ASSERT_EQ(at->size(), times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    EXPECT_EQ((*at)[i].time, times[i]);
+    const Eigen::Isometry3d expected = pose_at(times[i] - 1000.0);
+    EXPECT_LT(((*at)[i].T_world_sensor.translation() - expected.translation()).norm(), 1e-9);
+    EXPECT_LT(
+        Eigen::AngleAxisd((*at)[i].T_world_sensor.linear().transpose() * expected.linear()).angle(),
+        1e-9);
+  }
+  // Exactly on a sample, and at both ends of the span.
+  const Result<io::Trajectory> ends = interpolate_poses(gt, {1000.0, 1002.5, 1005.0}, 0.05);
+  ASSERT_TRUE(ends.ok());
+  EXPECT_TRUE((*ends)[1].T_world_sensor.isApprox(gt[250].T_world_sensor));
+  EXPECT_TRUE((*ends)[2].T_world_sensor.isApprox(gt.back().T_world_sensor));
+
+  // Outside the span, across a gap, ground truth out of order, times out of order.
+  EXPECT_NE(interpolate_poses(gt, {999.9}, 0.05).status().message().find("spans"),
+            std::string::npos);
+  io::Trajectory gappy = gt;
+  gappy.erase(gappy.begin() + 100, gappy.begin() + 120);  // 1001.00 .. 1001.19 missing
+  const Result<io::Trajectory> gap = interpolate_poses(gappy, {1001.1}, 0.05);
+  ASSERT_FALSE(gap.ok());
+  EXPECT_NE(gap.status().message().find("more than"), std::string::npos) << gap.status().message();
+  EXPECT_TRUE(interpolate_poses(gappy, {1001.1}, 0.5).ok());
+  io::Trajectory shuffled = gt;
+  std::swap(shuffled[3], shuffled[4]);
+  EXPECT_FALSE(interpolate_poses(shuffled, {1000.5}, 0.05).ok());
+  EXPECT_FALSE(interpolate_poses(gt, {1002.0, 1001.0}, 0.05).ok());
+  EXPECT_FALSE(interpolate_poses({}, {1000.0}, 0.05).ok());
+}
+
 TEST(Rpe, BadInput) {
   const io::Trajectory a = straight_line(10, 1.0), b = straight_line(9, 1.0);
   EXPECT_NE(relative_pose_error(a, b, {1.0}).status().message().find("associate them first"),

@@ -56,4 +56,11 @@ Result<std::pair<io::Trajectory, io::Trajectory>> associate(const io::Trajectory
                                                             const io::Trajectory& est,
                                                             double max_dt = 0.01);
 
+// The ground-truth pose at each of `times` (ascending), interpolated between the two poses that
+// bracket it: position linearly, rotation by slerp. Fails (naming the time) when a time lies
+// outside the ground truth's span or between poses more than max_gap_s apart, and when the
+// ground truth's times do not increase strictly.
+Result<io::Trajectory> interpolate_poses(const io::Trajectory& gt, const std::vector<double>& times,
+                                         double max_gap_s);
+
 }  // namespace concord::eval
