@@ -1,7 +1,7 @@
 // `concord import --csv FILE --scan-column COL --out DIR [--time-columns SEC[,NSEC]]
-//  [--times-csv FILE --join COL] [--groundtruth TUM [--T-base-sensor 16 numbers]] [sensor
-//  options] [--json]`: a recording exported as one CSV
-// table (one row per detection) becomes a sequence folder that odometry and compare read.
+//  [--times-csv FILE --join COL] [--groundtruth TUM [--T-base-sensor 16 numbers]]
+//  [sensor options] [--json]`: a recording exported as one CSV table (one row per detection)
+// becomes a sequence folder that odometry and compare read.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -121,6 +121,9 @@ int run_import(ImportArgs args) {
     }
     args.meta.T_base_sensor.matrix() = m;
   }
+  if (!(args.groundtruth_max_gap_s > 0.0)) {
+    return report_error("--groundtruth-max-gap must be > 0");
+  }
   if (args.trim_to_groundtruth && args.groundtruth.empty()) {
     return report_error("--trim-to-groundtruth needs --groundtruth");
   }
@@ -133,6 +136,9 @@ int run_import(ImportArgs args) {
   columns.join_column = args.join;
   Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
   if (!recording.ok()) return report_error(recording.status());
+  if (recording->scans.size() == 1 && recording->scans.front().empty()) {
+    return report_error(args.csv + ": no detection rows after the header");
+  }
   std::string time_source;
   Result<std::vector<double>> times = scan_times(args, *recording, &time_source);
   if (!times.ok()) return report_error(times.status());
@@ -196,7 +202,8 @@ int run_import(ImportArgs args) {
   }
   std::cout << "wrote " << args.out << ": " << scans.size() << " scans over " << fixed(duration, 2)
             << " s (times from " << time_source << "), " << detections << " detections, " << fewest
-            << ".." << most << " per scan, " << (doppler ? "with" : "without") << " Doppler\n";
+            << ".." << most << " per scan, " << (doppler ? "with" : "without") << " Doppler"
+            << (groundtruth.empty() ? "" : ", with ground truth") << "\n";
   return kExitOk;
 }
 

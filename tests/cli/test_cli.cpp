@@ -521,6 +521,12 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
                 (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, ":3: scan '0' has another point_idx than on line 2");
+  const auto empty = dir / "empty.csv";
+  std::ofstream(empty) << "scan,t,x,y,z\n";
+  bad = run_cli("import --csv " + empty.string() + " --scan-column scan --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "no detection rows after the header");
   std::filesystem::remove_all(dir);
 }
 
