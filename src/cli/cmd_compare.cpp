@@ -17,7 +17,6 @@
 #include "concord/core/parallel_for.h"
 #include "concord/core/params.h"
 #include "concord/eval/trajectory_metrics.h"
-#include "concord/radar_gicp/ego_velocity.h"
 #include "concord/sim/sim_source.h"
 #include "evaluated_run.h"
 #include "interrupt.h"
@@ -166,12 +165,7 @@ int run_compare(const CompareArgs& args) {
                    "path lengths are reported");
   }
   // Without ground truth the Doppler alone, with no scan matching, says how far the sensor went.
-  std::optional<radar_gicp::DopplerDistance> doppler;
-  if (!has_groundtruth && !reference.scans.empty() && reference.scans.front().has_doppler()) {
-    Result<radar_gicp::DopplerDistance> d =
-        radar_gicp::doppler_distance(reference.scans, reference.times, params->filter.ego_velocity);
-    if (d.ok()) doppler = *d;
-  }
+  const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(reference, *params);
 
   // Run the matrix: cells pulled by workers; each result lands in its own slot, so the output
   // does not depend on --jobs.
@@ -396,11 +390,7 @@ int run_compare(const CompareArgs& args) {
     std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
   }
   std::cout << table.to_string();
-  if (doppler) {
-    std::cout << "Doppler alone (no scan matching): " << fixed(doppler->distance_m, 2)
-              << " m travelled (" << doppler->scans_estimated << " of " << reference.size()
-              << " scans with an ego-velocity)\n";
-  }
+  if (doppler) std::cout << doppler_reference_line(*doppler, reference.size()) << "\n";
   std::cout << "wrote " << (out / "summary.json").string() << ", " << (out / "summary.csv").string()
             << "\nplots:";
   for (const std::string& p : plots) std::cout << " " << p;

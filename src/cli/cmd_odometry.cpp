@@ -73,6 +73,9 @@ int run_odometry_command(const OdometryArgs& args) {
     out["rpe"] = rpe_to_json(metrics->rpe);
     out["ate_rmse_m"] = metrics->ate_rmse_m;
   }
+  // Without ground truth, the reference for the path length: the Doppler alone (method.md).
+  const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(*sequence, *params);
+  if (doppler) out["doppler_distance_m"] = doppler->distance_m;
   if (args.json) {
     print_json(out);
     return kExitOk;
@@ -95,6 +98,7 @@ int run_odometry_command(const OdometryArgs& args) {
     std::cout << "ATE (SE(3) aligned) RMSE " << fixed(metrics->ate_rmse_m, 4) << " m\n";
   } else {
     std::cout << "no ground truth in " << args.sequence << ": metrics omitted\n";
+    if (doppler) std::cout << doppler_reference_line(*doppler, sequence->size()) << "\n";
   }
   std::cout << "wrote " << args.out << "/trajectory.tum, trajectory.kitti, stats.json\n";
   return kExitOk;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "pcl_gicp_baseline.h"
 
@@ -113,6 +115,25 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
+}
+
+std::optional<radar_gicp::DopplerDistance> doppler_reference(
+    const LoadedSequence& sequence, const radar_gicp::OdometryParams& params) {
+  if (sequence.groundtruth || sequence.scans.empty() || !sequence.scans.front().has_doppler()) {
+    return std::nullopt;
+  }
+  Result<radar_gicp::DopplerDistance> d =
+      radar_gicp::doppler_distance(sequence.scans, sequence.times, params.filter.ego_velocity);
+  if (!d.ok()) return std::nullopt;
+  return *d;
+}
+
+std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, std::size_t scans) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2)
+      << "Doppler alone (no scan matching): " << distance.distance_m << " m travelled ("
+      << distance.scans_estimated << " of " << scans << " scans with an ego-velocity)";
+  return out.str();
 }
 
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence) {

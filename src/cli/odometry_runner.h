@@ -8,10 +8,12 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "concord/io/json.h"
+#include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
 #include "sequence_source.h"
 
@@ -39,6 +41,13 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
                                  const radar_gicp::OdometryParams& base,
                                  const std::atomic<bool>* cancel = nullptr,
                                  const std::function<void(std::size_t)>& progress = {});
+
+// For a sequence without ground truth whose scans carry Doppler: the distance the Doppler alone
+// integrates to (radar_gicp::doppler_distance), the reference odometry's path lengths are read
+// against; nothing otherwise. And the line that reports it.
+std::optional<radar_gicp::DopplerDistance> doppler_reference(
+    const LoadedSequence& sequence, const radar_gicp::OdometryParams& params);
+std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, std::size_t scans);
 
 // stats.json of a run: totals, then one object per scan.
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence);

@@ -486,6 +486,7 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
   // A hand-carried sensor over 40 s: a path of metres, not kilometres.
   EXPECT_GT(field(o, "path_length_m").as_number(), 5.0);
   EXPECT_LT(field(o, "path_length_m").as_number(), 100.0);
+  EXPECT_GT(field(o, "doppler_distance_m").as_number(), 5.0);
   const Result<io::Trajectory> tum = io::read_tum((dir / "odo" / "trajectory.tum").string());
   ASSERT_TRUE(tum.ok()) << tum.status().message();
   EXPECT_EQ(tum->size(), 412u);
