@@ -20,6 +20,7 @@ struct ImportArgs {
   std::string csv;
   std::string scan_column;
   std::vector<std::string> time_columns;
+  std::string time_unit = "s";
   std::string times_csv;
   std::string join;
   std::string out;
@@ -69,13 +70,20 @@ Result<io::Trajectory> groundtruth_at_scans(const ImportArgs& args, std::vector<
   return at;
 }
 
+double time_unit_s(const ImportArgs& args) {
+  if (args.time_unit == "ms") return 1e-3;
+  if (args.time_unit == "us") return 1e-6;
+  if (args.time_unit == "ns") return 1e-9;
+  return 1.0;
+}
+
 // One time per scan: from the scan table's own columns, from a second table joined on a key
 // column, or (neither given) i / rate_hz.
 Result<std::vector<double>> scan_times(const ImportArgs& args, const io::CsvRecording& recording,
                                        std::string* source) {
   if (!args.times_csv.empty()) {
     Result<std::map<std::string, double>> table =
-        io::read_csv_times(args.times_csv, args.join, args.time_columns);
+        io::read_csv_times(args.times_csv, args.join, args.time_columns, time_unit_s(args));
     if (!table.ok()) return table.status();
     std::vector<double> times;
     for (std::size_t i = 0; i < recording.scans.size(); ++i) {
@@ -121,6 +129,11 @@ int run_import(ImportArgs args) {
     }
     args.meta.T_base_sensor.matrix() = m;
   }
+  if (args.time_unit != "s" && args.time_columns.size() != 1) {
+    return report_error(
+        "--time-unit applies to a single time column (two are seconds and "
+        "nanoseconds)");
+  }
   if (!(args.groundtruth_max_gap_s > 0.0)) {
     return report_error("--groundtruth-max-gap must be > 0");
   }
@@ -134,6 +147,7 @@ int run_import(ImportArgs args) {
   columns.scan_column = args.scan_column;
   if (args.times_csv.empty()) columns.time_columns = args.time_columns;
   columns.join_column = args.join;
+  columns.time_unit_s = time_unit_s(args);
   Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
   if (!recording.ok()) return report_error(recording.status());
   if (recording->scans.size() == 1 && recording->scans.front().empty()) {
@@ -226,6 +240,9 @@ void add_import_command(CLI::App& app, Action& action) {
                   "--times-csv table when given)")
       ->delimiter(',')
       ->expected(1, 2);
+  cmd->add_option("--time-unit", args->time_unit, "Unit of a single time column: s | ms | us | ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
   cmd->add_option("--times-csv", args->times_csv,
                   "Second CSV holding the scan times (e.g. a trigger topic), joined on --join");
   cmd->add_option("--join", args->join, "Column both tables share, one value per scan");

@@ -184,10 +184,13 @@ Result<std::size_t> column_index(const std::vector<std::string>& header, const s
 
 Result<std::vector<std::size_t>> time_column_indices(const std::vector<std::string>& header,
                                                      const std::vector<std::string>& names,
-                                                     const std::string& path) {
+                                                     double unit_s, const std::string& path) {
   if (names.size() > 2) {
     return invalid_argument("time columns: one (seconds) or two (seconds, nanoseconds), got " +
                             std::to_string(names.size()));
+  }
+  if (!(unit_s > 0.0) || (names.size() == 2 && unit_s != 1.0)) {
+    return invalid_argument("time unit: > 0 s, and only for a single time column");
   }
   std::vector<std::size_t> indices;
   for (const std::string& name : names) {
@@ -210,9 +213,9 @@ Result<double> parse_number(const std::string& cell, const std::string& column,
   return value;  // may be NaN or Inf ("nan", "inf"): the caller decides
 }
 
-// A row's time from its time columns: seconds, or seconds + nanoseconds in [0, 1e9).
+// A row's time from its time columns: units of unit_s, or seconds + nanoseconds in [0, 1e9).
 Result<double> row_time(const std::vector<std::string>& cells,
-                        const std::vector<std::size_t>& time_index,
+                        const std::vector<std::size_t>& time_index, double unit_s,
                         const std::vector<std::string>& header, const std::string& where) {
   double time = 0.0;
   for (std::size_t c = 0; c < time_index.size(); ++c) {
@@ -226,7 +229,7 @@ Result<double> row_time(const std::vector<std::string>& cells,
       return invalid_input(where + ": column '" + header[k] + "': nanoseconds " + cells[k] +
                            " outside [0, 1e9)");
     }
-    time += c == 0 ? *v : *v * 1e-9;
+    time += c == 0 ? *v * unit_s : *v * 1e-9;
   }
   return time;
 }
@@ -283,7 +286,8 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
       if (!k.ok()) return k.status();
       join_index = *k;
     }
-    Result<std::vector<std::size_t>> t = time_column_indices(header, columns.time_columns, path);
+    Result<std::vector<std::size_t>> t =
+        time_column_indices(header, columns.time_columns, columns.time_unit_s, path);
     if (!t.ok()) return t.status();
     time_index = std::move(*t);
     return ok_status();
@@ -318,7 +322,7 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
                            ")");
     }
     if (!time_index.empty()) {
-      Result<double> time = row_time(cells, time_index, header, where);
+      Result<double> time = row_time(cells, time_index, columns.time_unit_s, header, where);
       if (!time.ok()) return time.status();
       if (inserted) {
         out.times.push_back(*time);
@@ -354,7 +358,8 @@ Result<PointCloud> read_csv_scan(const std::string& path) {
 
 Result<std::map<std::string, double>> read_csv_times(const std::string& path,
                                                      const std::string& key_column,
-                                                     const std::vector<std::string>& time_columns) {
+                                                     const std::vector<std::string>& time_columns,
+                                                     double time_unit_s) {
   if (time_columns.empty()) return invalid_argument("read_csv_times: no time column named");
   std::vector<std::string> header;
   std::size_t key_index = 0;
@@ -364,7 +369,8 @@ Result<std::map<std::string, double>> read_csv_times(const std::string& path,
     Result<std::size_t> k = column_index(header, key_column, path);
     if (!k.ok()) return k.status();
     key_index = *k;
-    Result<std::vector<std::size_t>> t = time_column_indices(header, time_columns, path);
+    Result<std::vector<std::size_t>> t =
+        time_column_indices(header, time_columns, time_unit_s, path);
     if (!t.ok()) return t.status();
     time_index = std::move(*t);
     return ok_status();
@@ -373,7 +379,7 @@ Result<std::map<std::string, double>> read_csv_times(const std::string& path,
   std::map<std::string, std::size_t> line_of_key;
   auto on_row = [&](const std::vector<std::string>& cells, std::size_t line,
                     const std::string& where) -> Status {
-    Result<double> time = row_time(cells, time_index, header, where);
+    Result<double> time = row_time(cells, time_index, time_unit_s, header, where);
     if (!time.ok()) return time.status();
     const std::string& key = cells[key_index];
     auto [it, inserted] = times.try_emplace(key, *time);

@@ -522,6 +522,13 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
                 (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, ":3: scan '0' has another point_idx than on line 2");
+  const auto millis = dir / "millis.csv";
+  std::ofstream(millis) << "scan,t,x,y,z\na,1500,1,0,0\nb,1600,2,0,0\n";
+  const CliRun ms =
+      run_cli("import --csv " + millis.string() +
+              " --scan-column scan --time-columns t --time-unit ms --out " + (dir / "ms").string());
+  ASSERT_EQ(ms.code, 0) << ms.err;
+  EXPECT_EQ(read_text(dir / "ms" / "times.txt"), "1.5\n1.6\n");
   const auto empty = dir / "empty.csv";
   std::ofstream(empty) << "scan,t,x,y,z\n";
   bad = run_cli("import --csv " + empty.string() + " --scan-column scan --out " +

@@ -158,6 +158,18 @@ TEST(CsvRecording, ScansAndTimesFromColumns) {
   ASSERT_TRUE(seconds.ok());
   EXPECT_EQ(seconds->times, (std::vector<double>{100.0, 100.0}));
   EXPECT_TRUE(read_csv_recording(path, {.scan_column = "scan"})->times.empty());
+  // A single column in another unit (nanosecond stamps).
+  std::ofstream(path) << "scan,stamp_ns,x,y,z\n1,1632233878936484083,0,0,0\n"
+                         "2,1632233879036484083,0,0,0\n";
+  const Result<CsvRecording> ns = read_csv_recording(
+      path, {.scan_column = "scan", .time_columns = {"stamp_ns"}, .time_unit_s = 1e-9});
+  ASSERT_TRUE(ns.ok()) << ns.status().message();
+  EXPECT_NEAR(ns->times[0], 1632233878.936484083, 1e-6);
+  EXPECT_NEAR(ns->times[1] - ns->times[0], 0.1, 1e-6);
+  EXPECT_FALSE(
+      read_csv_recording(
+          path, {.scan_column = "scan", .time_columns = {"stamp_ns", "scan"}, .time_unit_s = 1e-9})
+          .ok());
 
   struct Case {
     const char* text;

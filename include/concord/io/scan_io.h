@@ -41,14 +41,15 @@ Result<PointCloud> read_csv_scan(const std::string& path);
 
 // A recording exported as one CSV table (a bag converted row by row, one row per detection):
 // one scan per distinct value of `scan_column`, in order of first appearance. With
-// `time_columns`, each scan's time is read from its rows: one column of seconds, or two, seconds
-// and nanoseconds (ROS stamps); every row of a scan must carry the same time (else an error
-// naming the line). Likewise `join_column`, a per-scan key to look the time up elsewhere
-// (read_csv_times).
+// `time_columns`, each scan's time is read from its rows: one column (in units of `time_unit_s`
+// seconds: 1 for seconds, 1e-9 for nanosecond stamps), or two, seconds and nanoseconds (ROS
+// stamps); every row of a scan must carry the same time (else an error naming the line). Likewise
+// `join_column`, a per-scan key to look the time up elsewhere (read_csv_times).
 struct CsvRecordingColumns {
   std::string scan_column = {};
   std::vector<std::string> time_columns = {};  // empty, {seconds} or {seconds, nanoseconds}
   std::string join_column = {};                // optional
+  double time_unit_s = 1.0;                    // of a single time column
 };
 struct CsvRecording {
   std::vector<PointCloud> scans;
@@ -64,6 +65,7 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
 // times is an error naming both lines.
 Result<std::map<std::string, double>> read_csv_times(const std::string& path,
                                                      const std::string& key_column,
-                                                     const std::vector<std::string>& time_columns);
+                                                     const std::vector<std::string>& time_columns,
+                                                     double time_unit_s = 1.0);
 
 }  // namespace concord::io
