@@ -150,7 +150,7 @@ int run_import(ImportArgs args) {
   columns.time_unit_s = time_unit_s(args);
   Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
   if (!recording.ok()) return report_error(recording.status());
-  if (recording->scans.size() == 1 && recording->scans.front().empty()) {
+  if (recording->scans.empty()) {
     return report_error(args.csv + ": no detection rows after the header");
   }
   std::string time_source;

@@ -3,10 +3,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
 
 #include "pcl_gicp_baseline.h"
+#include "table.h"
 
 namespace concord::cli {
 namespace {
@@ -129,11 +128,9 @@ std::optional<radar_gicp::DopplerDistance> doppler_reference(
 }
 
 std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, std::size_t scans) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(2)
-      << "Doppler alone (no scan matching): " << distance.distance_m << " m travelled ("
-      << distance.scans_estimated << " of " << scans << " scans with an ego-velocity)";
-  return out.str();
+  return "Doppler alone (no scan matching): " + fixed(distance.distance_m, 2) + " m travelled (" +
+         std::to_string(distance.scans_estimated) + " of " + std::to_string(scans) +
+         " scans with an ego-velocity)";
 }
 
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence) {

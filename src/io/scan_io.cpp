@@ -315,11 +315,13 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
       if (join_index < header.size()) out.join_keys.push_back(cells[join_index]);
     }
     const std::size_t scan = it->second;
+    auto differs = [&](const std::string& what) {
+      return invalid_input(where + ": scan '" + key + "' has another " + what + " than on line " +
+                           std::to_string(first_line[scan]) +
+                           " (every row of a scan must carry the scan's " + what + ")");
+    };
     if (join_index < header.size() && cells[join_index] != out.join_keys[scan]) {
-      return invalid_input(where + ": scan '" + key + "' has another " + columns.join_column +
-                           " than on line " + std::to_string(first_line[scan]) +
-                           " (every row of a scan must carry the scan's " + columns.join_column +
-                           ")");
+      return differs(columns.join_column);
     }
     if (!time_index.empty()) {
       Result<double> time = row_time(cells, time_index, columns.time_unit_s, header, where);
@@ -327,19 +329,12 @@ Result<CsvRecording> read_csv_recording(const std::string& path,
       if (inserted) {
         out.times.push_back(*time);
       } else if (*time != out.times[scan]) {
-        return invalid_input(where + ": scan '" + key + "' has another time than on line " +
-                             std::to_string(first_line[scan]) +
-                             " (every row of a scan must carry the scan's time)");
+        return differs("time");
       }
     }
     return add_point(out.scans[scan], roles, values.data(), where);
   };
   if (Status s = read_csv_rows(path, on_header, on_row); !s.ok()) return s;
-  if (out.scans.empty()) {
-    out.scans.emplace_back();
-    out.scan_keys.emplace_back();
-    if (join_index < header.size()) out.join_keys.emplace_back();
-  }
   return out;
 }
 
@@ -347,6 +342,8 @@ Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
                                                const std::string& group_column) {
   Result<CsvRecording> recording = read_csv_recording(path, {.scan_column = group_column});
   if (!recording.ok()) return recording.status();
+  // A file of only a header is one empty cloud here (read_csv_scan's contract).
+  if (recording->scans.empty()) recording->scans.emplace_back();
   return std::move(recording->scans);
 }
 

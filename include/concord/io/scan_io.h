@@ -40,7 +40,8 @@ Result<std::vector<PointCloud>> read_csv_scans(const std::string& path,
 Result<PointCloud> read_csv_scan(const std::string& path);
 
 // A recording exported as one CSV table (a bag converted row by row, one row per detection):
-// one scan per distinct value of `scan_column`, in order of first appearance. With
+// one scan per distinct value of `scan_column`, in order of first appearance (none for a file
+// of only a header). With
 // `time_columns`, each scan's time is read from its rows: one column (in units of `time_unit_s`
 // seconds: 1 for seconds, 1e-9 for nanosecond stamps), or two, seconds and nanoseconds (ROS
 // stamps); every row of a scan must carry the same time (else an error naming the line). Likewise
