@@ -44,6 +44,10 @@ concord_test_executable(io_tests
 )
 target_link_libraries(io_tests PRIVATE concord_io)
 
+# Every file reader against seeded mutations of valid files.
+concord_test_executable(fuzz_tests io/test_reader_fuzz.cpp)
+target_link_libraries(fuzz_tests PRIVATE concord_io concord_registration)
+
 concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp
   solvers/test_clique_solvers.cpp

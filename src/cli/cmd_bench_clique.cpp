@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,35 +40,45 @@ struct BenchArgs {
 };
 
 struct KnownOmega {
-  std::string omega;  // "34" or ">=57"
+  std::size_t omega = 0;
+  bool lower_bound_only = false;  // the table says ">=omega": the best clique known
+  std::string text;               // as the table writes it: "34" or ">=57"
   std::string tier;
 };
 
-// OMEGA.tsv: instance, vertices, edges, omega, tier (tab-separated, with a header line).
-std::map<std::string, KnownOmega> read_omega_table(const std::filesystem::path& path) {
+// OMEGA.tsv: instance, vertices, edges, omega, tier (tab-separated, with a header line). A
+// missing table is no table; a malformed omega is an error naming the line.
+Result<std::map<std::string, KnownOmega>> read_omega_table(const std::filesystem::path& path) {
   std::map<std::string, KnownOmega> out;
   std::ifstream file(path);
   std::string line;
   std::getline(file, line);  // header
-  while (std::getline(file, line)) {
+  for (std::size_t line_number = 2; std::getline(file, line); ++line_number) {
     std::istringstream fields(line);
     std::string instance, vertices, edges, omega, tier;
     if (std::getline(fields, instance, '\t') && std::getline(fields, vertices, '\t') &&
         std::getline(fields, edges, '\t') && std::getline(fields, omega, '\t') &&
         std::getline(fields, tier, '\t')) {
-      out[instance] = {omega, tier};
+      KnownOmega known{0, omega.rfind(">=", 0) == 0, omega, tier};
+      const std::string digits = known.lower_bound_only ? omega.substr(2) : omega;
+      const auto [end, error] =
+          std::from_chars(digits.data(), digits.data() + digits.size(), known.omega);
+      if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
+        return invalid_input(path.string() + ":" + std::to_string(line_number) + ": omega '" +
+                             omega + "' is not a count or >=count");
+      }
+      out[instance] = known;
     }
   }
   return out;
 }
 
 // "ok" when consistent with the known clique number, otherwise what is wrong.
-std::string check_against(const std::string& known, std::size_t found, bool proven) {
-  if (known.empty()) return "-";
-  const bool lower_bound_only = known.rfind(">=", 0) == 0;
-  const std::size_t omega = std::stoul(lower_bound_only ? known.substr(2) : known);
-  if (!lower_bound_only && found > omega) return "BUG:exceeds-omega";
-  if (proven && !lower_bound_only && found != omega) return "BUG:wrong-proof";
+std::string check_against(const KnownOmega* known, std::size_t found, bool proven) {
+  if (!known) return "-";
+  const std::size_t omega = known->omega;
+  if (!known->lower_bound_only && found > omega) return "BUG:exceeds-omega";
+  if (proven && !known->lower_bound_only && found != omega) return "BUG:wrong-proof";
   if (found == omega) return "ok";
   return found > omega ? "improves-bound" : "below-omega";
 }
@@ -130,7 +141,9 @@ int run_bench(const BenchArgs& args) {
     if (!std::filesystem::is_directory(dir)) {
       return report_error(args.dimacs_dir + ": not a directory");
     }
-    const std::map<std::string, KnownOmega> known = read_omega_table(dir / "OMEGA.tsv");
+    const Result<std::map<std::string, KnownOmega>> table = read_omega_table(dir / "OMEGA.tsv");
+    if (!table.ok()) return report_error(table.status());
+    const std::map<std::string, KnownOmega>& known = *table;
     std::vector<std::filesystem::path> files;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() == ".clq") files.push_back(entry.path());
@@ -139,7 +152,8 @@ int run_bench(const BenchArgs& args) {
     for (const auto& file : files) {
       const std::string instance = file.stem().string();
       const auto it = known.find(instance);
-      const std::string tier = it == known.end() ? "" : it->second.tier;
+      const KnownOmega* omega = it == known.end() ? nullptr : &it->second;
+      const std::string tier = omega ? omega->tier : "";
       if (args.tier != "all" && tier != args.tier) continue;
       Result<io::DimacsGraph> graph = io::read_dimacs(file.string());
       if (!graph.ok()) return report_error(graph.status());
@@ -152,7 +166,7 @@ int run_bench(const BenchArgs& args) {
       for (const std::string& solver : args.solvers) {
         if (progress) std::cerr << "  " << instance << " / " << solver << " ...\r" << std::flush;
         const CliqueResult r = solvers::solve_max_clique(graph->graph, solver, file_options);
-        Row row{instance, tier, it == known.end() ? "" : it->second.omega, solver, ""};
+        Row row{instance, tier, omega ? omega->text : "", solver, ""};
         row.vertices = graph->graph.num_vertices();
         row.edges = graph->graph.num_edges();
         row.found = r.vertices.size();
@@ -161,7 +175,7 @@ int run_bench(const BenchArgs& args) {
         row.seconds = r.seconds;
         row.check = !graph->graph.is_clique(r.vertices)
                         ? "BUG:not-a-clique"
-                        : check_against(row.known, row.found, row.proven);
+                        : check_against(omega, row.found, row.proven);
         rows.push_back(row);
       }
     }

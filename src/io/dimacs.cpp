@@ -93,7 +93,14 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
       if (!parse_count(vertices, n) || !parse_count(edges, out.declared_edges)) {
         return error("vertex and edge counts must be non-negative integers");
       }
-      if (n > (std::size_t{1} << 20)) return error("more than 2^20 vertices is not supported");
+      // The graph is dense bitsets, N^2 / 8 bytes: 2^16 vertices take 512 MB, and the largest
+      // dense benchmarks (DIMACS, BHOSLIB) have 4000.
+      if (n > kMaxDimacsVertices) {
+        return error(std::to_string(n) + " vertices would need " +
+                     std::to_string(n / 1024 * (n / 1024) / 8) +
+                     " MB of adjacency bitsets; at most " + std::to_string(kMaxDimacsVertices) +
+                     " vertices (concord's graphs are dense)");
+      }
       out.graph = ConsistencyGraph(n);
       have_problem = true;
     } else {

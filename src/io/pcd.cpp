@@ -4,6 +4,8 @@
 // ~40 ms to each start of the CLI.
 #include "concord/io/pcd.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -27,9 +29,9 @@ struct PcdHeader {
   std::size_t width = 0, height = 0;
   std::string data;
   std::size_t point_bytes = 0;
-  std::size_t header_bytes = 0;  // where the data start
-  std::size_t data_line = 0;     // line number of the DATA line
-  std::size_t points() const { return width * height; }
+  std::size_t header_bytes = 0;                          // where the data start
+  std::size_t data_line = 0;                             // line number of the DATA line
+  std::size_t points() const { return width * height; }  // parse_header checks it fits
 };
 
 std::vector<std::string> words(const std::string& line) {
@@ -42,8 +44,13 @@ std::vector<std::string> words(const std::string& line) {
 
 bool to_count(const std::string& text, std::size_t& out) {
   if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
-  out = std::stoull(text);
-  return true;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return error == std::errc() && end == text.data() + text.size();  // not out of range
+}
+
+// a * b, false when it does not fit (a hostile header's WIDTH x HEIGHT x record size).
+bool multiply(std::size_t a, std::size_t b, std::size_t& out) {
+  return !__builtin_mul_overflow(a, b, &out);
 }
 
 Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path) {
@@ -121,6 +128,10 @@ Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path
   if (!have_width || !have_height) {
     return invalid_input(path + ": PCD header needs WIDTH and HEIGHT");
   }
+  std::size_t declared = 0;
+  if (!multiply(h.width, h.height, declared)) {
+    return invalid_input(path + ": PCD header: WIDTH x HEIGHT does not fit in 64 bits");
+  }
   if (have_points && points != h.points()) {
     return invalid_input(path + ": PCD header: POINTS " + std::to_string(points) +
                          " != WIDTH x HEIGHT " + std::to_string(h.points()));
@@ -130,7 +141,16 @@ Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path
       return invalid_input(path + ": PCD field '" + names[k] + "': float fields have SIZE 4 or 8");
     }
     h.fields.push_back({names[k], sizes[k], types[k][0], counts[k], h.point_bytes});
-    h.point_bytes += sizes[k] * counts[k];
+    std::size_t field_bytes = 0;
+    if (!multiply(sizes[k], counts[k], field_bytes) ||
+        __builtin_add_overflow(h.point_bytes, field_bytes, &h.point_bytes)) {
+      return invalid_input(path + ": PCD header: COUNT of field '" + names[k] + "' is too large");
+    }
+  }
+  std::size_t data_bytes = 0;
+  if (!multiply(h.points(), h.point_bytes, data_bytes)) {
+    return invalid_input(path + ": PCD header: " + std::to_string(h.points()) + " points of " +
+                         std::to_string(h.point_bytes) + " bytes do not fit in 64 bits");
   }
   h.header_bytes = pos;
   return h;
@@ -265,7 +285,10 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
     if (available < 8) return invalid_input(path + ": binary_compressed PCD has no size words");
     std::memcpy(&compressed, data, 4);
     std::memcpy(&uncompressed, data + 4, 4);
-    if (compressed > available - 8 || uncompressed != n * h.point_bytes) {
+    // LZF turns at most 3 input bytes into 264 output bytes: a larger claim is corrupt, and is
+    // refused before it is allocated.
+    if (compressed > available - 8 || uncompressed != n * h.point_bytes ||
+        uncompressed > 88 * static_cast<std::size_t>(compressed) + 32) {
       return invalid_input(path + ": binary_compressed PCD sizes do not match the header");
     }
     columns.resize(uncompressed);
@@ -281,7 +304,8 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
     std::istringstream in(bytes.substr(h.header_bytes));
     std::string line;
     std::size_t line_number = h.data_line;
-    ascii.reserve(n * values_per_point);
+    // Every value takes at least two bytes of text: reserve no more than the file can hold.
+    ascii.reserve(std::min(n * values_per_point, available / 2));
     std::size_t rows = 0;
     while (rows < n && std::getline(in, line)) {
       ++line_number;

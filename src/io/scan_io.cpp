@@ -56,6 +56,11 @@ Status add_point(PointCloud& cloud, const std::vector<Role>& roles, const double
   for (std::size_t k = 0; k < roles.size(); ++k) {
     if (roles[k] == Role::kIgnored) continue;
     if (!std::isfinite(values[k])) return invalid_input(where + ": non-finite value");
+    // Doppler and intensity are stored as float.
+    const bool stored_as_float = roles[k] == Role::kDoppler || roles[k] == Role::kIntensity;
+    if (stored_as_float && !std::isfinite(static_cast<float>(values[k]))) {
+      return invalid_input(where + ": a Doppler or intensity value is out of float range");
+    }
     switch (roles[k]) {
       case Role::kX:
         p.x() = values[k];

@@ -382,6 +382,14 @@ TEST(Cli, RegisterExportsEachIterationsConsistencyGraph) {
       run_cli("bench-clique --dimacs-dir " + dir.string() + " --solvers exact --warm-start");
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "bad.clq: warm start vertex '9' is not in 1..2");
+  // So is a known clique number that is not a count, naming the table's line.
+  {
+    std::ofstream omega(dir / "OMEGA.tsv");
+    omega << "instance\tvertices\tedges\tomega\ttier\nbad\t2\t1\t>=two\tfast\n";
+  }
+  const CliRun bad_omega = run_cli("bench-clique --dimacs-dir " + dir.string());
+  EXPECT_EQ(bad_omega.code, 1);
+  expect_one_line_error(bad_omega, "OMEGA.tsv:2: omega '>=two' is not a count or >=count");
   std::filesystem::remove_all(dir);
 
   r = run_cli("register --source " + pair + "251371071.pcd --target " + pair +

@@ -75,7 +75,11 @@ TEST(Dimacs, MalformedLinesNameFileAndLine) {
                         Case{"p edge 3\n", "bad.clq:1: expected 'p edge"},
                         Case{"p edge 3 0\np edge 3 0\n", "bad.clq:2: second 'p' line"},
                         Case{"c only\n\nq 1 2\n", "bad.clq:3: unknown line type 'q'"},
-                        Case{"c nothing\n", "bad.clq: no 'p edge' line"}}) {
+                        Case{"c nothing\n", "bad.clq: no 'p edge' line"},
+                        // Dense bitsets: 200000 vertices took 4.9 GB and 24 s before this check.
+                        Case{"p col 200000 1\ne 1 2\n",
+                             "bad.clq:1: 200000 vertices would need 4753 MB of adjacency "
+                             "bitsets; at most 65536 vertices"}}) {
     const Result<DimacsGraph> g = parse_dimacs(c.text, "bad.clq");
     ASSERT_FALSE(g.ok()) << c.text;
     EXPECT_EQ(g.status().code(), StatusCode::kInvalidInput);

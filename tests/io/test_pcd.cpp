@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -26,8 +27,8 @@ TEST(Pcd, ReadsTheVelodynePair) {
     zeros += p.isZero(0.0);
     max_range = std::max(max_range, p.norm());
   }
-  EXPECT_EQ(zeros, 5032u);               // README: 5032 points exactly (0,0,0)
-  EXPECT_NEAR(max_range, 77.6, 0.1);     // README: max range ~77.6 m
+  EXPECT_EQ(zeros, 5032u);            // README: 5032 points exactly (0,0,0)
+  EXPECT_NEAR(max_range, 77.6, 0.1);  // README: max range ~77.6 m
   const Result<PointCloud> source = read_pcd(test::shared_data("velodyne_pair/251371071.pcd"));
   ASSERT_TRUE(source.ok());
   EXPECT_EQ(source->size(), 69792u);
@@ -86,8 +87,7 @@ TEST(Pcd, BadFilesAreNamed) {
   EXPECT_NE(noxyz.status().message().find("no x, y, z fields"), std::string::npos);
   // Files that crash PCL's own reader are caught by concord's header check first.
   std::ofstream(path) << "this is not a point cloud\n";
-  EXPECT_NE(read_pcd(path).status().message().find(":1: not a PCD header line"),
-            std::string::npos);
+  EXPECT_NE(read_pcd(path).status().message().find(":1: not a PCD header line"), std::string::npos);
   std::ofstream(path) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA ascii\n1 2 3\n";
   EXPECT_NE(read_pcd(path).status().message().find("needs WIDTH and HEIGHT"), std::string::npos);
   std::ofstream(path) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\n"
@@ -100,8 +100,45 @@ TEST(Pcd, BadFilesAreNamed) {
             std::string::npos);
   std::ofstream(path) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100\nHEIGHT 1\n"
                          "DATA binary\n0123456789";
-  EXPECT_NE(read_pcd(path).status().message().find("binary PCD data truncated"),
+  EXPECT_NE(read_pcd(path).status().message().find("binary PCD data truncated"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+TEST(Pcd, HostileSizesAreErrorsNotAllocations) {
+  // Found by tests/io/test_reader_fuzz.cpp: counts beyond 64 bits threw out of the reader, and
+  // products of in-range counts could wrap around the size check.
+  const std::string path = temp_path("concord_hostile.pcd");
+  const auto message = [&](const std::string& text) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    const Result<PointCloud> r = read_pcd(path);
+    EXPECT_FALSE(r.ok()) << text;
+    return r.ok() ? std::string() : r.status().message();
+  };
+  const std::string xyz = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  EXPECT_NE(message(xyz + "WIDTH 99999999999999999999\nHEIGHT 1\nDATA ascii\n1 2 3\n")
+                .find(":4: WIDTH must be a non-negative integer"),
             std::string::npos);
+  EXPECT_NE(message(xyz + "WIDTH 4294967296\nHEIGHT 4294967296\nDATA binary\n0123")
+                .find("WIDTH x HEIGHT does not fit in 64 bits"),
+            std::string::npos);
+  // 2^62 points of 12 bytes wrap to a small number of bytes.
+  EXPECT_NE(message(xyz + "WIDTH 4611686018427387904\nHEIGHT 1\nDATA binary\n0123")
+                .find("do not fit in 64 bits"),
+            std::string::npos);
+  EXPECT_NE(message("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 4611686018427387904\n"
+                    "WIDTH 1\nHEIGHT 1\nDATA binary\n0123")
+                .find("COUNT of field 'z' is too large"),
+            std::string::npos);
+  // A hundred billion ASCII points: the reader reserves what the file can hold, then counts.
+  EXPECT_NE(message(xyz + "WIDTH 100000000000\nHEIGHT 1\nDATA ascii\n1 2 3\n")
+                .find("has 1 points, header declares 100000000000"),
+            std::string::npos);
+  // binary_compressed claiming 4 GB from 16 compressed bytes is refused before allocating.
+  std::string compressed = xyz + "WIDTH 357913941\nHEIGHT 1\nDATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {16, 357913941u * 12u};
+  compressed.append(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  compressed.append(16, '\0');
+  EXPECT_NE(message(compressed).find("sizes do not match the header"), std::string::npos);
   std::filesystem::remove(path);
 }
 

@@ -118,6 +118,8 @@ TEST(CsvScan, ErrorsNameTheLine) {
         Case{"x,y,z\n1,2\n", ":2: 2 values, header has 3 columns"},
         Case{"x,y,z\n1,2,3\n4,five,6\n", ":3: column 'y': 'five' is not a number"},
         Case{"x,y,z,doppler\n1,2,3,nan\n", ":2: non-finite value"},
+        // Finite as a double, infinite as the float a cloud stores (found by the reader fuzz).
+        Case{"x,y,z,intensity\n1,2,3,6.7e81\n", ":2: a Doppler or intensity value is out of"},
         Case{"x,x,y,z\n", "field 'x' repeats"}}) {
     std::ofstream(path) << c.text;
     const Result<PointCloud> r = read_csv_scan(path);

@@ -2,7 +2,8 @@
 // `p col N M`) line, then `e u v` edge lines with 1-based vertices.
 //
 // Duplicate edges, self-loops and an edge count different from M are tolerated and reported in
-// `warnings`; anything else malformed is an error naming the file and line.
+// `warnings`; anything else malformed is an error naming the file and line. Graphs are dense
+// bitsets (N^2 / 8 bytes), so more than kMaxDimacsVertices vertices is an error too.
 #pragma once
 
 #include <string>
@@ -12,6 +13,8 @@
 #include "concord/core/result.h"
 
 namespace concord::io {
+
+inline constexpr std::size_t kMaxDimacsVertices = std::size_t{1} << 16;  // 512 MB of bitsets
 
 struct DimacsGraph {
   ConsistencyGraph graph;
