@@ -4,9 +4,9 @@
 #include <iostream>
 
 #include "cli_common.h"
-#include "metrics_json.h"
-#include "concord/eval/trajectory_metrics.h"
 #include "concord/core/rejection.h"
+#include "concord/eval/trajectory_metrics.h"
+#include "metrics_json.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -22,7 +22,8 @@ struct EvalArgs {
 int run_eval(const EvalArgs& args) {
   Result<eval::Alignment> alignment = eval::parse_alignment(args.align);
   if (!alignment.ok()) return report_error(alignment.status());
-  Result<io::Trajectory> gt = args.format == "kitti" ? io::read_kitti(args.gt) : io::read_tum(args.gt);
+  Result<io::Trajectory> gt =
+      args.format == "kitti" ? io::read_kitti(args.gt) : io::read_tum(args.gt);
   if (!gt.ok()) return report_error(gt.status());
   Result<io::Trajectory> est =
       args.format == "kitti" ? io::read_kitti(args.est) : io::read_tum(args.est);
@@ -57,12 +58,14 @@ int run_eval(const EvalArgs& args) {
   }
   Table table({"segment m", "segments", "trans RMSE m", "trans %", "rot RMSE deg", "rot deg/m"});
   for (const eval::SegmentErrors& s : *rpe) {
-    table.add_row({format_length(s.length_m), std::to_string(s.segments), fixed(s.trans_rmse_m, 4),
-                   fixed(s.trans_pct, 3), fixed(s.rot_rmse_deg, 4), fixed(s.rot_deg_per_m, 5)});
+    const bool has = s.segments > 0;
+    table.add_row({format_length(s.length_m), std::to_string(s.segments),
+                   fixed_if(has, s.trans_rmse_m, 4), fixed_if(has, s.trans_pct, 3),
+                   fixed_if(has, s.rot_rmse_deg, 4), fixed_if(has, s.rot_deg_per_m, 5)});
   }
-  std::cout << g.size() << " poses compared\n" << table.to_string() << "ATE (" << args.align
-            << " alignment): RMSE " << fixed(ate->rmse_m, 4) << " m, max " << fixed(ate->max_m, 4)
-            << " m\n";
+  std::cout << g.size() << " poses compared\n"
+            << table.to_string() << "ATE (" << args.align << " alignment): RMSE "
+            << fixed(ate->rmse_m, 4) << " m, max " << fixed(ate->max_m, 4) << " m\n";
   return kExitOk;
 }
 
@@ -83,9 +86,11 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--format", args->format, "tum | kitti")
       ->check(CLI::IsMember({"tum", "kitti"}))
       ->capture_default_str();
-  cmd->add_option("--lengths", args->lengths, "Segment lengths in metres")->delimiter(',')
+  cmd->add_option("--lengths", args->lengths, "Segment lengths in metres")
+      ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--align", args->align, "ATE alignment: none | se3 | sim3")->capture_default_str();
+  cmd->add_option("--align", args->align, "ATE alignment: none | se3 | sim3")
+      ->capture_default_str();
   cmd->add_option("--max-dt", args->max_dt, "TUM timestamp association tolerance (s)")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");

@@ -91,8 +91,10 @@ int run_odometry_command(const OdometryArgs& args) {
   if (metrics) {
     Table table({"segment m", "segments", "trans RMSE m", "trans %", "rot deg/m"});
     for (const eval::SegmentErrors& s : metrics->rpe) {
+      const bool has = s.segments > 0;
       table.add_row({format_length(s.length_m), std::to_string(s.segments),
-                     fixed(s.trans_rmse_m, 4), fixed(s.trans_pct, 3), fixed(s.rot_deg_per_m, 5)});
+                     fixed_if(has, s.trans_rmse_m, 4), fixed_if(has, s.trans_pct, 3),
+                     fixed_if(has, s.rot_deg_per_m, 5)});
     }
     std::cout << table.to_string();
     std::cout << "ATE (SE(3) aligned) RMSE " << fixed(metrics->ate_rmse_m, 4) << " m\n";

@@ -8,13 +8,15 @@ io::Json rpe_to_json(const std::vector<eval::SegmentErrors>& rpe) {
   io::Json out = io::Json::object();
   for (const eval::SegmentErrors& s : rpe) {
     io::Json j = io::Json::object();
-    j["trans_rmse_m"] = s.trans_rmse_m;
-    j["trans_mean_m"] = s.trans_mean_m;
-    j["trans_median_m"] = s.trans_median_m;
-    j["trans_pct"] = s.trans_pct;
-    j["rot_rmse_deg"] = s.rot_rmse_deg;
-    j["rot_mean_deg"] = s.rot_mean_deg;
-    j["rot_deg_per_m"] = s.rot_deg_per_m;
+    // A length no segment reaches (a trajectory shorter than it) has no error: null, not 0.
+    const auto value = [&s](double v) { return s.segments > 0 ? io::Json(v) : io::Json(); };
+    j["trans_rmse_m"] = value(s.trans_rmse_m);
+    j["trans_mean_m"] = value(s.trans_mean_m);
+    j["trans_median_m"] = value(s.trans_median_m);
+    j["trans_pct"] = value(s.trans_pct);
+    j["rot_rmse_deg"] = value(s.rot_rmse_deg);
+    j["rot_mean_deg"] = value(s.rot_mean_deg);
+    j["rot_deg_per_m"] = value(s.rot_deg_per_m);
     j["segments"] = s.segments;
     out[format_length(s.length_m)] = j;
   }

@@ -21,6 +21,10 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
+std::string fixed_if(bool defined, double value, int digits) {
+  return defined ? fixed(value, digits) : "-";
+}
+
 std::string Table::to_string() const {
   std::vector<std::size_t> width(header_.size(), 0);
   for (std::size_t c = 0; c < header_.size(); ++c) width[c] = header_[c].size();

@@ -20,5 +20,7 @@ class Table {
 
 // Fixed-point text with `digits` decimals ("0.012").
 std::string fixed(double value, int digits);
+// fixed(), or "-" for a value that is not defined (an RPE length no segment reaches).
+std::string fixed_if(bool defined, double value, int digits);
 
 }  // namespace concord::cli

@@ -237,6 +237,24 @@ TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
   EXPECT_NEAR(field(ten, "rot_deg_per_m").as_number(), 0.0, 1e-9);
   EXPECT_EQ(field(ten, "segments").as_number(), 91);
   EXPECT_EQ(field(field(field(j, "rpe"), "50"), "segments").as_number(), 51);
+  // A length longer than the 100 m drive has no segment, so no error: null in JSON, "-" in the
+  // table (not 0, which would read as a perfect estimate).
+  r = run_cli("eval --gt " + (dir / "gt.txt").string() + " --est " + (dir / "est.txt").string() +
+              " --format kitti --lengths 10,200 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json short_drive = parse_json_line(r.out);
+  const io::Json& too_long = field(field(short_drive, "rpe"), "200");
+  EXPECT_EQ(field(too_long, "segments").as_number(), 0);
+  EXPECT_TRUE(field(too_long, "trans_rmse_m").is_null());
+  EXPECT_TRUE(field(too_long, "rot_deg_per_m").is_null());
+  r = run_cli("eval --gt " + (dir / "gt.txt").string() + " --est " + (dir / "est.txt").string() +
+              " --format kitti --lengths 200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::size_t row = r.out.find("      200 ");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  const std::string line = r.out.substr(row, r.out.find('\n', row) - row);
+  EXPECT_EQ(line.back(), '-') << line;
+  EXPECT_EQ(line.find("0.0"), std::string::npos) << line;
 
   r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
               " --json");
