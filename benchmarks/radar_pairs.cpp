@@ -4,11 +4,21 @@
 // M-estimator").
 //
 //   build/bin/radar_pairs [--seeds N] [--frames-apart K] [--strategies S1,S2,...] [--stages]
-//                         [--repeat R] [--association-sigma S]
+//                         [--repeat R] [--association-sigma S] [--target-scans N]
+//                         [--guess-noise M,DEG] [--set sim.name=value ...]
 //
 // --repeat R registers every pair R times and keeps each stage's fastest run (the result is the
 // same every time: registration is deterministic), which takes most of a shared machine's noise
 // out of the ms columns; the simulation, not the registration, is most of the run time otherwise.
+//
+// --target-scans N registers each scan against the N scans up to its target frame, moved there
+// by the ground truth (the keyframe submap of radar odometry) instead of one scan.
+//
+// --guess-noise M,DEG scales the initial guess's perturbation (default 0.5 m, 1 deg, as norms in
+// expectation); 0,0 starts at the ground truth, which shows where each cost's minimum lies.
+//
+// --set name=value overrides a simulator parameter (`concord simulate --list`) after the level's
+// outlier rates, e.g. radar.sigma_elevation_deg=0.1.
 //
 // --association-sigma S sets GicpParams::association_sigma_m (the mahalanobis invariant's
 // association term, default 0.25 m) for every strategy.
@@ -24,7 +34,8 @@
 // drive per seed; initial guess = ground-truth relative pose perturbed by 0.5 m and 1 deg (an
 // odometry prediction); clouds get k-NN plane covariances plus the radar measurement covariance.
 // `ms median`: preparing both clouds (k-d trees, covariances) plus the registration, one thread
-// (issue #5's speed target: GICP + PCM on one radar scan pair under 5 ms).
+// (issue #5's speed target: GICP + PCM on one radar scan pair under 5 ms). Means are given with
+// their standard error (±); the `initial guess` row is the perturbed guess's own error.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,6 +48,7 @@
 
 #include "concord/core/random.h"
 #include "concord/geometry/se3.h"
+#include "concord/radar/measurement_model.h"
 #include "concord/radar_gicp/gicp.h"
 #include "concord/sim/simulator.h"
 
@@ -74,10 +86,44 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : s / static_cast<double>(v.size());
 }
 
+// Standard error of the mean: what tells two strategies' means apart over this many pairs.
+double standard_error(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  const double m = mean(v);
+  double ss = 0.0;
+  for (const double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+}
+
+// Scans k - n + 1 .. k moved into scan k's frame by the ground truth, each detection with its
+// measurement covariance rotated along: the keyframe submap radar odometry matches against.
+Result<radar_gicp::PreparedCloud> submap_target(const sim::SimulatedSequence& seq, int k, int n,
+                                                const radar_gicp::CovarianceParams& cp) {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Matrix3d> covariances;
+  const Eigen::Isometry3d world_to_k =
+      seq.groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse();
+  for (int j = k - n + 1; j <= k; ++j) {
+    const Eigen::Isometry3d k_from_j =
+        world_to_k * seq.groundtruth[static_cast<std::size_t>(j)].T_world_sensor;
+    for (const Eigen::Vector3d& q : seq.scans[static_cast<std::size_t>(j)].points) {
+      points.push_back(k_from_j * q);
+      covariances.push_back(k_from_j.linear() * radar::measurement_covariance(q, cp.noise) *
+                            k_from_j.linear().transpose());
+    }
+  }
+  return radar_gicp::prepare_points(std::move(points), std::move(covariances), cp);
+}
+
+// The name of the reference row: the initial guess's own error, which registration must beat.
+constexpr const char* kInitialGuess = "initial guess";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int seeds = 5, apart = 3, repeat = 1;
+  int seeds = 5, apart = 3, repeat = 1, target_scans = 1;
+  double guess_noise_m = 0.5, guess_noise_deg = 1.0;
+  std::vector<std::pair<std::string, std::string>> sets;  // simulator overrides
   double association_sigma = radar_gicp::GicpParams{}.association_sigma_m;
   bool stages = false;
   std::string strategy_list;
@@ -95,6 +141,24 @@ int main(int argc, char** argv) {
       seeds = std::atoi(argv[++i]);
     } else if (a == "--frames-apart") {
       apart = std::atoi(argv[++i]);
+    } else if (a == "--guess-noise") {
+      const std::vector<std::string> v = split_list(argv[++i]);
+      if (v.size() != 2) {
+        std::fprintf(stderr, "error: --guess-noise takes M,DEG\n");
+        return 2;
+      }
+      guess_noise_m = std::atof(v[0].c_str());
+      guess_noise_deg = std::atof(v[1].c_str());
+    } else if (a == "--set") {
+      const std::string kv = argv[++i];
+      const std::size_t eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "error: --set takes name=value\n");
+        return 2;
+      }
+      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a == "--target-scans") {
+      target_scans = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--repeat") {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--association-sigma") {
@@ -144,6 +208,12 @@ int main(int argc, char** argv) {
       p.radar.ghost_rate = r;
       p.radar.clutter_rate = r;
       p.radar.trucks = level.trucks;
+      for (const auto& [name, value] : sets) {
+        if (Status st = p.set(name, value); !st.ok()) {
+          std::fprintf(stderr, "error: %s\n", st.message().c_str());
+          return 2;
+        }
+      }
       const Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
       if (!seq.ok()) {
         std::fprintf(stderr, "error: %s\n", seq.status().message().c_str());
@@ -156,7 +226,7 @@ int main(int argc, char** argv) {
       cp.noise = radar::RadarNoise::from_degrees(p.radar.sigma_range_m, p.radar.sigma_azimuth_deg,
                                                  p.radar.sigma_elevation_deg);
       Rng rng(static_cast<std::uint64_t>(seed) * 7919);
-      for (int k = 0; k + apart < p.frames; k += 10) {
+      for (int k = target_scans - 1; k + apart < p.frames; k += 10) {
         // Both clouds, `repeat` times, keeping the fastest time and the last clouds.
         Result<radar_gicp::PreparedCloud> source = invalid_argument("not prepared");
         Result<radar_gicp::PreparedCloud> target = invalid_argument("not prepared");
@@ -164,7 +234,9 @@ int main(int argc, char** argv) {
         for (int r = 0; r < repeat; ++r) {
           const auto prepare_start = std::chrono::steady_clock::now();
           source = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
-          target = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp);
+          target = target_scans == 1
+                       ? radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp)
+                       : submap_target(*seq, k, target_scans, cp);
           prepare_ms = std::min(prepare_ms, std::chrono::duration<double, std::milli>(
                                                 std::chrono::steady_clock::now() - prepare_start)
                                                 .count());
@@ -174,10 +246,16 @@ int main(int argc, char** argv) {
             seq->groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse() *
             seq->groundtruth[static_cast<std::size_t>(k + apart)].T_world_sensor;
         geometry::Vector6d noise;
-        for (int d = 0; d < 3; ++d) noise[d] = 0.5 / std::sqrt(3.0) * rng.normal();
+        for (int d = 0; d < 3; ++d) noise[d] = guess_noise_m / std::sqrt(3.0) * rng.normal();
         for (int d = 3; d < 6; ++d)
-          noise[d] = (1.0 * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
+          noise[d] = (guess_noise_deg * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
         const Eigen::Isometry3d guess = truth * geometry::se3_from_vector(noise);
+        {
+          const Eigen::Isometry3d err = truth.inverse() * guess;
+          Errors& e = errors[kInitialGuess];
+          e.trans.push_back(err.translation().norm());
+          e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
+        }
         for (const std::string& s : strategies) {
           radar_gicp::GicpParams gp;
           gp.strategy = *RejectionStrategy::parse(s);
@@ -213,11 +291,18 @@ int main(int argc, char** argv) {
         }
       }
     }
+    {
+      const Errors& e = errors[kInitialGuess];
+      std::printf("| %s | %.0f%% | %s | %zu | - | %.3f±%.3f | %.3f | %.3f±%.3f | - |\n", level.name,
+                  100.0 * outlier_sum / seeds, kInitialGuess, e.trans.size(), mean(e.trans),
+                  standard_error(e.trans), median(e.trans), mean(e.rot), standard_error(e.rot));
+    }
     for (const std::string& s : strategies) {
       const Errors& e = errors[s];
-      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f | %.3f | %.3f | %.2f |\n", level.name,
-                  100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures, e.failures,
-                  mean(e.trans), median(e.trans), mean(e.rot), median(e.ms));
+      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f±%.3f | %.3f | %.3f±%.3f | %.2f |\n",
+                  level.name, 100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures,
+                  e.failures, mean(e.trans), standard_error(e.trans), median(e.trans), mean(e.rot),
+                  standard_error(e.rot), median(e.ms));
       char row[512];
       std::snprintf(row, sizeof row,
                     "| %s | %s | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",

@@ -87,18 +87,46 @@ Status add_point(PointCloud& cloud, const std::vector<Role>& roles, const double
   return ok_status();
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
+// Splits one CSV line at commas (RFC 4180: a cell may be quoted, with "" for a quote and commas
+// inside kept); blanks around a cell are trimmed. False for a quote left open.
+bool split_csv(const std::string& line, std::vector<std::string>& out) {
+  out.clear();
   std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
-    std::size_t start = 0;
-    while (start < cell.size() && cell[start] == ' ') ++start;
-    out.push_back(cell.substr(start));
+  bool quoted = false, was_quoted = false;
+  const auto finish = [&] {
+    if (!was_quoted) {
+      while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
+      std::size_t start = 0;
+      while (start < cell.size() && cell[start] == ' ') ++start;
+      cell.erase(0, start);
+    }
+    out.push_back(std::move(cell));
+    cell.clear();
+    was_quoted = false;
+  };
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        cell += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"' && cell.find_first_not_of(' ') == std::string::npos) {
+      quoted = was_quoted = true;  // an opening quote (after blanks only)
+      cell.clear();
+    } else if (c == ',') {
+      finish();
+    } else if (!(was_quoted && (c == ' ' || c == '\r'))) {
+      cell += c;  // blanks after a closing quote are dropped
+    }
   }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+  if (quoted) return false;
+  finish();
+  return true;
 }
 
 }  // namespace
@@ -250,14 +278,34 @@ Status read_csv_rows(
   if (!file) return io_error(path + ": cannot open file");
   std::string line;
   if (!std::getline(file, line)) return invalid_input(path + ": empty file (no header line)");
-  const std::vector<std::string> header = split_csv(line);
+  std::vector<std::string> header, cells;
+  if (!split_csv(line, header)) return invalid_input(path + ":1: a quote is not closed");
+  if (header.size() == 1) {
+    for (const char separator : {';', '\t', ' '}) {
+      if (header[0].find(separator) == std::string::npos) continue;
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on chains of string '+'.
+      std::string message = path;
+      message += ":1: the header is one column, '";
+      message += header[0].substr(0, 40);
+      message += "': concord reads comma-separated values, and this file looks ";
+      if (separator == '\t') {
+        message += "tab";
+      } else {
+        message += '\'';
+        message += separator;
+        message += '\'';
+      }
+      message += "-separated";
+      return invalid_input(message);
+    }
+  }
   if (Status s = on_header(header); !s.ok()) return s;
   std::size_t line_number = 1;
   while (std::getline(file, line)) {
     ++line_number;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split_csv(line);
     const std::string where = path + ":" + std::to_string(line_number);
+    if (!split_csv(line, cells)) return invalid_input(where + ": a quote is not closed");
     if (cells.size() != header.size()) {
       return invalid_input(where + ": " + std::to_string(cells.size()) + " values, header has " +
                            std::to_string(header.size()) + " columns");

@@ -120,12 +120,24 @@ TEST(CsvScan, ErrorsNameTheLine) {
         Case{"x,y,z,doppler\n1,2,3,nan\n", ":2: non-finite value"},
         // Finite as a double, infinite as the float a cloud stores (found by the reader fuzz).
         Case{"x,y,z,intensity\n1,2,3,6.7e81\n", ":2: a Doppler or intensity value is out of"},
-        Case{"x,x,y,z\n", "field 'x' repeats"}}) {
+        Case{"x,x,y,z\n", "field 'x' repeats"},
+        Case{"x,y,z\n1,\"2,3\n", ":2: a quote is not closed"},
+        Case{"x;y;z\n1;2;3\n",
+             ":1: the header is one column, 'x;y;z': concord reads "
+             "comma-separated values, and this file looks ';'-separated"},
+        Case{"x\ty\tz\n1\t2\t3\n", "this file looks tab-separated"}}) {
     std::ofstream(path) << c.text;
     const Result<PointCloud> r = read_csv_scan(path);
     ASSERT_FALSE(r.ok()) << c.text;
     EXPECT_NE(r.status().message().find(c.expected), std::string::npos) << r.status().message();
   }
+  // RFC 4180 quoting, as spreadsheet and pandas exports write it: quoted cells, "" inside, a
+  // comma inside quotes, blanks around, CRLF line ends.
+  std::ofstream(path) << "\"x\",\"y\", \"z\" ,\"note\"\r\n\"1.5\",2, \"3\" ,\"a \"\"b\"\", c\"\r\n";
+  const Result<PointCloud> quoted = read_csv_scan(path);
+  ASSERT_TRUE(quoted.ok()) << quoted.status().message();
+  ASSERT_EQ(quoted->size(), 1u);
+  EXPECT_EQ(quoted->points[0], Eigen::Vector3d(1.5, 2, 3));
   std::ofstream(path) << "x, y, z, velocity, extra\n1, 2, 3, -0.5, hello\n";
   const Result<PointCloud> ok = read_csv_scan(path);
   ASSERT_TRUE(ok.ok()) << ok.status().message();
