@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -21,6 +22,7 @@
 #include "concord/io/dimacs.h"
 #include "concord/io/flat_yaml.h"
 #include "concord/io/g2o.h"
+#include "concord/io/json.h"
 #include "concord/io/pcd.h"
 #include "concord/io/ply.h"
 #include "concord/io/scan_io.h"
@@ -442,6 +444,49 @@ TEST(ReaderFuzz, Correspondences) {
     }
     return outcome_of(r, ok);
   });
+}
+
+bool finite_numbers(const Json& j) {
+  if (j.is_number()) return std::isfinite(j.as_number());
+  for (const Json& v : j.as_array()) {
+    if (!finite_numbers(v)) return false;
+  }
+  for (const auto& [key, v] : j.as_object()) {
+    if (!finite_numbers(v)) return false;
+  }
+  return true;
+}
+
+// The JSON parser (scenario files, every --json output read back by tests and scripts) has no
+// file to name: it must parse to finite numbers and a document that dumps and re-parses to
+// itself, or give an error.
+TEST(ReaderFuzz, Json) {
+  Json seed = Json::object();
+  seed["sequence"] = "sim:open_pit";
+  seed["radar"]["clutter_rate"] = 0.2;
+  seed["radar"]["trucks"] = 6;
+  seed["lengths"] = Json::array_of(std::vector<double>{1, 10, 50, 100});
+  seed["label"] = "a \"quoted\" \u00e9 name";
+  seed["nested"]["deeper"]["flag"] = true;
+  seed["nothing"] = nullptr;
+  const std::string text = seed.dump(2);
+  std::mt19937_64 rng(30);
+  int rejected = 0;
+  for (int c = 0; c < kCases; ++c) {
+    const std::string bytes = mutate(text, SIZE_MAX, rng);
+    std::string error;
+    const std::optional<Json> parsed = Json::parse(bytes, &error);
+    if (!parsed) {
+      ++rejected;
+      EXPECT_FALSE(error.empty()) << "case " << c << ": rejected without a message";
+      continue;
+    }
+    EXPECT_TRUE(finite_numbers(*parsed)) << "case " << c << ": " << bytes;
+    const std::optional<Json> again = Json::parse(parsed->dump());
+    ASSERT_TRUE(again.has_value()) << "case " << c << ": its own dump does not parse: " << bytes;
+    EXPECT_EQ(again->dump(), parsed->dump()) << "case " << c;
+  }
+  EXPECT_GT(rejected, 0);
 }
 
 }  // namespace
