@@ -5,6 +5,7 @@
 // runs these too). The seeds are small real files from ../shared/data and files written by
 // concord's own writers. CONCORD_FUZZ_CASES=N sets the mutations per seed (300 in the suite).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -185,7 +186,7 @@ void fuzz(const std::string& seed, std::size_t text_prefix, const std::string& p
       ADD_FAILURE() << kept << ": the error does not name the file: " << outcome.message;
     }
   }
-  // Most mutations must be caught; a reader that accepts everything is not checking.
+  // A reader that accepts every mutation is not checking anything.
   EXPECT_LT(accepted, cases) << "every mutation was accepted";
   fs::remove(path);
 }
@@ -195,8 +196,10 @@ Outcome outcome_of(const Result<T>& result, bool values_finite) {
   return {result.ok(), values_finite, result.ok() ? "" : result.status().message()};
 }
 
+// Per process, so that two runs of the suite on one machine do not share files.
 std::string temp(const std::string& name) {
-  return (fs::temp_directory_path() / ("concord_fuzz_" + name)).string();
+  return (fs::temp_directory_path() / ("concord_fuzz_" + std::to_string(getpid()) + "_" + name))
+      .string();
 }
 
 // 300 mutations per seed in the suite; CONCORD_FUZZ_CASES=N runs a deeper search by hand.
