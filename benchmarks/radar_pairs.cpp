@@ -118,6 +118,22 @@ Result<radar_gicp::PreparedCloud> submap_target(const sim::SimulatedSequence& se
 // The name of the reference row: the initial guess's own error, which registration must beat.
 constexpr const char* kInitialGuess = "initial guess";
 
+// Appends the translation (m) and rotation (deg) error of `estimate` against `truth`.
+void add_pose_error(Errors& e, const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
+  const Eigen::Isometry3d err = truth.inverse() * estimate;
+  e.trans.push_back(err.translation().norm());
+  e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
+}
+
+// One row of the error table; `failed` and `ms` are "-" for the initial guess.
+void print_error_row(const char* level, double measured_pct, const std::string& name,
+                     const Errors& e, const std::string& failed, const std::string& ms) {
+  std::printf("| %s | %.0f%% | %s | %zu | %s | %.3f±%.3f | %.3f | %.3f±%.3f | %s |\n", level,
+              measured_pct, name.c_str(), e.trans.size() + static_cast<std::size_t>(e.failures),
+              failed.c_str(), mean(e.trans), standard_error(e.trans), median(e.trans), mean(e.rot),
+              standard_error(e.rot), ms.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -250,12 +266,7 @@ int main(int argc, char** argv) {
         for (int d = 3; d < 6; ++d)
           noise[d] = (guess_noise_deg * std::numbers::pi / 180) / std::sqrt(3.0) * rng.normal();
         const Eigen::Isometry3d guess = truth * geometry::se3_from_vector(noise);
-        {
-          const Eigen::Isometry3d err = truth.inverse() * guess;
-          Errors& e = errors[kInitialGuess];
-          e.trans.push_back(err.translation().norm());
-          e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
-        }
+        add_pose_error(errors[kInitialGuess], truth, guess);
         for (const std::string& s : strategies) {
           radar_gicp::GicpParams gp;
           gp.strategy = *RejectionStrategy::parse(s);
@@ -277,8 +288,7 @@ int main(int argc, char** argv) {
             ++e.failures;
             continue;
           }
-          const Eigen::Isometry3d err = truth.inverse() * res.T_target_source;
-          e.trans.push_back(err.translation().norm());
+          add_pose_error(e, truth, res.T_target_source);
           e.ms.push_back(prepare_ms + 1e3 * res.timings.total_s);
           e.prepare_ms.push_back(prepare_ms);
           e.association_ms.push_back(1e3 * res.timings.association_s);
@@ -287,22 +297,16 @@ int main(int argc, char** argv) {
           e.solve_ms.push_back(1e3 * res.timings.solve_s);
           e.iterations.push_back(res.iterations);
           e.points.push_back(0.5 * double(source->size() + target->size()));
-          e.rot.push_back(geometry::rotation_angle(err.linear()) * 180 / std::numbers::pi);
         }
       }
     }
-    {
-      const Errors& e = errors[kInitialGuess];
-      std::printf("| %s | %.0f%% | %s | %zu | - | %.3f±%.3f | %.3f | %.3f±%.3f | - |\n", level.name,
-                  100.0 * outlier_sum / seeds, kInitialGuess, e.trans.size(), mean(e.trans),
-                  standard_error(e.trans), median(e.trans), mean(e.rot), standard_error(e.rot));
-    }
+    const double measured_pct = 100.0 * outlier_sum / seeds;
+    print_error_row(level.name, measured_pct, kInitialGuess, errors[kInitialGuess], "-", "-");
     for (const std::string& s : strategies) {
       const Errors& e = errors[s];
-      std::printf("| %s | %.0f%% | %s | %zu | %d | %.3f±%.3f | %.3f | %.3f±%.3f | %.2f |\n",
-                  level.name, 100.0 * outlier_sum / seeds, s.c_str(), e.trans.size() + e.failures,
-                  e.failures, mean(e.trans), standard_error(e.trans), median(e.trans), mean(e.rot),
-                  standard_error(e.rot), median(e.ms));
+      char ms[32];
+      std::snprintf(ms, sizeof ms, "%.2f", median(e.ms));
+      print_error_row(level.name, measured_pct, s, e, std::to_string(e.failures), ms);
       char row[512];
       std::snprintf(row, sizeof row,
                     "| %s | %s | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n",

@@ -29,6 +29,7 @@ struct PcdHeader {
   std::size_t width = 0, height = 0;
   std::string data;
   std::size_t point_bytes = 0;
+  std::size_t data_bytes = 0;                            // points() x point_bytes, checked to fit
   std::size_t header_bytes = 0;                          // where the data start
   std::size_t data_line = 0;                             // line number of the DATA line
   std::size_t points() const { return width * height; }  // parse_header checks it fits
@@ -147,8 +148,7 @@ Result<PcdHeader> parse_header(const std::string& bytes, const std::string& path
       return invalid_input(path + ": PCD header: COUNT of field '" + names[k] + "' is too large");
     }
   }
-  std::size_t data_bytes = 0;
-  if (!multiply(h.points(), h.point_bytes, data_bytes)) {
+  if (!multiply(h.points(), h.point_bytes, h.data_bytes)) {
     return invalid_input(path + ": PCD header: " + std::to_string(h.points()) + " points of " +
                          std::to_string(h.point_bytes) + " bytes do not fit in 64 bits");
   }
@@ -275,7 +275,7 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data()) + h.header_bytes;
   const std::size_t available = bytes.size() - h.header_bytes;
   if (h.data == "binary") {
-    if (available < n * h.point_bytes) {
+    if (available < h.data_bytes) {
       return invalid_input(path + ": binary PCD data truncated: " + std::to_string(available) +
                            " bytes for " + std::to_string(n) + " points of " +
                            std::to_string(h.point_bytes) + " bytes");
@@ -287,7 +287,7 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
     std::memcpy(&uncompressed, data + 4, 4);
     // LZF turns at most 3 input bytes into 264 output bytes: a larger claim is corrupt, and is
     // refused before it is allocated.
-    if (compressed > available - 8 || uncompressed != n * h.point_bytes ||
+    if (compressed > available - 8 || uncompressed != h.data_bytes ||
         uncompressed > 88 * static_cast<std::size_t>(compressed) + 32) {
       return invalid_input(path + ": binary_compressed PCD sizes do not match the header");
     }

@@ -135,10 +135,15 @@ std::string mutate(std::string bytes, std::size_t text_prefix, std::mt19937_64& 
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-bool finite(const PointCloud& cloud) {
-  for (const Eigen::Vector3d& p : cloud.points) {
+bool finite(const std::vector<Eigen::Vector3d>& points) {
+  for (const Eigen::Vector3d& p : points) {
     if (!finite(p)) return false;
   }
+  return true;
+}
+
+bool finite(const PointCloud& cloud) {
+  if (!finite(cloud.points)) return false;
   for (const double v : cloud.intensity) {
     if (!std::isfinite(v)) return false;
   }
@@ -254,11 +259,7 @@ TEST(ReaderFuzz, Ply) {
       read_bytes(test::shared_data("bunny_registration/test/teaser/data/cube.ply"));
   fuzz(seed, header_end(seed, "end_header"), path, kCases, 4, [&] {
     const Result<std::vector<Eigen::Vector3d>> r = read_ply_vertices(path);
-    bool ok = true;
-    if (r.ok()) {
-      for (const Eigen::Vector3d& p : *r) ok = ok && finite(p);
-    }
-    return outcome_of(r, ok);
+    return outcome_of(r, !r.ok() || finite(*r));
   });
   // binary_little_endian, float32 x y z and a double the reader skips.
   std::string binary =
@@ -274,11 +275,7 @@ TEST(ReaderFuzz, Ply) {
   const std::string binary_path = temp("binary.ply");
   fuzz(binary, header, binary_path, kCases, 40, [&] {
     const Result<std::vector<Eigen::Vector3d>> r = read_ply_vertices(binary_path);
-    bool ok = true;
-    if (r.ok()) {
-      for (const Eigen::Vector3d& p : *r) ok = ok && finite(p);
-    }
-    return outcome_of(r, ok);
+    return outcome_of(r, !r.ok() || finite(*r));
   });
 }
 
