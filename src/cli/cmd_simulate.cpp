@@ -82,9 +82,9 @@ int run_simulate(const SimulateArgs& args) {
   }
   const sim::SimStats& st = sequence->stats;
   const double total = std::max<double>(1.0, static_cast<double>(st.detections));
-  std::cout << "wrote " << args.out << ": " << st.frames << " scans, "
-            << fixed(st.path_length_m, 0) << " m drive, " << fixed(total / st.frames, 0)
-            << " detections/scan (" << st.min_per_scan << ".." << st.max_per_scan << ")\n"
+  std::cout << "wrote " << args.out << ": " << st.frames << " scans, " << fixed(st.path_length_m, 0)
+            << " m drive, " << fixed(total / st.frames, 0) << " detections/scan ("
+            << st.min_per_scan << ".." << st.max_per_scan << ")\n"
             << "labels: static " << fixed(100.0 * st.static_count / total, 1) << "%, ghost "
             << fixed(100.0 * st.ghost_count / total, 1) << "%, clutter "
             << fixed(100.0 * st.clutter_count / total, 1) << "%, dynamic "
@@ -100,7 +100,10 @@ void add_simulate_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<SimulateArgs>();
   cmd->add_option("--scenario", args->scenario, "Scenario (open_pit)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Random seed (default 1)");
-  cmd->add_option("--frames", args->frames, "Number of scans (default 700)");
+  std::string frames_help = "Number of scans (default ";
+  frames_help += std::to_string(sim::SimParams{}.frames);
+  frames_help += ")";
+  cmd->add_option("--frames", args->frames, frames_help);
   cmd->add_option("--out", args->out, "Output sequence folder");
   cmd->add_option("--config", args->config, "Scenario file (JSON, or flat YAML as meta.yaml)");
   cmd->add_option("--set", args->sets, "Parameter override key=value (repeatable; see --list)");

@@ -12,6 +12,12 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
                    "Drop detections whose Doppler disagrees with the ego-velocity");
   command.add_flag("--doppler-prior", p.doppler_prior,
                    "Use the Doppler ego-velocity as a prior on the translation");
+  command.add_flag("--rotation-prior", p.rotation_prior,
+                   "Hold the rotation to the constant-turn-rate prediction where geometry is weak");
+  command
+      .add_option("--angular-acceleration", p.angular_acceleration_radps2,
+                  "Rotation prior: unforeseen angular acceleration (rad/s^2, 1 sigma)")
+      ->capture_default_str();
   command.add_flag("--clean-map", p.clean_map,
                    "Leave the detections the strategy rejected out of the submap keyframes");
   command.add_flag("!--pcm-fresh-clique", p.gicp.pcm_warm_start,
@@ -72,6 +78,8 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   io::Json settings = io::Json::object();
   settings["mode"] = radar_gicp::to_string(p.mode);
   settings["doppler_prior"] = p.doppler_prior;
+  settings["rotation_prior"] = p.rotation_prior;
+  if (p.rotation_prior) settings["angular_acceleration_radps2"] = p.angular_acceleration_radps2;
   settings["remove_moving"] = p.filter.remove_moving;
   settings["clean_map"] = p.clean_map;
   settings["pcm_warm_start"] = p.gicp.pcm_warm_start;

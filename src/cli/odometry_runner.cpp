@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "pcl_gicp_baseline.h"
 #include "table.h"
@@ -159,6 +160,13 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["iterations"] = f.iterations;
     if (f.clique_time_limits_hit > 0) j["clique_time_limits_hit"] = f.clique_time_limits_hit;
     j["degenerate"] = f.degenerate;
+    if (f.sigma) {
+      const Eigen::Matrix<double, 6, 1>& sd = *f.sigma;
+      j["sigma_m"] = io::Json::array_of(std::vector<double>{sd(0), sd(1), sd(2)});
+      const double deg = 180.0 / std::numbers::pi;
+      j["sigma_deg"] =
+          io::Json::array_of(std::vector<double>{sd(3) * deg, sd(4) * deg, sd(5) * deg});
+    }
     j["keyframe"] = f.keyframe;
     if (f.keyframe) j["map_points"] = f.map_points;
     if (f.ego_velocity) {

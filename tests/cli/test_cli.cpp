@@ -463,8 +463,30 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
   ASSERT_TRUE(stats.has_value());
   EXPECT_EQ(field(*stats, "frames").as_array().size(), 30u);
   EXPECT_EQ(field(*stats, "strategy").as_string(), "pcm:mahalanobis:greedy");
+  // Each registered scan reports its estimate's 1-sigma (the first scan starts the map).
+  const io::Json& second = field(*stats, "frames").as_array()[1];
+  ASSERT_TRUE(second.contains("sigma_deg")) << "no sigma in frame 1";
+  for (const io::Json& v : field(second, "sigma_deg").as_array()) {
+    EXPECT_GT(v.as_number(), 0.0);
+    EXPECT_LT(v.as_number(), 10.0);
+  }
+  EXPECT_EQ(field(second, "sigma_m").as_array().size(), 3u);
 
-  CliRun bad =
+  // With the rotation prior: runs and tracks; a non-positive spread is refused.
+  const CliRun prior = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=30&radar.trucks=0' --strategy none "
+      "--doppler-prior --rotation-prior --out " +
+      (dir / "prior").string() + " --json");
+  ASSERT_EQ(prior.code, 0) << prior.err;
+  EXPECT_LT(field(parse_json_line(prior.out), "ate_rmse_m").as_number(), 2.0);
+
+  CliRun bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --rotation-prior --angular-acceleration 0 "
+      "--out " +
+      (dir / "prior0").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "angular_acceleration_radps2");
+  bad =
       run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " + dir.string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "unknown invariant 'bogus'");

@@ -181,6 +181,75 @@ TEST(MotionPrior, ResolvesTheAlongTrackDegeneracyOfACorridor) {
   EXPECT_EQ(align(*source, *target, guess, params).status.code(), StatusCode::kInvalidArgument);
 }
 
+// A flat floor with gentle relief: geometry fixes z, roll and pitch (and, through the relief,
+// barely anything else); the yaw is nearly free.
+PointCloud floor_patch(std::uint64_t seed) {
+  Rng rng(seed);
+  PointCloud c;
+  for (int i = 0; i < 600; ++i) {
+    const double x = rng.uniform(2.0, 40.0), y = rng.uniform(-20.0, 20.0);
+    c.points.push_back({x, y, -2.0 + 0.01 * rng.normal()});
+  }
+  return c;
+}
+
+Eigen::Isometry3d yawed(double yaw_deg) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).matrix();
+  return t;
+}
+
+double yaw_deg(const Eigen::Isometry3d& t) {
+  return std::atan2(t.linear()(1, 0), t.linear()(0, 0)) * 180.0 / M_PI;
+}
+
+TEST(RotationPrior, HoldsTheYawAFlatFloorLeavesFreeAndYieldsToGeometry) {
+  const Result<PreparedCloud> floor_target = prepare_cloud(floor_patch(1), {});
+  const Result<PreparedCloud> floor_source = prepare_cloud(floor_patch(2), {});
+  ASSERT_TRUE(floor_target.ok() && floor_source.ok());
+  // Point-to-plane: only the floor's normal carries information (GICP's in-plane terms would
+  // add some from how the two samplings happen to pair up).
+  GicpParams params;
+  params.cost = RegistrationCost::kPointToPlane;
+  const GicpResult geometry_only = align(*floor_source, *floor_target, yawed(3.0), params);
+  // Different samples of one plane: the yaw stays wherever the guess put it, and the Hessian
+  // says so.
+  EXPECT_GT(std::abs(yaw_deg(geometry_only.T_target_source)), 1.0);
+  EXPECT_LT(geometry_only.hessian_eigenvalues(0), 1e-3 * geometry_only.hessian_eigenvalues(5));
+
+  // With the translation held (the odometry's Doppler prior: here at the truth, zero) and a
+  // rotation prior at yaw 0.5 deg, 0.01 rad (0.57 deg) wide, the estimate takes the prior's yaw
+  // and the yaw variance is the prior's.
+  MotionPrior still;
+  still.sqrt_information = Eigen::Matrix3d::Identity() / 0.02;
+  params.motion_prior = still;
+  const double sigma = 0.01;
+  params.rotation_prior =
+      RotationPrior{Eigen::Quaterniond(yawed(0.5).linear()), Eigen::Matrix3d::Identity() / sigma};
+  const GicpResult held = align(*floor_source, *floor_target, yawed(3.0), params);
+  ASSERT_TRUE(held.status.ok()) << held.status.message();
+  // (Within 0.1 deg, not exactly: the noisy floor's normals tilt a little, so point-to-plane
+  // keeps a trace of yaw information; the guess was 2.5 deg away.)
+  EXPECT_NEAR(yaw_deg(held.T_target_source), 0.5, 0.1);
+  EXPECT_LE(held.covariance(5, 5), sigma * sigma * 1.0001);
+  EXPECT_GT(held.covariance(5, 5), 0.5 * sigma * sigma);
+
+  // Where geometry constrains the yaw (the corridor's walls), the same prior 1 deg off the truth
+  // moves the estimate by a small fraction of that.
+  const Result<PreparedCloud> target = prepare_cloud(corridor(1), {});
+  const Result<PreparedCloud> source = prepare_cloud(corridor(2), {});
+  ASSERT_TRUE(target.ok() && source.ok());
+  params.cost = RegistrationCost::kGicp;
+  params.rotation_prior->rotation = Eigen::Quaterniond(yawed(1.0).linear());
+  const GicpResult walls = align(*source, *target, yawed(1.0), params);
+  ASSERT_TRUE(walls.status.ok()) << walls.status.message();
+  EXPECT_LT(std::abs(yaw_deg(walls.T_target_source)), 0.05);
+
+  params.rotation_prior->sqrt_information(2, 2) = NAN;
+  EXPECT_EQ(align(*source, *target, yawed(1.0), params).status.code(),
+            StatusCode::kInvalidArgument);
+}
+
 // Range and field-of-view crop: detections placed at known range, azimuth and elevation.
 TEST(ScanFilter, CropsRangeAndFieldOfView) {
   PointCloud scan;
@@ -294,6 +363,20 @@ TEST(RadarOdometry, TracksACleanSimulatedDriveWithTheDopplerPrior) {
   EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / M_PI, 2.0);
 }
 
+// The rotation prior changes nothing where geometry holds the rotation (the start of the drive:
+// berm, bench wall, ramp edges) beyond the estimate's own spread, and keeps the run deterministic.
+TEST(RadarOdometry, RotationPriorKeepsACleanDriveOnTrack) {
+  const sim::SimulatedSequence seq = clean_drive(40);
+  OdometryParams params = odometry_params(seq);
+  params.rotation_prior = true;
+  const std::vector<Eigen::Isometry3d> poses = run(seq, params);
+  ASSERT_EQ(poses.size(), seq.scans.size());
+  EXPECT_TRUE(run(seq, params).back().matrix() == poses.back().matrix());
+  const Eigen::Isometry3d error = seq.groundtruth.back().T_world_sensor.inverse() * poses.back();
+  EXPECT_LT(error.translation().norm(), 0.31);
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle() * 180.0 / M_PI, 2.0);
+}
+
 TEST(RadarOdometry, IsDeterministicAndScanToScanRuns) {
   const sim::SimulatedSequence seq = clean_drive(15);
   OdometryParams params = odometry_params(seq);
@@ -364,6 +447,14 @@ TEST(RadarOdometry, BadScansAreReportedNotFatal) {
   bad.submap_keyframes = 0;
   EXPECT_EQ(RadarOdometry::create(bad, Eigen::Isometry3d::Identity()).status().code(),
             StatusCode::kInvalidArgument);
+  for (const double alpha : {0.0, -1.0, double(NAN)}) {
+    OdometryParams bad_prior = odometry_params(seq);
+    bad_prior.rotation_prior = true;
+    bad_prior.angular_acceleration_radps2 = alpha;
+    const Status status = RadarOdometry::create(bad_prior, Eigen::Isometry3d::Identity()).status();
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << alpha;
+    EXPECT_NE(status.message().find("angular_acceleration"), std::string::npos) << alpha;
+  }
 }
 
 TEST(RadarOdometry, PclGicpPlugsInAsTheAligner) {

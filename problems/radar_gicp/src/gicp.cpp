@@ -1,6 +1,7 @@
 #include "concord/radar_gicp/gicp.h"
 
 #include <ceres/ceres.h>
+#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -40,6 +41,26 @@ struct MotionPriorCost {
     return true;
   }
   MotionPrior prior_;
+};
+
+// The rotation prior as a Ceres residual on q: L times the rotation vector of R_prior^T R.
+struct RotationPriorCost {
+  explicit RotationPriorCost(const RotationPrior& prior) : prior_(prior) {}
+  template <typename T>
+  bool operator()(const T* q, T* residual) const {
+    const Eigen::Quaternion<T> rotation(q[3], q[0], q[1], q[2]);
+    const Eigen::Quaternion<T> error = prior_.rotation.cast<T>().conjugate() * rotation;
+    // q and -q are the same rotation; the positive scalar part gives the shorter rotation vector.
+    const T sign = error.w() < T(0) ? T(-1) : T(1);
+    const T wxyz[4] = {sign * error.w(), sign * error.x(), sign * error.y(), sign * error.z()};
+    T rotation_vector[3];
+    ceres::QuaternionToAngleAxis(wxyz, rotation_vector);
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = prior_.sqrt_information.cast<T>() *
+          Eigen::Map<const Eigen::Matrix<T, 3, 1>>(rotation_vector);
+    return true;
+  }
+  RotationPrior prior_;
 };
 
 // Relative eigenvalue below which a Hessian direction counts as unconstrained.
@@ -320,6 +341,11 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     result.status = invalid_argument("the motion prior is not finite");
     return result;
   }
+  if (params.rotation_prior && !(params.rotation_prior->rotation.coeffs().allFinite() &&
+                                 params.rotation_prior->sqrt_information.allFinite())) {
+    result.status = invalid_argument("the rotation prior is not finite");
+    return result;
+  }
   if (!initial_guess.matrix().allFinite()) {
     result.status = invalid_argument("initial guess is not finite");
     return result;
@@ -367,8 +393,8 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
       result.status = Status(StatusCode::kTooFewCorrespondences,
                              std::to_string(matches.size()) + " matches within " +
-                                 format_number(params.max_correspondence_distance_m) +
-                                 " m (need " + std::to_string(params.min_correspondences) + ")");
+                                 format_number(params.max_correspondence_distance_m) + " m (need " +
+                                 std::to_string(params.min_correspondences) + ")");
       break;
     }
     // 2. Reject.
@@ -434,6 +460,11 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionPriorCost, 3, 4, 3>(
                                    new MotionPriorCost(*params.motion_prior)),
                                nullptr, qp, tp);
+    }
+    if (params.rotation_prior) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RotationPriorCost, 3, 4>(
+                                   new RotationPriorCost(*params.rotation_prior)),
+                               nullptr, qp);
     }
     if (problem.NumResidualBlocks() == 0) {
       result.status =
@@ -515,6 +546,12 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     a.leftCols<3>() = prior.sqrt_information * r;
     a.rightCols<3>() = prior.sqrt_information * r * geometry::skew(prior.body_offset);
     h += a.transpose() * a;
+  }
+  if (params.rotation_prior) {
+    // d log(R_prior^T R exp(dtheta)) / d dtheta = Jr^-1 of the residual rotation, which is the
+    // identity to first order in its angle (the prior's spread is a fraction of a degree).
+    const Eigen::Matrix3d& l = params.rotation_prior->sqrt_information;
+    h.bottomRightCorner<3, 3>() += l.transpose() * l;
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
   result.hessian_eigenvalues = eig.eigenvalues();

@@ -30,9 +30,10 @@ class GicpAligner final : public ScanAligner {
   explicit GicpAligner(const GicpParams& params) : params_(params) {}
   void set_target(const PreparedCloud& target) override { target_ = &target; }
   GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
-                   const std::optional<MotionPrior>& prior) override {
+                   const AlignmentPriors& priors) override {
     GicpParams params = params_;
-    params.motion_prior = prior;
+    params.motion_prior = priors.translation;
+    params.rotation_prior = priors.rotation;
     return radar_gicp::align(source, *target_, guess, params);
   }
 
@@ -89,6 +90,13 @@ Status OdometryParams::validate() const {
   }
   if (!(keyframe_angle_deg >= 0.0) || !std::isfinite(keyframe_angle_deg)) {
     return invalid_argument("odometry keyframe_angle_deg must be >= 0");
+  }
+  if (rotation_prior) {
+    if (Status s =
+            validate_positive(angular_acceleration_radps2, "odometry angular_acceleration_radps2");
+        !s.ok()) {
+      return s;
+    }
   }
   if (doppler_prior) {
     if (Status s = validate_positive(doppler_model_sigma_m, "odometry doppler_model_sigma_m");
@@ -254,11 +262,21 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
   frame.detections = scan.size();
   frame.points = filtered->cloud.size();
   if (filtered->ego_velocity) frame.ego_velocity = filtered->ego_velocity->velocity;
-  std::optional<MotionPrior> prior;
+  AlignmentPriors priors;
   if (params_.doppler_prior && filtered->ego_velocity) {
-    prior = motion_prior(*filtered->ego_velocity, predicted, time);
+    priors.translation = motion_prior(*filtered->ego_velocity, predicted, time);
     // The Doppler displacement is a better guess than constant velocity.
-    if (prior) predicted.translation() = prior->origin + predicted.linear() * prior->body_offset;
+    if (priors.translation) {
+      predicted.translation() =
+          priors.translation->origin + predicted.linear() * priors.translation->body_offset;
+    }
+  }
+  if (params_.rotation_prior && frames_ >= 2) {
+    // Before the second scan there is no turn rate to predict from.
+    const double dt = time - last_time_;
+    const double sigma = 0.5 * params_.angular_acceleration_radps2 * dt * dt;
+    priors.rotation = RotationPrior{Eigen::Quaterniond(predicted.linear()).normalized(),
+                                    Eigen::Matrix3d::Identity() / sigma};
   }
   frame.T_world_sensor = predicted;
 
@@ -270,7 +288,7 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
   }
   std::vector<std::size_t> rejected;
   if (source.ok() && target_) {
-    GicpResult aligned = aligner_->align(*source, predicted, prior);
+    GicpResult aligned = aligner_->align(*source, predicted, priors);
     frame.status = aligned.status;
     frame.correspondences = aligned.correspondences;
     frame.inliers = aligned.inliers.size();
@@ -282,6 +300,10 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     // prediction.
     if (aligned.status.ok() || aligned.status.code() == StatusCode::kNotConverged) {
       frame.T_world_sensor = aligned.T_target_source;
+      const Eigen::Matrix<double, 6, 1> variance = aligned.covariance.diagonal();
+      if (!aligned.degenerate && variance.allFinite() && (variance.array() > 0.0).all()) {
+        frame.sigma = variance.cwiseSqrt();
+      }
       if (params_.clean_map) rejected = std::move(aligned.rejected);
     }
   }

@@ -106,7 +106,7 @@ class PclGicpAligner final : public ScanAligner {
     gicp_.setInputTarget(to_pcl(target.points));
   }
   GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
-                   const std::optional<MotionPrior>&) override {
+                   const AlignmentPriors&) override {
     gicp_.setInputSource(to_pcl(source.points));
     return run(gicp_, source.size(), target_size_, guess, params_);
   }

@@ -71,6 +71,16 @@ struct MotionPrior {
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L, with L^T L = Sigma^-1
 };
 
+// A prior on the rotation of T_target_source from a motion model (odometry: the constant
+// angular velocity prediction): the residual  L log(R_prior^T R), the rotation vector of the
+// difference in the source frame. It holds the rotation where geometry leaves it nearly free,
+// such as the yaw over a flat, featureless floor, where a few far detections would otherwise
+// turn the estimate by degrees per scan.
+struct RotationPrior {
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L, with L^T L = Sigma^-1
+};
+
 // What one ICP iteration's PCM stage saw and chose (GicpParams::pcm_observer): the consistency
 // graph over the tested matches, the warm start handed to the clique solver and the clique it
 // returned (vertex indices of `graph`, ascending). Valid only during the call.
@@ -109,8 +119,9 @@ struct GicpParams {
   // flip between equally large cliques). false: every iteration picks afresh among the maximum
   // cliques (docs/results.md "Warm start or not" measures both).
   bool pcm_warm_start = true;
-  double clique_time_limit_s = 0.05;        // per iteration; the best clique so far is used
-  std::optional<MotionPrior> motion_prior;  // unset: geometry only (the paper configuration)
+  double clique_time_limit_s = 0.05;            // per iteration; the best clique so far is used
+  std::optional<MotionPrior> motion_prior;      // unset: geometry only (the paper configuration)
+  std::optional<RotationPrior> rotation_prior;  // unset: geometry only
   // Called after every ICP iteration's PCM stage, e.g. to export the graphs for benchmarking
   // clique solvers on them (`concord register --export-graphs`); unset: nothing is called.
   std::function<void(const PcmIterationView&)> pcm_observer;

@@ -54,9 +54,16 @@ struct OdometryParams {
   bool doppler_prior = false;
   double doppler_model_sigma_m = 0.02;  // per-frame error of the trapezoid integration and of
                                         // velocity biases (2.5% of a 0.8 m step at 8 m/s, 10 Hz)
-  int submap_keyframes = 10;            // sliding window of keyframes merged into the target
-  double keyframe_distance_m = 2.0;     // a new keyframe after this much travel ...
-  double keyframe_angle_deg = 5.0;      // ... or this much rotation
+  // Rotation prior (off in the paper configuration): the constant-angular-velocity prediction
+  // of the rotation joins the Ceres problem with a per-axis spread of
+  // angular_acceleration * dt^2 / 2 over the frame interval dt (how far an unforeseen angular
+  // acceleration turns the sensor away from the prediction). Geometry outweighs it wherever it
+  // constrains the rotation; where it does not (the yaw over a flat floor), it keeps the turn rate.
+  bool rotation_prior = false;
+  double angular_acceleration_radps2 = 2.0;
+  int submap_keyframes = 10;         // sliding window of keyframes merged into the target
+  double keyframe_distance_m = 2.0;  // a new keyframe after this much travel ...
+  double keyframe_angle_deg = 5.0;   // ... or this much rotation
   // A keyframe leaves out the detections the strategy rejected when registering its scan (PCM:
   // outside the clique; GNC: weight below 0.5), so ghosts and movers it recognised do not
   // become map points the next scans match against. Detections without a match (new ground
@@ -76,6 +83,10 @@ struct OdometryFrame {
   int iterations = 0;
   int clique_time_limits_hit = 0;  // GicpResult::clique_time_limits_hit
   bool degenerate = false;
+  // 1-sigma of the registration's estimate, sensor frame, from its Hessian covariance (priors
+  // included): translation x, y, z (m), rotation about x, y, z (rad). Unset when the
+  // registration failed or was degenerate.
+  std::optional<Eigen::Matrix<double, 6, 1>> sigma;
   bool keyframe = false;
   std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
   GicpTimings timings;
@@ -93,6 +104,13 @@ Result<FilteredScan> filter_scan(
     const PointCloud& scan, const ScanFilterParams& params, bool estimate_velocity = false,
     const std::optional<VelocityPrediction>& prediction = std::nullopt);
 
+// The odometry's priors on one registration: the Doppler displacement on the translation and the
+// constant-angular-velocity prediction on the rotation, each when enabled and available.
+struct AlignmentPriors {
+  std::optional<MotionPrior> translation;
+  std::optional<RotationPrior> rotation;
+};
+
 // The registration step, swappable: concord's align() by default; baselines such as PCL's GICP
 // plug in here and run on the same filtered scans and the same submap.
 class ScanAligner {
@@ -101,9 +119,9 @@ class ScanAligner {
   // Called whenever the target changes (a keyframe was added); `target` outlives the next
   // set_target call.
   virtual void set_target(const PreparedCloud& target) = 0;
-  // `prior` is the Doppler motion prior when enabled (baselines that cannot use it ignore it).
+  // `priors` are those enabled (baselines that cannot use them ignore them).
   virtual GicpResult align(const PreparedCloud& source, const Eigen::Isometry3d& guess,
-                           const std::optional<MotionPrior>& prior) = 0;
+                           const AlignmentPriors& priors) = 0;
 };
 
 // concord's GICP with the rejection strategy of `params`.
