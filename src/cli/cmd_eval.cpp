@@ -1,6 +1,8 @@
 // `concord eval --gt FILE --est FILE [--format tum|kitti] [--lengths 1,10,50,100]
-//  [--align none|se3|sim3] [--max-dt S] [--json]`: RPE per segment length and ATE.
+//  [--align none|se3|sim3] [--max-dt S] [--time-window T0,T1] [--json]`: RPE per segment length
+//  and ATE.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 
 #include "cli_common.h"
@@ -16,8 +18,31 @@ struct EvalArgs {
   std::string gt, est, format = "tum", align = "se3";
   std::vector<double> lengths{1, 10, 50, 100};
   double max_dt = 0.01;
+  std::vector<double> time_window;  // empty: the whole trajectory
   bool json = false;
 };
+
+// The poses of a matched pair of trajectories whose time lies in [t0, t1], as a pair again.
+Result<std::pair<io::Trajectory, io::Trajectory>> crop_to_window(const io::Trajectory& g,
+                                                                 const io::Trajectory& e,
+                                                                 const std::vector<double>& w) {
+  if (w.size() != 2 || !std::isfinite(w[0]) || !std::isfinite(w[1]) || !(w[0] < w[1])) {
+    return invalid_argument("--time-window: expected T0,T1 with T0 < T1");
+  }
+  std::pair<io::Trajectory, io::Trajectory> out;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g[i].time >= w[0] && g[i].time <= w[1]) {
+      out.first.push_back(g[i]);
+      out.second.push_back(e[i]);
+    }
+  }
+  if (out.first.size() < 2) {
+    return invalid_argument("--time-window " + format_number(w[0]) + "," + format_number(w[1]) +
+                            ": " + std::to_string(out.first.size()) +
+                            " matched poses inside (need 2)");
+  }
+  return out;
+}
 
 int run_eval(const EvalArgs& args) {
   Result<eval::Alignment> alignment = eval::parse_alignment(args.align);
@@ -40,6 +65,12 @@ int run_eval(const EvalArgs& args) {
     if (!pairs.ok()) return report_error(pairs.status());
     g = pairs->first;
     e = pairs->second;
+  }
+  if (!args.time_window.empty()) {
+    auto cropped = crop_to_window(g, e, args.time_window);
+    if (!cropped.ok()) return report_error(cropped.status());
+    g = std::move(cropped->first);
+    e = std::move(cropped->second);
   }
   Result<std::vector<eval::SegmentErrors>> rpe = eval::relative_pose_error(g, e, args.lengths);
   if (!rpe.ok()) return report_error(rpe.status());
@@ -93,6 +124,10 @@ void add_eval_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--max-dt", args->max_dt, "TUM timestamp association tolerance (s)")
       ->capture_default_str();
+  cmd->add_option("--time-window", args->time_window,
+                  "Evaluate only the poses with T0 <= time <= T1 (s; KITTI: frame indices)")
+      ->delimiter(',')
+      ->expected(2);
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_eval(*args); }; });
 }

@@ -256,6 +256,33 @@ TEST(Cli, EvalReproducesAnAnalyticKittiPair) {
   EXPECT_EQ(line.back(), '-') << line;
   EXPECT_EQ(line.find("0.0"), std::string::npos) << line;
 
+  // --time-window: an estimate exact for 50 m, then 2% long; each half evaluated alone (KITTI
+  // poses are timed by frame index) shows only its own error.
+  {
+    std::ofstream late(dir / "late.txt");
+    for (int k = 0; k <= 100; ++k) {
+      late << "1 0 0 " << (k <= 50 ? k : 50 + 1.02 * (k - 50)) << " 0 1 0 0 0 0 1 0\n";
+    }
+  }
+  const std::string halves = "eval --gt " + (dir / "gt.txt").string() + " --est " +
+                             (dir / "late.txt").string() + " --format kitti --lengths 10 --json";
+  r = run_cli(halves + " --time-window 0,50");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json first_run = parse_json_line(r.out);
+  const io::Json& first_half = field(field(first_run, "rpe"), "10");
+  EXPECT_NEAR(field(first_half, "trans_rmse_m").as_number(), 0.0, 1e-9);
+  EXPECT_EQ(field(first_half, "segments").as_number(), 41);
+  r = run_cli(halves + " --time-window 50,100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(field(field(field(parse_json_line(r.out), "rpe"), "10"), "trans_pct").as_number(),
+              2.0, 1e-9);
+  r = run_cli(halves + " --time-window 200,300");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "0 matched poses inside");
+  r = run_cli(halves + " --time-window 5,1");
+  EXPECT_EQ(r.code, 1);
+  expect_one_line_error(r, "T0 < T1");
+
   r = run_cli("eval --gt " + (dir / "gt.tum").string() + " --est " + (dir / "est.tum").string() +
               " --json");
   ASSERT_EQ(r.code, 0) << r.err;
