@@ -74,8 +74,8 @@ struct MotionPrior {
 // A prior on the rotation of T_target_source from a motion model (odometry: the constant
 // angular velocity prediction): the residual  L log(R_prior^T R), the rotation vector of the
 // difference in the source frame. It holds the rotation where geometry leaves it nearly free,
-// such as the yaw over a flat, featureless floor, where a few far detections would otherwise
-// turn the estimate by degrees per scan.
+// such as the yaw over a flat, featureless floor, where how two sparse samplings of the floor
+// pair up would otherwise turn the estimate by degrees per scan.
 struct RotationPrior {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();  // L, with L^T L = Sigma^-1
