@@ -18,6 +18,12 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
       .add_option("--angular-acceleration", p.angular_acceleration_radps2,
                   "Rotation prior: unforeseen angular acceleration (rad/s^2, 1 sigma)")
       ->capture_default_str();
+  command.add_flag("--prediction-gate", p.gicp.prediction_gate,
+                   "With both priors: keep only matches consistent with the predicted pose");
+  command
+      .add_option("--prediction-gate-chi2", p.gicp.prediction_gate_chi2,
+                  "Prediction gate: chi2(3) bound on a match's residual at the prediction")
+      ->capture_default_str();
   command.add_flag("--clean-map", p.clean_map,
                    "Leave the detections the strategy rejected out of the submap keyframes");
   command.add_flag("!--pcm-fresh-clique", p.gicp.pcm_warm_start,
@@ -80,6 +86,8 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["doppler_prior"] = p.doppler_prior;
   settings["rotation_prior"] = p.rotation_prior;
   if (p.rotation_prior) settings["angular_acceleration_radps2"] = p.angular_acceleration_radps2;
+  settings["prediction_gate"] = p.gicp.prediction_gate;
+  if (p.gicp.prediction_gate) settings["prediction_gate_chi2"] = p.gicp.prediction_gate_chi2;
   settings["remove_moving"] = p.filter.remove_moving;
   settings["clean_map"] = p.clean_map;
   settings["pcm_warm_start"] = p.gicp.pcm_warm_start;

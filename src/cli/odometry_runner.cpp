@@ -157,6 +157,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["points"] = f.points;
     j["correspondences"] = f.correspondences;
     j["inliers"] = f.inliers;
+    if (f.prediction_gated > 0) j["prediction_gated"] = f.prediction_gated;
     j["iterations"] = f.iterations;
     if (f.clique_time_limits_hit > 0) j["clique_time_limits_hit"] = f.clique_time_limits_hit;
     j["degenerate"] = f.degenerate;

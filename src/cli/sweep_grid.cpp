@@ -37,6 +37,13 @@ const std::vector<OdometryKey>& odometry_keys() {
       {"odometry.angular_acceleration",
        "rotation prior: unforeseen angular acceleration (rad/s^2, 1 sigma)", false,
        [](P& p, double v) { p.angular_acceleration_radps2 = v; }},
+      {"gicp.prediction_gate",
+       "chi2(3) bound of the prediction gate, 0 = off (--prediction-gate-chi2; needs both priors)",
+       false,
+       [](P& p, double v) {
+         p.gicp.prediction_gate = v != 0.0;
+         if (v != 0.0) p.gicp.prediction_gate_chi2 = v;
+       }},
       {"odometry.clean_map", "1: keyframes leave out rejected detections (--clean-map)", true,
        [](P& p, double v) { p.clean_map = v != 0.0; }},
       {"pcm.warm_start", "1: keep the last ICP iteration's clique on ties (0: --pcm-fresh-clique)",

@@ -507,12 +507,33 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
   ASSERT_EQ(prior.code, 0) << prior.err;
   EXPECT_LT(field(parse_json_line(prior.out), "ate_rmse_m").as_number(), 2.0);
 
+  // With the prediction gate as well (trucks in): runs and tracks; without both priors it is
+  // refused, not silently off.
+  const CliRun gate = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=30' --strategy none --doppler-prior "
+      "--rotation-prior --prediction-gate --out " +
+      (dir / "gate").string() + " --json");
+  ASSERT_EQ(gate.code, 0) << gate.err;
+  EXPECT_LT(field(parse_json_line(gate.out), "ate_rmse_m").as_number(), 2.0);
+
   CliRun bad = run_cli(
       "odometry --sequence 'sim:open_pit?frames=5' --rotation-prior --angular-acceleration 0 "
       "--out " +
       (dir / "prior0").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "angular_acceleration_radps2");
+  bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --prediction-gate "
+      "--out " +
+      (dir / "gate0").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "needs both the doppler_prior and the rotation_prior");
+  bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --rotation-prior "
+      "--prediction-gate --prediction-gate-chi2 -1 --out " +
+      (dir / "gate1").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "prediction_gate_chi2");
   bad =
       run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " + dir.string());
   EXPECT_EQ(bad.code, 1);

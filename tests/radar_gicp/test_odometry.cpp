@@ -250,6 +250,115 @@ TEST(RotationPrior, HoldsTheYawAFlatFloorLeavesFreeAndYieldsToGeometry) {
             StatusCode::kInvalidArgument);
 }
 
+// The corridor with a truck in it: a box 8 m x 3 m x 3 m (its top and four sides, 900 points:
+// more than the corridor's 600), in world coordinates, seen from `sensor` (the cloud is in the
+// sensor frame); its rear face at x = truck_x.
+PointCloud corridor_with_truck(std::uint64_t seed, const Eigen::Isometry3d& sensor,
+                               double truck_x) {
+  PointCloud world = corridor(seed);
+  Rng rng(seed + 100);
+  for (int i = 0; i < 900; ++i) {
+    const double u = rng.uniform(0.0, 1.0), v = rng.uniform(0.0, 1.0);
+    const double x = truck_x + 8.0 * u, y = -2.5 + 3.0 * u, z = -2.0 + 3.0 * v;
+    switch (i % 5) {
+      case 0:  // top
+        world.points.push_back({truck_x + 8.0 * u, -2.5 + 3.0 * v, 1.0});
+        break;
+      case 1:  // the two long sides
+        world.points.push_back({x, -2.5, z});
+        break;
+      case 2:
+        world.points.push_back({x, 0.5, z});
+        break;
+      case 3:  // rear and front
+        world.points.push_back({truck_x, y, z});
+        break;
+      default:
+        world.points.push_back({truck_x + 8.0, y, z});
+        break;
+    }
+  }
+  PointCloud out;
+  for (const Eigen::Vector3d& p : world.points) out.points.push_back(sensor.inverse() * p);
+  return out;
+}
+
+// A haul truck that outnumbers the static scene drags the registration along with it: its rear
+// and front faces pull the along-track translation, which the corridor's walls leave free, and
+// a maximum clique follows the larger consistent set, the truck. The prediction gate holds back
+// the rear and front faces' matches (0.6 m off the prediction along the faces' normals). The
+// truck's sides and top move within their own planes: nothing in a nearest-neighbour match tells
+// them from a static surface, so they pass the gate and still pull a little through GICP's
+// in-plane terms. On the scene without a mover the gate holds back next to nothing.
+TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
+  const Result<PreparedCloud> target =
+      prepare_cloud(corridor_with_truck(1, Eigen::Isometry3d::Identity(), 6.0), {});
+  const Result<PreparedCloud> source = prepare_cloud(corridor_with_truck(2, truth, 6.6), {});
+  ASSERT_TRUE(target.ok() && source.ok());
+  // The odometry's priors at the truth: 8 m/s over 0.1 s, 2 cm; the rotation 0.01 rad.
+  GicpParams params;
+  params.motion_prior = MotionPrior{Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Vector3d(0.4, 0.0, 0.0),
+                                    Eigen::Matrix3d::Identity() / 0.02};
+  params.rotation_prior =
+      RotationPrior{Eigen::Quaterniond::Identity(), Eigen::Matrix3d::Identity() / 0.01};
+  const auto error_m = [&](const GicpResult& r) {
+    return (r.T_target_source.translation() - truth.translation()).norm();
+  };
+  for (const char* strategy : {"none", "pcm:mahalanobis:exact"}) {
+    SCOPED_TRACE(strategy);
+    params.strategy = *RejectionStrategy::parse(strategy);
+    params.prediction_gate = false;
+    const GicpResult dragged = align(*source, *target, truth, params);
+    EXPECT_GT(error_m(dragged), 0.4);  // nearly all of the truck's 0.6 m
+    EXPECT_EQ(dragged.prediction_gated, 0u);
+    params.prediction_gate = true;
+    const GicpResult gated = align(*source, *target, truth, params);
+    ASSERT_TRUE(gated.status.ok()) << gated.status.message();
+    EXPECT_LT(error_m(gated), 0.3 * error_m(dragged));
+    // Most of the rear and front faces' 360 matches are held back (rear-face points near an
+    // edge match the target truck's sides, off the prediction only in those sides' planes).
+    std::size_t rear_and_front_kept = 0;
+    for (const std::size_t i : gated.inliers) {
+      rear_and_front_kept += i >= 600 && (i - 600) % 5 >= 3 ? 1 : 0;
+    }
+    EXPECT_GT(gated.prediction_gated, 250u);
+    EXPECT_LT(rear_and_front_kept, 120u);
+  }
+
+  // Without the truck the gate changes nothing that matters.
+  const Result<PreparedCloud> static_source = [&] {
+    PointCloud c;
+    for (const Eigen::Vector3d& p : corridor(2).points) c.points.push_back(truth.inverse() * p);
+    return prepare_cloud(c, {});
+  }();
+  const Result<PreparedCloud> static_target = prepare_cloud(corridor(1), {});
+  ASSERT_TRUE(static_source.ok() && static_target.ok());
+  params.strategy = RejectionStrategy{};
+  params.prediction_gate = false;
+  const GicpResult open = align(*static_source, *static_target, truth, params);
+  params.prediction_gate = true;
+  const GicpResult gated = align(*static_source, *static_target, truth, params);
+  ASSERT_TRUE(open.status.ok() && gated.status.ok());
+  EXPECT_LT(gated.prediction_gated, open.correspondences / 50);
+  EXPECT_LT((gated.T_target_source.translation() - open.T_target_source.translation()).norm(),
+            0.005);
+
+  // Bad settings are errors, never a silent no-op.
+  params.prediction_gate_chi2 = 0.0;
+  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  params.prediction_gate_chi2 = 16.27;
+  params.rotation_prior->sqrt_information(2, 2) = 0.0;  // no information on the yaw
+  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  OdometryParams odometry;
+  odometry.gicp.prediction_gate = true;
+  odometry.doppler_prior = true;
+  const Status status = odometry.validate();
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("rotation_prior"), std::string::npos);
+}
+
 // Range and field-of-view crop: detections placed at known range, azimuth and elevation.
 TEST(ScanFilter, CropsRangeAndFieldOfView) {
   PointCloud scan;

@@ -3,11 +3,13 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "concord/geometry/se3.h"
 #include "concord/radar_gicp/gicp_factor.h"
@@ -61,6 +63,52 @@ struct RotationPriorCost {
     return true;
   }
   RotationPrior prior_;
+};
+
+// GicpParams::prediction_gate: where the priors put each source point in the target frame and
+// how uncertain that is. With R = R_p exp(theta) (theta ~ N(0, S_theta), the rotation prior) and
+// t = origin + R b + n (n ~ N(0, S_n), the motion prior), a source point p lands at
+// R (p + b) + origin + n ~ R_p (p + b) + origin + n - R_p [p + b]x theta, so its predicted
+// position is R_p (p + b) + origin with covariance S_n + R_p [p + b]x S_theta [p + b]x^T R_p^T,
+// plus R_p C_p R_p^T for the point's own GICP covariance C_p.
+class PredictionGate {
+ public:
+  PredictionGate(const PreparedCloud& source, const MotionPrior& translation,
+                 const RotationPrior& rotation, double chi2)
+      : chi2_(chi2) {
+    const Eigen::Matrix3d r = rotation.rotation.normalized().toRotationMatrix();
+    const Eigen::Matrix3d lt_inv = translation.sqrt_information.inverse();
+    const Eigen::Matrix3d lr_inv = rotation.sqrt_information.inverse();
+    const Eigen::Matrix3d translation_cov = lt_inv * lt_inv.transpose();
+    const Eigen::Matrix3d rotation_cov = lr_inv * lr_inv.transpose();
+    position_.reserve(source.size());
+    covariance_.reserve(source.size());
+    for (std::size_t i = 0; i < source.size(); ++i) {
+      const Eigen::Vector3d arm = source.points[i] + translation.body_offset;
+      const Eigen::Matrix3d j = r * geometry::skew(arm);
+      position_.push_back(r * arm + translation.origin);
+      covariance_.push_back(r * source.covariances[i] * r.transpose() + translation_cov +
+                            j * rotation_cov * j.transpose());
+    }
+  }
+  // Both priors present and of full rank (an infinite variance has no gate).
+  static bool applicable(const GicpParams& params) {
+    return params.prediction_gate && params.motion_prior && params.rotation_prior;
+  }
+  static bool full_rank(const Eigen::Matrix3d& sqrt_information) {
+    const Eigen::Matrix3d inverse = sqrt_information.inverse();
+    return std::abs(sqrt_information.determinant()) > 0.0 && inverse.allFinite();
+  }
+  bool admits(const Match& m, const PreparedCloud& target) const {
+    const Eigen::Vector3d e = target.points[m.target] - position_[m.source];
+    const Eigen::LLT<Eigen::Matrix3d> s(covariance_[m.source] + target.covariances[m.target]);
+    return s.info() == Eigen::Success && e.dot(s.solve(e)) <= chi2_;
+  }
+
+ private:
+  double chi2_;
+  std::vector<Eigen::Vector3d> position_;
+  std::vector<Eigen::Matrix3d> covariance_;
 };
 
 // Relative eigenvalue below which a Hessian direction counts as unconstrained.
@@ -317,6 +365,9 @@ Status GicpParams::validate() const {
   if (!(association_sigma_m >= 0.0) || !std::isfinite(association_sigma_m)) {
     return invalid_argument("gicp association_sigma_m must be >= 0");
   }
+  if (!(prediction_gate_chi2 > 0.0) || !std::isfinite(prediction_gate_chi2)) {
+    return invalid_argument("gicp prediction_gate_chi2 must be > 0");
+  }
   if (strategy.ransac) {
     return invalid_argument("strategy '" + strategy.to_string() +
                             "': RANSAC needs fixed correspondences; radar GICP re-associates "
@@ -349,6 +400,17 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   if (!initial_guess.matrix().allFinite()) {
     result.status = invalid_argument("initial guess is not finite");
     return result;
+  }
+  std::optional<PredictionGate> prediction_gate;
+  if (PredictionGate::applicable(params)) {
+    if (!PredictionGate::full_rank(params.motion_prior->sqrt_information) ||
+        !PredictionGate::full_rank(params.rotation_prior->sqrt_information)) {
+      result.status =
+          invalid_argument("the prediction gate needs priors whose information has full rank");
+      return result;
+    }
+    prediction_gate.emplace(source, *params.motion_prior, *params.rotation_prior,
+                            params.prediction_gate_chi2);
   }
   Eigen::Quaterniond q(initial_guess.linear());
   q.normalize();
@@ -383,18 +445,31 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       if (nearest[i].index != UINT32_MAX) last_found = nearest[i].index;
     }
     std::vector<Match> matches;
+    result.prediction_gated = 0;
     for (std::size_t i = 0; i < source.size(); ++i) {
-      if (nearest[i].index != UINT32_MAX && nearest[i].squared_distance <= gate2) {
-        matches.push_back({i, nearest[i].index});
+      if (nearest[i].index == UINT32_MAX || nearest[i].squared_distance > gate2) continue;
+      const Match m{i, nearest[i].index};
+      if (prediction_gate && !prediction_gate->admits(m, target)) {
+        ++result.prediction_gated;
+      } else {
+        matches.push_back(m);
       }
     }
     result.timings.association_s += since(association_start);
     result.correspondences = matches.size();
     if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
-      result.status = Status(StatusCode::kTooFewCorrespondences,
-                             std::to_string(matches.size()) + " matches within " +
-                                 format_number(params.max_correspondence_distance_m) + " m (need " +
-                                 std::to_string(params.min_correspondences) + ")");
+      std::string message = std::to_string(matches.size()) + " matches within ";
+      message += format_number(params.max_correspondence_distance_m);
+      message += " m";
+      if (prediction_gate) {
+        message += " and the prediction gate (";
+        message += std::to_string(result.prediction_gated);
+        message += " held back)";
+      }
+      message += " (need ";
+      message += std::to_string(params.min_correspondences);
+      message += ")";
+      result.status = Status(StatusCode::kTooFewCorrespondences, message);
       break;
     }
     // 2. Reject.

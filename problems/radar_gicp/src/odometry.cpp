@@ -91,6 +91,12 @@ Status OdometryParams::validate() const {
   if (!(keyframe_angle_deg >= 0.0) || !std::isfinite(keyframe_angle_deg)) {
     return invalid_argument("odometry keyframe_angle_deg must be >= 0");
   }
+  if (gicp.prediction_gate && !(doppler_prior && rotation_prior)) {
+    // The gate's covariance is the priors': without either, nothing says how far to gate.
+    return invalid_argument(
+        "the prediction gate (gicp prediction_gate) needs both the doppler_prior and the "
+        "rotation_prior");
+  }
   if (rotation_prior) {
     if (Status s =
             validate_positive(angular_acceleration_radps2, "odometry angular_acceleration_radps2");
@@ -291,6 +297,7 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     GicpResult aligned = aligner_->align(*source, predicted, priors);
     frame.status = aligned.status;
     frame.correspondences = aligned.correspondences;
+    frame.prediction_gated = aligned.prediction_gated;
     frame.inliers = aligned.inliers.size();
     frame.iterations = aligned.iterations;
     frame.clique_time_limits_hit = aligned.clique_time_limits_hit;

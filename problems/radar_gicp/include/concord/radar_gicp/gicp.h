@@ -122,6 +122,17 @@ struct GicpParams {
   double clique_time_limit_s = 0.05;            // per iteration; the best clique so far is used
   std::optional<MotionPrior> motion_prior;      // unset: geometry only (the paper configuration)
   std::optional<RotationPrior> rotation_prior;  // unset: geometry only
+  // Validation gate around the priors' prediction (off by default and in the paper
+  // configuration; applies only when both priors are given): before the rejection strategy,
+  // every ICP iteration keeps only the matches whose residual at the predicted pose (the priors'
+  // rotation, and the translation the motion prior gives with it) has a squared Mahalanobis norm
+  // of at most prediction_gate_chi2, under the GICP covariances of both points plus the
+  // prediction's own uncertainty (the priors' covariances carried to the source point). A match
+  // on a moving object is off the prediction by how far the object moved; a static one only by
+  // the noise. 16.27 = chi2(3) at 0.999: a correct match fails the gate once in a thousand when
+  // the covariances are right.
+  bool prediction_gate = false;
+  double prediction_gate_chi2 = 16.27;
   // Called after every ICP iteration's PCM stage, e.g. to export the graphs for benchmarking
   // clique solvers on them (`concord register --export-graphs`); unset: nothing is called.
   std::function<void(const PcmIterationView&)> pcm_observer;
@@ -145,7 +156,10 @@ struct GicpResult {
   // Source indices the strategy judged and rejected in the last iteration (PCM: tested and not
   // in the clique; GNC: weight below 0.5); empty for none and M-estimators, which reject nothing.
   std::vector<std::size_t> rejected;
-  std::size_t correspondences = 0;  // matches within the gate in the last iteration
+  // Matches handed to the rejection strategy in the last iteration: within the distance gate
+  // and, when on, the prediction gate.
+  std::size_t correspondences = 0;
+  std::size_t prediction_gated = 0;  // matches the prediction gate held back, last iteration
   int iterations = 0;
   // ICP iterations whose clique search stopped at clique_time_limit_s (the best clique found
   // was used; a faster or slower machine may then find another).

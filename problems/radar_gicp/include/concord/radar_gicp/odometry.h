@@ -79,7 +79,8 @@ struct OdometryFrame {
   std::size_t detections = 0;  // in the raw scan
   std::size_t points = 0;      // after filtering
   std::size_t correspondences = 0, inliers = 0;
-  std::size_t map_points = 0;  // detections this scan added to the submap (keyframes only)
+  std::size_t prediction_gated = 0;  // GicpResult::prediction_gated
+  std::size_t map_points = 0;        // detections this scan added to the submap (keyframes only)
   int iterations = 0;
   int clique_time_limits_hit = 0;  // GicpResult::clique_time_limits_hit
   bool degenerate = false;
