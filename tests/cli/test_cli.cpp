@@ -881,6 +881,18 @@ TEST(Cli, SweepWritesRowsPlotsAndResumes) {
   expect_one_line_error(bad, "is not a sim: sequence");
   bad = run_cli("sweep --out " + (dir / "bad").string());
   expect_one_line_error(bad, "nothing to sweep");
+  bad = run_cli("sweep --grid gicp.prediction_gate=16.27 --out " + (dir / "bad").string());
+  expect_one_line_error(bad, "needs both the doppler_prior and the rotation_prior");
+  // The prediction gate as a swept setting: off (0) and its chi2 bound.
+  const CliRun gate = run_cli(
+      "sweep --sequence 'sim:open_pit?frames=25' --lengths 1 --doppler-prior --rotation-prior "
+      "--grid gicp.prediction_gate=0,16.27 --strategies none --out " +
+      (dir / "gate").string());
+  ASSERT_EQ(gate.code, 0) << gate.err;
+  const std::string gate_csv = read_text(dir / "gate" / "sweep.csv");
+  EXPECT_EQ(count(gate_csv, "\n"), 3u) << gate_csv;
+  EXPECT_NE(gate_csv.find("\n0,none,1,"), std::string::npos) << gate_csv;
+  EXPECT_NE(gate_csv.find("\n16.27,none,1,"), std::string::npos) << gate_csv;
   std::filesystem::remove_all(dir);
 }
 

@@ -91,10 +91,11 @@ class PredictionGate {
                             j * rotation_cov * j.transpose());
     }
   }
-  // Both priors present and of full rank (an infinite variance has no gate).
+  // The gate is on and both priors are present.
   static bool applicable(const GicpParams& params) {
     return params.prediction_gate && params.motion_prior && params.rotation_prior;
   }
+  // A prior's information must have full rank: an infinite variance has no gate.
   static bool full_rank(const Eigen::Matrix3d& sqrt_information) {
     const Eigen::Matrix3d inverse = sqrt_information.inverse();
     return std::abs(sqrt_information.determinant()) > 0.0 && inverse.allFinite();
