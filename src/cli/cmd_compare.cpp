@@ -385,7 +385,10 @@ int run_compare(const CompareArgs& args) {
   if (repeated) std::cout << ", mean±std over " << sequences.size() << " seeds";
   std::cout << "; odometry " << radar_gicp::to_string(params->mode)
             << (params->doppler_prior ? " + Doppler prior" : "")
-            << (params->filter.remove_moving ? " + moving removal" : "") << "\n";
+            << (params->rotation_prior ? " + rotation prior" : "")
+            << (params->gicp.prediction_gate ? " + prediction gate" : "")
+            << (params->filter.remove_moving ? " + moving removal" : "")
+            << (params->clean_map ? " + clean map" : "") << "\n";
   if (has_groundtruth) {
     std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
   }
