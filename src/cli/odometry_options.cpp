@@ -66,6 +66,11 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
       ->capture_default_str();
   command.add_option("--voxel", p.filter.voxel_m, "Voxel grid leaf for scans (m, 0 = off)")
       ->capture_default_str();
+  command
+      .add_option("--surface-scale", p.covariance.surface_scale_m2,
+                  "In-plane variance (m^2) of the GICP surface covariances (0 = each point's "
+                  "neighbourhood spread)")
+      ->capture_default_str();
 }
 
 Result<radar_gicp::OdometryParams> to_odometry_params(const OdometryOptions& o) {
@@ -104,6 +109,7 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["max_azimuth_deg"] = p.filter.max_azimuth_deg;
   settings["max_elevation_deg"] = p.filter.max_elevation_deg;
   settings["voxel_m"] = p.filter.voxel_m;
+  settings["surface_scale_m2"] = p.covariance.surface_scale_m2;
   return settings;
 }
 

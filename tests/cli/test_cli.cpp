@@ -534,6 +534,10 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
       (dir / "gate1").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "prediction_gate_chi2");
+  bad = run_cli("odometry --sequence 'sim:open_pit?frames=5' --surface-scale -1 --out " +
+                (dir / "surface").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "surface_scale_m2 must be >= 0");
   bad =
       run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " + dir.string());
   EXPECT_EQ(bad.code, 1);
