@@ -73,14 +73,12 @@ struct RotationPriorCost {
 // plus R_p C_p R_p^T for the point's own GICP covariance C_p.
 class PredictionGate {
  public:
+  // The covariances are the priors' own: S_n of the translation, S_theta of the rotation.
   PredictionGate(const PreparedCloud& source, const MotionPrior& translation,
-                 const RotationPrior& rotation, double chi2)
+                 const Eigen::Matrix3d& translation_cov, const RotationPrior& rotation,
+                 const Eigen::Matrix3d& rotation_cov, double chi2)
       : chi2_(chi2) {
     const Eigen::Matrix3d r = rotation.rotation.normalized().toRotationMatrix();
-    const Eigen::Matrix3d lt_inv = translation.sqrt_information.inverse();
-    const Eigen::Matrix3d lr_inv = rotation.sqrt_information.inverse();
-    const Eigen::Matrix3d translation_cov = lt_inv * lt_inv.transpose();
-    const Eigen::Matrix3d rotation_cov = lr_inv * lr_inv.transpose();
     position_.reserve(source.size());
     covariance_.reserve(source.size());
     for (std::size_t i = 0; i < source.size(); ++i) {
@@ -91,14 +89,13 @@ class PredictionGate {
                             j * rotation_cov * j.transpose());
     }
   }
-  // The gate is on and both priors are present.
-  static bool applicable(const GicpParams& params) {
-    return params.prediction_gate && params.motion_prior && params.rotation_prior;
-  }
-  // A prior's information must have full rank: an infinite variance has no gate.
-  static bool full_rank(const Eigen::Matrix3d& sqrt_information) {
+  // The covariance L^-1 L^-T a prior's square-root information L stands for; unset when L is
+  // singular (an infinite variance has no gate).
+  static std::optional<Eigen::Matrix3d> covariance_of(const Eigen::Matrix3d& sqrt_information) {
+    if (!(std::abs(sqrt_information.determinant()) > 0.0)) return std::nullopt;
     const Eigen::Matrix3d inverse = sqrt_information.inverse();
-    return std::abs(sqrt_information.determinant()) > 0.0 && inverse.allFinite();
+    if (!inverse.allFinite()) return std::nullopt;
+    return Eigen::Matrix3d(inverse * inverse.transpose());
   }
   bool admits(const Match& m, const PreparedCloud& target) const {
     const Eigen::Vector3d e = target.points[m.target] - position_[m.source];
@@ -402,16 +399,19 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     result.status = invalid_argument("initial guess is not finite");
     return result;
   }
-  std::optional<PredictionGate> prediction_gate;
-  if (PredictionGate::applicable(params)) {
-    if (!PredictionGate::full_rank(params.motion_prior->sqrt_information) ||
-        !PredictionGate::full_rank(params.rotation_prior->sqrt_information)) {
+  std::optional<PredictionGate> prediction_gate;  // on, and both priors given
+  if (params.prediction_gate && params.motion_prior && params.rotation_prior) {
+    const std::optional<Eigen::Matrix3d> translation_cov =
+        PredictionGate::covariance_of(params.motion_prior->sqrt_information);
+    const std::optional<Eigen::Matrix3d> rotation_cov =
+        PredictionGate::covariance_of(params.rotation_prior->sqrt_information);
+    if (!translation_cov || !rotation_cov) {
       result.status =
           invalid_argument("the prediction gate needs priors whose information has full rank");
       return result;
     }
-    prediction_gate.emplace(source, *params.motion_prior, *params.rotation_prior,
-                            params.prediction_gate_chi2);
+    prediction_gate.emplace(source, *params.motion_prior, *translation_cov, *params.rotation_prior,
+                            *rotation_cov, params.prediction_gate_chi2);
   }
   Eigen::Quaterniond q(initial_guess.linear());
   q.normalize();
