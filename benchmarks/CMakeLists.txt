@@ -27,3 +27,8 @@ concord_target_defaults(velodyne_gicp)
 add_executable(posegraph_surviving_outliers posegraph_surviving_outliers.cpp)
 target_link_libraries(posegraph_surviving_outliers PRIVATE concord_pose_graph concord_io)
 concord_target_defaults(posegraph_surviving_outliers)
+
+# Diagnosis, not a timing: GICP's covariances against the residuals at the ground truth.
+add_executable(covariance_calibration covariance_calibration.cpp)
+target_link_libraries(covariance_calibration PRIVATE concord_radar_gicp concord_sim)
+concord_target_defaults(covariance_calibration)

@@ -51,6 +51,7 @@
 #include "concord/radar/measurement_model.h"
 #include "concord/radar_gicp/gicp.h"
 #include "concord/sim/simulator.h"
+#include "sim_support.h"
 
 using namespace concord;
 
@@ -93,26 +94,6 @@ double standard_error(const std::vector<double>& v) {
   double ss = 0.0;
   for (const double x : v) ss += (x - m) * (x - m);
   return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-}
-
-// Scans k - n + 1 .. k moved into scan k's frame by the ground truth, each detection with its
-// measurement covariance rotated along: the keyframe submap radar odometry matches against.
-Result<radar_gicp::PreparedCloud> submap_target(const sim::SimulatedSequence& seq, int k, int n,
-                                                const radar_gicp::CovarianceParams& cp) {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Matrix3d> covariances;
-  const Eigen::Isometry3d world_to_k =
-      seq.groundtruth[static_cast<std::size_t>(k)].T_world_sensor.inverse();
-  for (int j = k - n + 1; j <= k; ++j) {
-    const Eigen::Isometry3d k_from_j =
-        world_to_k * seq.groundtruth[static_cast<std::size_t>(j)].T_world_sensor;
-    for (const Eigen::Vector3d& q : seq.scans[static_cast<std::size_t>(j)].points) {
-      points.push_back(k_from_j * q);
-      covariances.push_back(k_from_j.linear() * radar::measurement_covariance(q, cp.noise) *
-                            k_from_j.linear().transpose());
-    }
-  }
-  return radar_gicp::prepare_points(std::move(points), std::move(covariances), cp);
 }
 
 // The name of the reference row: the initial guess's own error, which registration must beat.
@@ -224,17 +205,10 @@ int main(int argc, char** argv) {
       p.radar.ghost_rate = r;
       p.radar.clutter_rate = r;
       p.radar.trucks = level.trucks;
-      for (const auto& [name, value] : sets) {
-        if (Status st = p.set(name, value); !st.ok()) {
-          std::fprintf(stderr, "error: %s\n", st.message().c_str());
-          return 2;
-        }
-      }
-      const Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
-      if (!seq.ok()) {
-        std::fprintf(stderr, "error: %s\n", seq.status().message().c_str());
-        return 1;
-      }
+      int exit_code = 0;
+      const Result<sim::SimulatedSequence> seq =
+          bench::simulate_with_overrides(p, sets, &exit_code);
+      if (!seq.ok()) return exit_code;
       const sim::SimStats& st = seq->stats;
       outlier_sum += double(st.ghost_count + st.clutter_count + st.dynamic_count) / st.detections;
       radar_gicp::CovarianceParams cp;
@@ -252,7 +226,7 @@ int main(int argc, char** argv) {
           source = radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k + apart)], cp);
           target = target_scans == 1
                        ? radar_gicp::prepare_cloud(seq->scans[static_cast<std::size_t>(k)], cp)
-                       : submap_target(*seq, k, target_scans, cp);
+                       : bench::submap_target(*seq, k, target_scans, 1, cp);
           prepare_ms = std::min(prepare_ms, std::chrono::duration<double, std::milli>(
                                                 std::chrono::steady_clock::now() - prepare_start)
                                                 .count());

@@ -67,9 +67,14 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
   command.add_option("--voxel", p.filter.voxel_m, "Voxel grid leaf for scans (m, 0 = off)")
       ->capture_default_str();
   command
+      .add_option("--in-plane", o.in_plane,
+                  "In-plane variance of the GICP surface covariances: spread (the neighbourhood's) "
+                  "| nearest-sample (2k/(k-1)^2 of it: the offset to the nearest sample)")
+      ->capture_default_str();
+  command
       .add_option("--surface-scale", p.covariance.surface_scale_m2,
-                  "In-plane variance (m^2) of the GICP surface covariances (0 = each point's "
-                  "neighbourhood spread)")
+                  "Fixed in-plane variance (m^2) of the GICP surface covariances (0 = off, as "
+                  "--in-plane says)")
       ->capture_default_str();
 }
 
@@ -81,6 +86,9 @@ Result<radar_gicp::OdometryParams> to_odometry_params(const OdometryOptions& o) 
   Result<radar_gicp::RegistrationCost> cost = radar_gicp::parse_registration_cost(o.cost);
   if (!cost.ok()) return cost.status();
   params.gicp.cost = *cost;
+  Result<radar_gicp::InPlaneVariance> in_plane = radar_gicp::parse_in_plane_variance(o.in_plane);
+  if (!in_plane.ok()) return in_plane.status();
+  params.covariance.in_plane = *in_plane;
   if (Status s = params.validate(); !s.ok()) return s;
   return params;
 }
@@ -109,6 +117,7 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   settings["max_azimuth_deg"] = p.filter.max_azimuth_deg;
   settings["max_elevation_deg"] = p.filter.max_elevation_deg;
   settings["voxel_m"] = p.filter.voxel_m;
+  settings["in_plane"] = std::string(radar_gicp::to_string(p.covariance.in_plane));
   settings["surface_scale_m2"] = p.covariance.surface_scale_m2;
   return settings;
 }

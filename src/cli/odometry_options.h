@@ -15,10 +15,11 @@ class App;
 namespace concord::cli {
 
 // The command-line options write straight into `params`, so its defaults are the only ones and
-// `--help` shows them; only the mode and the cost pass through text.
+// `--help` shows them; only the mode, the cost and the in-plane variance pass through text.
 struct OdometryOptions {
   std::string mode = radar_gicp::to_string(radar_gicp::OdometryParams{}.mode);
   std::string cost{radar_gicp::to_string(radar_gicp::OdometryParams{}.gicp.cost)};
+  std::string in_plane{radar_gicp::to_string(radar_gicp::OdometryParams{}.covariance.in_plane)};
   radar_gicp::OdometryParams params;
 };
 

@@ -538,6 +538,10 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
                 (dir / "surface").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "surface_scale_m2 must be >= 0");
+  bad = run_cli("odometry --sequence 'sim:open_pit?frames=5' --in-plane nearest --out " +
+                (dir / "in_plane").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "unknown in-plane variance 'nearest' (valid: spread, nearest-sample)");
   bad =
       run_cli("odometry --sequence sim:open_pit --strategy pcm:bogus:exact --out " + dir.string());
   EXPECT_EQ(bad.code, 1);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <numbers>
 
 #include "concord/core/random.h"
 #include "concord/radar_gicp/gicp_factor.h"
@@ -267,6 +268,72 @@ TEST(PointCovariance, PlaneRegularisedOnAPlane) {
   EXPECT_GT(with_radar[5].trace(), covs[5].trace());
   params.k_neighbors = 2;
   EXPECT_FALSE(params.validate().ok());
+}
+
+// The nearest-sample in-plane variance against its definition, by Monte Carlo: random points
+// uniform on a plane; the offset from a random point of the plane to its nearest sample has
+// per-axis variance 1 / (2 pi density). The mean of the k-NN estimates of it (2k/(k-1)^2 of each
+// neighbourhood's spread) should be within 10% of that, and the spread itself (k-1)^2/(2k) times
+// larger.
+TEST(PointCovariance, NearestSampleVarianceMatchesTheNearestNeighbourOffset) {
+  Rng rng(11);
+  const double side = 40.0;
+  const int n = 8000;  // density 5 per m^2
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(side * rng.uniform(), side * rng.uniform(), 0.0);
+  const geometry::KdTree tree(points);
+  CovarianceParams params;
+  params.in_plane = InPlaneVariance::kNearestSample;
+  const std::vector<Eigen::Matrix3d> nearest = estimate_covariances(points, tree, params);
+  params.in_plane = InPlaneVariance::kNeighbourhoodSpread;
+  const std::vector<Eigen::Matrix3d> spread = estimate_covariances(points, tree, params);
+  // The in-plane variance (largest eigenvalue) of points away from the border, mean.
+  auto interior_mean = [&](const std::vector<Eigen::Matrix3d>& covs) {
+    double sum = 0.0;
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = points[static_cast<std::size_t>(i)];
+      if (p.x() < 5 || p.y() < 5 || p.x() > side - 5 || p.y() > side - 5) continue;
+      sum += Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covs[static_cast<std::size_t>(i)])
+                 .eigenvalues()(2);
+      ++count;
+    }
+    return sum / count;
+  };
+  // Monte Carlo of the offset to the nearest sample, queries away from the border.
+  double sum = 0.0;
+  const int queries = 20000;
+  for (int i = 0; i < queries; ++i) {
+    const Eigen::Vector3d q(5 + (side - 10) * rng.uniform(), 5 + (side - 10) * rng.uniform(), 0.0);
+    const geometry::Neighbor nn = tree.nearest(q, 10.0);
+    ASSERT_NE(nn.index, UINT32_MAX);
+    sum += nn.squared_distance / 2.0;  // per axis
+  }
+  const double monte_carlo = sum / queries;
+  const double density = n / (side * side);
+  EXPECT_NEAR(monte_carlo, 1.0 / (2.0 * std::numbers::pi * density), 0.05 * monte_carlo);
+  const double estimated = interior_mean(nearest);
+  EXPECT_GT(estimated, 0.9 * monte_carlo);
+  EXPECT_LT(estimated, 1.1 * monte_carlo);
+  const double k = params.k_neighbors;
+  EXPECT_NEAR(interior_mean(spread) / estimated, (k - 1) * (k - 1) / (2 * k), 1e-6);
+  // A fixed scale overrides either model.
+  params.surface_scale_m2 = 0.3;
+  params.in_plane = InPlaneVariance::kNearestSample;
+  const Eigen::Matrix3d fixed = estimate_covariances(points, tree, params)[0];
+  EXPECT_NEAR(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(fixed).eigenvalues()(2), 0.3, 1e-9);
+}
+
+TEST(PointCovariance, InPlaneVarianceNamesRoundTrip) {
+  for (InPlaneVariance v :
+       {InPlaneVariance::kNeighbourhoodSpread, InPlaneVariance::kNearestSample}) {
+    const Result<InPlaneVariance> parsed = parse_in_plane_variance(to_string(v));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, v);
+  }
+  const Result<InPlaneVariance> bad = parse_in_plane_variance("nearest");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("nearest-sample"), std::string::npos);
 }
 
 }  // namespace

@@ -4,8 +4,28 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace concord::radar_gicp {
+
+std::string_view to_string(InPlaneVariance v) {
+  switch (v) {
+    case InPlaneVariance::kNeighbourhoodSpread:
+      return "spread";
+    case InPlaneVariance::kNearestSample:
+      return "nearest-sample";
+  }
+  return "spread";
+}
+
+Result<InPlaneVariance> parse_in_plane_variance(std::string_view name) {
+  for (InPlaneVariance v :
+       {InPlaneVariance::kNeighbourhoodSpread, InPlaneVariance::kNearestSample}) {
+    if (name == to_string(v)) return v;
+  }
+  return invalid_argument("unknown in-plane variance '" + std::string(name) +
+                          "' (valid: spread, nearest-sample)");
+}
 
 Status CovarianceParams::validate() const {
   if (k_neighbors < 3) return invalid_argument("covariance k_neighbors must be >= 3");
@@ -29,6 +49,13 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
   out.neighbor_radius.resize(n);
   out.separation.resize(n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  // The neighbourhood of a sample at density rho: itself and the k - 1 others within r, with
+  // pi rho r^2 ~ Gamma(k - 1), so E[r^2] = (k - 1) / (pi rho); about their mean the k points
+  // spread r^2 (k - 1) / (4 k) per axis, (k - 1)^2 / (4 k pi rho) in expectation. The offset from
+  // a point of the surface to its nearest sample has E[d^2] = 1 / (pi rho), 1 / (2 pi rho) per
+  // axis: 2 k / (k - 1)^2 of the spread (0.25 for k = 10; tested by Monte Carlo).
+  const double kk = static_cast<double>(out.k);
+  const double nearest_sample_fraction = out.k >= 2 ? 2.0 * kk / ((kk - 1.0) * (kk - 1.0)) : 1.0;
   tree.for_each_member_knn(out.k, [&](std::uint32_t i, const std::vector<geometry::Neighbor>& nn) {
     for (std::size_t j = 0; j < nn.size(); ++j) out.neighbors[i * out.k + j] = nn[j].index;
     out.neighbor_radius[i] = out.k == n || nn.empty() ? std::numeric_limits<double>::infinity()
@@ -68,12 +95,14 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
     // and the regularised covariance barely depends on it.
     eig.computeDirect(scatter);
     Eigen::Matrix3d cov;
-    // In-plane variance: the neighbourhood's own (mean of the two largest eigenvalues), a floor
-    // of 1 mm^2 for degenerate neighbourhoods, or the user's fixed scale.
-    const double in_plane =
-        params.surface_scale_m2 > 0.0
-            ? params.surface_scale_m2
-            : std::max(1e-6, 0.5 * (eig.eigenvalues()(1) + eig.eigenvalues()(2)));
+    // In-plane variance: the user's fixed scale, or from the neighbourhood's spread (the mean of
+    // the two largest eigenvalues) as `in_plane` says, with a floor of 1 mm^2 for degenerate
+    // neighbourhoods.
+    const double spread = 0.5 * (eig.eigenvalues()(1) + eig.eigenvalues()(2));
+    const double in_plane = params.surface_scale_m2 > 0.0 ? params.surface_scale_m2
+                            : params.in_plane == InPlaneVariance::kNearestSample
+                                ? std::max(1e-6, spread * nearest_sample_fraction)
+                                : std::max(1e-6, spread);
     if (nn.size() < 3) {
       cov = Eigen::Matrix3d::Identity() * in_plane;
     } else {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "concord/core/result.h"
@@ -14,11 +15,27 @@
 
 namespace concord::radar_gicp {
 
+// What the in-plane variance of a point's surface covariance stands for.
+enum class InPlaneVariance {
+  // The neighbourhood's own spread (the mean of its two largest eigenvalues): how far the k
+  // neighbours reach, wide discs where detections are sparse and narrow ones where they are dense.
+  kNeighbourhoodSpread,
+  // How far the nearest sample of the surface is from a point on it, at the neighbourhood's
+  // density: the per-axis variance of that offset, 2k/(k-1)^2 of the spread (0.25 for k = 10;
+  // method.md "In-plane variance"). What a match's residual along the surface is, so that it adds
+  // up with the radar noise, the priors and the prediction gate's chi2 bound.
+  kNearestSample,
+};
+
+std::string_view to_string(InPlaneVariance v);
+Result<InPlaneVariance> parse_in_plane_variance(std::string_view name);
+
 struct CovarianceParams {
-  int k_neighbors = 10;           // neighbours for the surface covariance (incl. the point)
-  double plane_epsilon = 1e-3;    // the flat axis' variance relative to the in-plane ones
-  double surface_scale_m2 = 0.0;  // 0: keep the in-plane variance of the neighbourhood; >0:
-                                  // set it to this (m^2)
+  int k_neighbors = 10;         // neighbours for the surface covariance (incl. the point)
+  double plane_epsilon = 1e-3;  // the flat axis' variance relative to the in-plane ones
+  InPlaneVariance in_plane = InPlaneVariance::kNeighbourhoodSpread;
+  double surface_scale_m2 = 0.0;  // >0: every point's in-plane variance is this (m^2), whatever
+                                  // `in_plane` says
   bool add_measurement = false;   // add the radar measurement covariance of each point
   radar::RadarNoise noise;        // used when add_measurement
   Status validate() const;
