@@ -48,6 +48,14 @@ const std::vector<OdometryKey>& odometry_keys() {
        [](P& p, double v) { p.clean_map = v != 0.0; }},
       {"pcm.warm_start", "1: keep the last ICP iteration's clique on ties (0: --pcm-fresh-clique)",
        true, [](P& p, double v) { p.gicp.pcm_warm_start = v != 0.0; }},
+      {"covariance.nearest_sample",
+       "1: in-plane variance of the nearest sample (--in-plane nearest-sample), 0: spread", true,
+       [](P& p, double v) {
+         p.covariance.in_plane = v != 0.0 ? radar_gicp::InPlaneVariance::kNearestSample
+                                          : radar_gicp::InPlaneVariance::kNeighbourhoodSpread;
+       }},
+      {"covariance.surface_scale", "fixed in-plane variance (m^2), 0 = off (--surface-scale)",
+       false, [](P& p, double v) { p.covariance.surface_scale_m2 = v; }},
       {"filter.voxel", "voxel leaf (m) for scans, 0 = off", false,
        [](P& p, double v) { p.filter.voxel_m = v; }},
       {"filter.min_range", "drop detections closer than this (m)", false,

@@ -901,6 +901,23 @@ TEST(Cli, SweepWritesRowsPlotsAndResumes) {
   EXPECT_EQ(count(gate_csv, "\n"), 3u) << gate_csv;
   EXPECT_NE(gate_csv.find("\n0,none,1,"), std::string::npos) << gate_csv;
   EXPECT_NE(gate_csv.find("\n16.27,none,1,"), std::string::npos) << gate_csv;
+  // The in-plane variance model as a swept setting: both rows, and they differ beyond the key.
+  const CliRun in_plane = run_cli(
+      "sweep --sequence 'sim:open_pit?frames=25' --lengths 1 "
+      "--grid covariance.nearest_sample=0,1 --strategies none --out " +
+      (dir / "in_plane").string());
+  ASSERT_EQ(in_plane.code, 0) << in_plane.err;
+  const std::string in_plane_csv = read_text(dir / "in_plane" / "sweep.csv");
+  const std::size_t spread_row = in_plane_csv.find("\n0,none,1,");
+  const std::size_t nearest_row = in_plane_csv.find("\n1,none,1,");
+  ASSERT_NE(spread_row, std::string::npos) << in_plane_csv;
+  ASSERT_NE(nearest_row, std::string::npos) << in_plane_csv;
+  auto row_after_key = [&](std::size_t at) {
+    const std::size_t begin = in_plane_csv.find(",none,1,", at) + 8;
+    const std::size_t end = in_plane_csv.find('\n', begin);
+    return in_plane_csv.substr(begin, end - begin);
+  };
+  EXPECT_NE(row_after_key(spread_row), row_after_key(nearest_row)) << in_plane_csv;
   std::filesystem::remove_all(dir);
 }
 
