@@ -42,9 +42,8 @@ namespace {
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct Calibration {
-  double sum_nees = 0;
+  double sum_nees = 0, sum_trans_error2 = 0;
   std::size_t poses = 0;
-  std::vector<double> trans_error;
   double sum_total = 0, sum_normal = 0, sum_plane = 0;
   std::size_t matches = 0, beyond_95 = 0, beyond_999 = 0;
   void add(const Eigen::Vector3d& e, const Eigen::Matrix3d& s, const Eigen::Vector3d& normal) {
@@ -69,13 +68,11 @@ struct Calibration {
   }
   void print(const std::string& name) const {
     const double m = static_cast<double>(matches);
-    double se = 0.0;
-    for (const double e : trans_error) se += e * e;
     std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f%% | %.3f%% | %zu | %.1f | %.3f |\n",
                 name.c_str(), matches, sum_total / m, sum_normal / m, sum_plane / m,
                 100.0 * beyond_95 / m, 100.0 * beyond_999 / m, poses,
                 sum_nees / static_cast<double>(poses),
-                std::sqrt(se / static_cast<double>(trans_error.size())));
+                std::sqrt(sum_trans_error2 / static_cast<double>(poses)));
   }
 };
 
@@ -101,12 +98,7 @@ int main(int argc, char** argv) {
     } else if (a == "--gate") {
       gate = std::atof(v.c_str());
     } else if (a == "--set") {
-      const std::size_t eq = v.find('=');
-      if (eq == std::string::npos) {
-        std::fprintf(stderr, "error: --set takes name=value\n");
-        return 2;
-      }
-      sets.emplace_back(v.substr(0, eq), v.substr(eq + 1));
+      if (!bench::add_override(v, sets)) return 2;
     } else {
       std::fprintf(stderr, "error: unknown option %s\n", a.c_str());
       return 2;
@@ -160,7 +152,7 @@ int main(int argc, char** argv) {
               r.transpose() * (aligned.T_target_source.translation() - truth.translation());
           e.tail<3>() = geometry::so3_log(r.transpose() * aligned.T_target_source.linear());
           results[m].sum_nees += e.dot(aligned.covariance.ldlt().solve(e));
-          results[m].trans_error.push_back(e.head<3>().norm());
+          results[m].sum_trans_error2 += e.head<3>().squaredNorm();
           ++results[m].poses;
         }
         for (std::size_t i = 0; i < source->size(); ++i) {

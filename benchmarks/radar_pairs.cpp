@@ -147,13 +147,7 @@ int main(int argc, char** argv) {
       guess_noise_m = std::atof(v[0].c_str());
       guess_noise_deg = std::atof(v[1].c_str());
     } else if (a == "--set") {
-      const std::string kv = argv[++i];
-      const std::size_t eq = kv.find('=');
-      if (eq == std::string::npos) {
-        std::fprintf(stderr, "error: --set takes name=value\n");
-        return 2;
-      }
-      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      if (!bench::add_override(argv[++i], sets)) return 2;
     } else if (a == "--target-scans") {
       target_scans = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--repeat") {

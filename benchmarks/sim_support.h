@@ -14,6 +14,19 @@
 
 namespace concord::bench {
 
+// One `--set name=value` argument appended to `sets`; false (after printing why) when it has no
+// '='.
+inline bool add_override(const std::string& name_value,
+                         std::vector<std::pair<std::string, std::string>>& sets) {
+  const std::size_t eq = name_value.find('=');
+  if (eq == std::string::npos) {
+    std::fprintf(stderr, "error: --set takes name=value\n");
+    return false;
+  }
+  sets.emplace_back(name_value.substr(0, eq), name_value.substr(eq + 1));
+  return true;
+}
+
 // simulate_open_pit after the `--set name=value` overrides; on failure prints the error and
 // returns the exit code (2: a bad override, 1: the simulation failed) in *exit_code.
 inline Result<sim::SimulatedSequence> simulate_with_overrides(

@@ -56,6 +56,9 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
   // axis: 2 k / (k - 1)^2 of the spread (0.25 for k = 10; tested by Monte Carlo).
   const double kk = static_cast<double>(out.k);
   const double nearest_sample_fraction = out.k >= 2 ? 2.0 * kk / ((kk - 1.0) * (kk - 1.0)) : 1.0;
+  // The share of the spread `in_plane` takes (with no fixed scale).
+  const double spread_fraction =
+      params.in_plane == InPlaneVariance::kNearestSample ? nearest_sample_fraction : 1.0;
   tree.for_each_member_knn(out.k, [&](std::uint32_t i, const std::vector<geometry::Neighbor>& nn) {
     for (std::size_t j = 0; j < nn.size(); ++j) out.neighbors[i * out.k + j] = nn[j].index;
     out.neighbor_radius[i] = out.k == n || nn.empty() ? std::numeric_limits<double>::infinity()
@@ -99,10 +102,9 @@ SurfaceEstimate estimate_surface(const std::vector<Eigen::Vector3d>& points,
     // the two largest eigenvalues) as `in_plane` says, with a floor of 1 mm^2 for degenerate
     // neighbourhoods.
     const double spread = 0.5 * (eig.eigenvalues()(1) + eig.eigenvalues()(2));
-    const double in_plane = params.surface_scale_m2 > 0.0 ? params.surface_scale_m2
-                            : params.in_plane == InPlaneVariance::kNearestSample
-                                ? std::max(1e-6, spread * nearest_sample_fraction)
-                                : std::max(1e-6, spread);
+    const double in_plane = params.surface_scale_m2 > 0.0
+                                ? params.surface_scale_m2
+                                : std::max(1e-6, spread * spread_fraction);
     if (nn.size() < 3) {
       cov = Eigen::Matrix3d::Identity() * in_plane;
     } else {
