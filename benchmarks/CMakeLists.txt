@@ -32,3 +32,8 @@ concord_target_defaults(posegraph_surviving_outliers)
 add_executable(covariance_calibration covariance_calibration.cpp)
 target_link_libraries(covariance_calibration PRIVATE concord_radar_gicp concord_sim)
 concord_target_defaults(covariance_calibration)
+
+# Diagnosis, not a timing: odometry's motion priors against the ground truth.
+add_executable(prior_calibration prior_calibration.cpp)
+target_link_libraries(prior_calibration PRIVATE concord_radar_gicp concord_sim)
+concord_target_defaults(prior_calibration)

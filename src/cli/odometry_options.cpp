@@ -12,6 +12,11 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
                    "Drop detections whose Doppler disagrees with the ego-velocity");
   command.add_flag("--doppler-prior", p.doppler_prior,
                    "Use the Doppler ego-velocity as a prior on the translation");
+  command
+      .add_option("--doppler-model-sigma", p.doppler_model_sigma_m,
+                  "Doppler prior: per-frame error of the integrated displacement beyond the "
+                  "velocities' own (m, 1 sigma per axis)")
+      ->capture_default_str();
   command.add_flag("--rotation-prior", p.rotation_prior,
                    "Hold the rotation to the constant-turn-rate prediction where geometry is weak");
   command
@@ -97,6 +102,7 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   io::Json settings = io::Json::object();
   settings["mode"] = radar_gicp::to_string(p.mode);
   settings["doppler_prior"] = p.doppler_prior;
+  if (p.doppler_prior) settings["doppler_model_sigma_m"] = p.doppler_model_sigma_m;
   settings["rotation_prior"] = p.rotation_prior;
   if (p.rotation_prior) settings["angular_acceleration_radps2"] = p.angular_acceleration_radps2;
   settings["prediction_gate"] = p.gicp.prediction_gate;

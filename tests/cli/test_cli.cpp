@@ -523,6 +523,12 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "angular_acceleration_radps2");
   bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --doppler-model-sigma 0 "
+      "--out " +
+      (dir / "doppler0").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "doppler_model_sigma_m");
+  bad = run_cli(
       "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --prediction-gate "
       "--out " +
       (dir / "gate0").string());
@@ -608,6 +614,8 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
       io::Json::parse(read_text(dir / "compare" / "summary.json"));
   ASSERT_TRUE(summary.has_value());
   EXPECT_GT(field(*summary, "doppler_distance_m").as_number(), 5.0);
+  // The Doppler prior's settings are recorded with it.
+  EXPECT_DOUBLE_EQ(field(field(*summary, "odometry"), "doppler_model_sigma_m").as_number(), 0.02);
   EXPECT_GT(field(field(*summary, "strategies").as_array()[0], "path_length_m").as_number(), 5.0);
 
   // Times that do not increase, and options that go together.

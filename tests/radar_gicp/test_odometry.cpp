@@ -7,6 +7,7 @@
 
 #include "concord/core/random.h"
 #include "concord/eval/trajectory_metrics.h"
+#include "concord/geometry/se3.h"
 #include "concord/radar/measurement_model.h"
 #include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
@@ -201,6 +202,65 @@ Eigen::Isometry3d yawed(double yaw_deg) {
 
 double yaw_deg(const Eigen::Isometry3d& t) {
   return std::atan2(t.linear()(1, 0), t.linear()(0, 0)) * 180.0 / M_PI;
+}
+
+// A constant body twist (a circle at constant speed, climbing): equal intervals extrapolate to the
+// next pose exactly; an interval twice as long turns twice as far.
+TEST(MotionModel, ExtrapolatesAConstantTwist) {
+  geometry::Vector6d twist;
+  twist << 0.8, 0.05, 0.02, 0.01, -0.02, 0.06;  // per 0.1 s
+  const Eigen::Isometry3d step = geometry::se3_from_vector(twist);
+  Eigen::Isometry3d p0 = Eigen::Isometry3d::Identity();
+  p0.translation() = Eigen::Vector3d(3, -2, 1);
+  const Eigen::Isometry3d p1 = p0 * step, p2 = p1 * step;
+  const Eigen::Isometry3d predicted = extrapolate_motion(p0, 0.0, p1, 0.1, 0.2);
+  EXPECT_LT((predicted.matrix() - p2.matrix()).norm(), 1e-12);
+  const Eigen::Isometry3d longer = extrapolate_motion(p0, 0.0, p1, 0.1, 0.3);
+  EXPECT_NEAR(Eigen::AngleAxisd(p1.linear().transpose() * longer.linear()).angle(),
+              2.0 * Eigen::AngleAxisd(step.linear()).angle(), 1e-12);
+  EXPECT_NEAR((longer.translation() - p1.translation()).norm(), 2.0 * step.translation().norm(),
+              1e-12);
+}
+
+// The trapezoid of two velocities, each in its own sensor frame, lands on the true position of a
+// motion whose world velocity changes linearly; the covariance is (dt/2)^2 (C1 + C2) + sigma^2 I
+// with the velocities' covariances rotated into the world.
+TEST(MotionModel, DopplerDisplacementIsTheTrapezoidWithItsCovariance) {
+  const Eigen::Matrix3d r1 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d r2 = Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d w1(6.0, 2.0, 0.1), w2(6.4, 2.6, 0.0);  // world velocities
+  const double dt = 0.1;
+  EgoVelocity first, current;
+  first.velocity = r1.transpose() * w1;
+  current.velocity = r2.transpose() * w2;
+  first.covariance = Eigen::Vector3d(0.04, 0.01, 0.09).asDiagonal();
+  current.covariance = Eigen::Vector3d(0.01, 0.04, 0.01).asDiagonal();
+  const Eigen::Vector3d last(10, 20, 3);
+  const std::optional<MotionPrior> prior =
+      doppler_displacement_prior(last, first, r1, current, r2, dt, 0.02);
+  ASSERT_TRUE(prior.has_value());
+  const Eigen::Vector3d truth = last + 0.5 * (w1 + w2) * dt;
+  EXPECT_LT((prior->origin + r2 * prior->body_offset - truth).norm(), 1e-12);
+  const Eigen::Matrix3d expected =
+      0.25 * dt * dt *
+          (r1 * first.covariance * r1.transpose() + r2 * current.covariance * r2.transpose()) +
+      0.02 * 0.02 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d information = prior->sqrt_information.transpose() * prior->sqrt_information;
+  EXPECT_LT((information * expected - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+  // Nothing uncertain: no finite information, no prior.
+  EgoVelocity exact = current;
+  exact.covariance.setZero();
+  EXPECT_FALSE(doppler_displacement_prior(last, exact, r2, exact, r2, dt, 0.0).has_value());
+}
+
+TEST(MotionModel, ConstantTurnPriorSpreadIsHalfTheAccelerationTimesDtSquared) {
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const RotationPrior prior = constant_turn_prior(r, 0.1, 2.0);
+  EXPECT_LT((prior.rotation.toRotationMatrix() - r).norm(), 1e-12);
+  const Eigen::Matrix3d covariance =
+      (prior.sqrt_information.transpose() * prior.sqrt_information).inverse();
+  EXPECT_LT((covariance - 0.01 * 0.01 * Eigen::Matrix3d::Identity()).norm(), 1e-15);
 }
 
 TEST(RotationPrior, HoldsTheYawAFlatFloorLeavesFreeAndYieldsToGeometry) {

@@ -168,37 +168,54 @@ Result<RadarOdometry> RadarOdometry::create(const OdometryParams& params,
   return odometry;
 }
 
+Eigen::Isometry3d extrapolate_motion(const Eigen::Isometry3d& previous, double previous_time,
+                                     const Eigen::Isometry3d& last, double last_time, double time) {
+  const double dt_previous = last_time - previous_time;
+  const double factor = dt_previous > 0.0 ? (time - last_time) / dt_previous : 1.0;
+  return last * scale_motion(previous.inverse() * last, factor);
+}
+
+std::optional<MotionPrior> doppler_displacement_prior(
+    const Eigen::Vector3d& last_position, const EgoVelocity& first, const Eigen::Matrix3d& r_first,
+    const EgoVelocity& current, const Eigen::Matrix3d& r_current, double dt, double model_sigma_m) {
+  const double half = 0.5 * dt;
+  MotionPrior prior;
+  prior.origin = last_position + r_first * first.velocity * half;
+  prior.body_offset = current.velocity * half;
+  const Eigen::Matrix3d covariance = half * half *
+                                         (r_first * first.covariance * r_first.transpose() +
+                                          r_current * current.covariance * r_current.transpose()) +
+                                     model_sigma_m * model_sigma_m * Eigen::Matrix3d::Identity();
+  // L = C^-1 for covariance = C C^T, so that L^T L = covariance^-1.
+  const Eigen::Matrix3d c = covariance.llt().matrixL();
+  prior.sqrt_information = c.inverse();
+  if (!prior.sqrt_information.allFinite()) return std::nullopt;
+  return prior;
+}
+
+RotationPrior constant_turn_prior(const Eigen::Matrix3d& predicted_rotation, double dt,
+                                  double angular_acceleration_radps2) {
+  const double sigma = 0.5 * angular_acceleration_radps2 * dt * dt;
+  return RotationPrior{Eigen::Quaterniond(predicted_rotation).normalized(),
+                       Eigen::Matrix3d::Identity() / sigma};
+}
+
 Eigen::Isometry3d RadarOdometry::predict(double time) const {
   if (frames_ < 2) return last_pose_;
-  const double dt_previous = last_time_ - previous_time_;
-  const double factor = dt_previous > 0.0 ? (time - last_time_) / dt_previous : 1.0;
-  return last_pose_ * scale_motion(previous_pose_.inverse() * last_pose_, factor);
+  return extrapolate_motion(previous_pose_, previous_time_, last_pose_, last_time_, time);
 }
 
 std::optional<MotionPrior> RadarOdometry::motion_prior(const EgoVelocity& velocity,
                                                        const Eigen::Isometry3d& predicted,
                                                        double time) const {
   if (frames_ == 0) return std::nullopt;
-  const double half = 0.5 * (time - last_time_);
-  const Eigen::Matrix3d r_pred = predicted.linear();
   // Trapezoid over the interval with the previous scan's velocity; when that scan had none,
   // this scan's velocity for the whole interval.
   const bool previous = last_velocity_ && last_velocity_->time == last_time_;
-  const Eigen::Matrix3d r_prev = previous ? last_velocity_->rotation : r_pred;
-  const EgoVelocity& first = previous ? last_velocity_->estimate : velocity;
-  MotionPrior prior;
-  prior.origin = last_pose_.translation() + r_prev * first.velocity * half;
-  prior.body_offset = velocity.velocity * half;
-  const Eigen::Matrix3d covariance =
-      half * half *
-          (r_prev * first.covariance * r_prev.transpose() +
-           r_pred * velocity.covariance * r_pred.transpose()) +
-      params_.doppler_model_sigma_m * params_.doppler_model_sigma_m * Eigen::Matrix3d::Identity();
-  // L = C^-1 for covariance = C C^T, so that L^T L = covariance^-1.
-  const Eigen::Matrix3d c = covariance.llt().matrixL();
-  prior.sqrt_information = c.inverse();
-  if (!prior.sqrt_information.allFinite()) return std::nullopt;
-  return prior;
+  return doppler_displacement_prior(
+      last_pose_.translation(), previous ? last_velocity_->estimate : velocity,
+      previous ? last_velocity_->rotation : predicted.linear(), velocity, predicted.linear(),
+      time - last_time_, params_.doppler_model_sigma_m);
 }
 
 std::size_t RadarOdometry::add_keyframe(const PreparedCloud& scan,
@@ -279,10 +296,8 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
   }
   if (params_.rotation_prior && frames_ >= 2) {
     // Before the second scan there is no turn rate to predict from.
-    const double dt = time - last_time_;
-    const double sigma = 0.5 * params_.angular_acceleration_radps2 * dt * dt;
-    priors.rotation = RotationPrior{Eigen::Quaterniond(predicted.linear()).normalized(),
-                                    Eigen::Matrix3d::Identity() / sigma};
+    priors.rotation = constant_turn_prior(predicted.linear(), time - last_time_,
+                                          params_.angular_acceleration_radps2);
   }
   frame.T_world_sensor = predicted;
 

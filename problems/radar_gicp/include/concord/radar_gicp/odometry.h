@@ -112,6 +112,26 @@ struct AlignmentPriors {
   std::optional<RotationPrior> rotation;
 };
 
+// The odometry's motion model, one piece at a time, so that benchmarks can hold each against the
+// ground truth (benchmarks/prior_calibration.cpp).
+//
+// Constant velocity: the motion from `previous` (at previous_time) to `last` (at last_time),
+// scaled to the interval from last_time to `time` (rotation angle and translation alike) and
+// applied after `last`.
+Eigen::Isometry3d extrapolate_motion(const Eigen::Isometry3d& previous, double previous_time,
+                                     const Eigen::Isometry3d& last, double last_time, double time);
+// The Doppler displacement over an interval of `dt` seconds ending at this scan: the trapezoid of
+// `first` (the previous scan's ego-velocity, its sensor's world rotation `r_first`; when that scan
+// had none, pass this scan's for both) and `current` (this scan's, with the predicted rotation
+// `r_current`), from `last_position`. Covariance: (dt/2)^2 times the two velocities' covariances
+// rotated into the world, plus model_sigma_m^2 per axis. nullopt when it is not positive definite.
+std::optional<MotionPrior> doppler_displacement_prior(
+    const Eigen::Vector3d& last_position, const EgoVelocity& first, const Eigen::Matrix3d& r_first,
+    const EgoVelocity& current, const Eigen::Matrix3d& r_current, double dt, double model_sigma_m);
+// The constant-turn prediction as a prior: per-axis spread angular_acceleration * dt^2 / 2.
+RotationPrior constant_turn_prior(const Eigen::Matrix3d& predicted_rotation, double dt,
+                                  double angular_acceleration_radps2);
+
 // The registration step, swappable: concord's align() by default; baselines such as PCL's GICP
 // plug in here and run on the same filtered scans and the same submap.
 class ScanAligner {
