@@ -82,28 +82,24 @@ int main(int argc, char** argv) {
   int seeds = 5, keyframes = 10, step = 3;
   double gate = 1.0;
   std::vector<std::pair<std::string, std::string>> sets;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--seeds") {
-      seeds = std::atoi(v.c_str());
-    } else if (a == "--keyframes") {
-      keyframes = std::atoi(v.c_str());
-    } else if (a == "--keyframe-step") {
-      step = std::atoi(v.c_str());
-    } else if (a == "--gate") {
-      gate = std::atof(v.c_str());
-    } else if (a == "--set") {
-      if (!bench::add_override(v, sets)) return 2;
-    } else {
-      std::fprintf(stderr, "error: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
+  const bool parsed =
+      bench::parse_options(argc, argv, [&](const std::string& a, const std::string& v) {
+        if (a == "--seeds") {
+          seeds = std::atoi(v.c_str());
+        } else if (a == "--keyframes") {
+          keyframes = std::atoi(v.c_str());
+        } else if (a == "--keyframe-step") {
+          step = std::atoi(v.c_str());
+        } else if (a == "--gate") {
+          gate = std::atof(v.c_str());
+        } else if (a == "--set") {
+          if (!bench::add_override(v, sets)) return bench::Option::kRejected;
+        } else {
+          return bench::Option::kUnknown;
+        }
+        return bench::Option::kTaken;
+      });
+  if (!parsed) return 2;
   if (seeds < 1 || keyframes < 1 || step < 1 || !(gate > 0.0)) {
     std::fprintf(stderr, "error: --seeds, --keyframes, --keyframe-step and --gate must be > 0\n");
     return 2;

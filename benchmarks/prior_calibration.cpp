@@ -159,30 +159,26 @@ int main(int argc, char** argv) {
   std::string sequence_dir, estimate_path;
   radar_gicp::OdometryParams odometry;
   std::vector<std::pair<std::string, std::string>> sets;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const std::string v = argv[++i];
-    if (a == "--seeds") {
-      seeds = std::atoi(v.c_str());
-    } else if (a == "--sequence") {
-      sequence_dir = v;
-    } else if (a == "--estimate") {
-      estimate_path = v;
-    } else if (a == "--doppler-model-sigma") {
-      odometry.doppler_model_sigma_m = std::atof(v.c_str());
-    } else if (a == "--angular-acceleration") {
-      odometry.angular_acceleration_radps2 = std::atof(v.c_str());
-    } else if (a == "--set") {
-      if (!bench::add_override(v, sets)) return 2;
-    } else {
-      std::fprintf(stderr, "error: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
+  const bool parsed =
+      bench::parse_options(argc, argv, [&](const std::string& a, const std::string& v) {
+        if (a == "--seeds") {
+          seeds = std::atoi(v.c_str());
+        } else if (a == "--sequence") {
+          sequence_dir = v;
+        } else if (a == "--estimate") {
+          estimate_path = v;
+        } else if (a == "--doppler-model-sigma") {
+          odometry.doppler_model_sigma_m = std::atof(v.c_str());
+        } else if (a == "--angular-acceleration") {
+          odometry.angular_acceleration_radps2 = std::atof(v.c_str());
+        } else if (a == "--set") {
+          if (!bench::add_override(v, sets)) return bench::Option::kRejected;
+        } else {
+          return bench::Option::kUnknown;
+        }
+        return bench::Option::kTaken;
+      });
+  if (!parsed) return 2;
   if (seeds < 1 || !(odometry.doppler_model_sigma_m > 0.0) ||
       !(odometry.angular_acceleration_radps2 > 0.0)) {
     std::fprintf(stderr,

@@ -27,6 +27,26 @@ inline bool add_override(const std::string& name_value,
   return true;
 }
 
+// What an option handler of parse_options reports.
+enum class Option { kTaken, kUnknown, kRejected };  // kRejected: the handler printed why
+
+// Arguments that are all "--name value" pairs: handle(name, value) for each in order. False, after
+// printing why, when an option has no value or is unknown, or when the handler rejected it.
+template <typename Handle>
+bool parse_options(int argc, char** argv, const Handle& handle) {
+  for (int i = 1; i < argc; i += 2) {
+    const std::string name = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "error: %s needs a value\n", name.c_str());
+      return false;
+    }
+    const Option taken = handle(name, std::string(argv[i + 1]));
+    if (taken == Option::kUnknown) std::fprintf(stderr, "error: unknown option %s\n", name.c_str());
+    if (taken != Option::kTaken) return false;
+  }
+  return true;
+}
+
 // simulate_open_pit after the `--set name=value` overrides; on failure prints the error and
 // returns the exit code (2: a bad override, 1: the simulation failed) in *exit_code.
 inline Result<sim::SimulatedSequence> simulate_with_overrides(

@@ -52,8 +52,10 @@ struct OdometryParams {
   // the ego-velocities of this and the previous scan, integrated over the frame interval,
   // become a prior on the translation (GicpParams::motion_prior) and the prediction.
   bool doppler_prior = false;
-  double doppler_model_sigma_m = 0.02;  // per-frame error of the trapezoid integration and of
-                                        // velocity biases (2.5% of a 0.8 m step at 8 m/s, 10 Hz)
+  // Per-frame error of the trapezoid integration and of velocity biases (2.5% of a 0.8 m step at
+  // 8 m/s, 10 Hz). The simulator's, which has no velocity biases, measures 6-7 mm
+  // (benchmarks/prior_calibration.cpp; docs/results.md session 22 on why the default stays).
+  double doppler_model_sigma_m = 0.02;
   // Rotation prior (off in the paper configuration): the constant-angular-velocity prediction
   // of the rotation joins the Ceres problem with a per-axis spread of
   // angular_acceleration * dt^2 / 2 over the frame interval dt (how far an unforeseen angular
