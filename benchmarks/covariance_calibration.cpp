@@ -13,7 +13,7 @@
 // covariances right, larger when neighbouring matches share their errors.
 //
 //   build/bin/covariance_calibration [--seeds N] [--keyframes N] [--keyframe-step K]
-//                                    [--gate M] [--set sim.name=value ...]
+//                                    [--gate M] [--set name=value ...]
 //
 // Submap: N scans K frames apart up to the scan before the source (odometry: 10 keyframes 2 m
 // apart, about 3 frames at the simulator's speed), moved by the ground truth. One row per in-plane

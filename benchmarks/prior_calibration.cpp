@@ -24,14 +24,16 @@
 //
 //   build/bin/prior_calibration [--seeds N | --sequence DIR [--estimate TUM]]
 //                               [--doppler-model-sigma M] [--angular-acceleration A]
-//                               [--set sim.name=value ...]
+//                               [--set name=value ...]
 //
 // Defaults are odometry's (OdometryParams); the scan filter is the default one. Simulated drives:
-// seeds 1..N of the default scene after the --set overrides.
+// seeds 1..N of the default scene after the --set overrides (simulator parameters, `concord
+// simulate --list`).
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,10 @@ struct TermCalibration {
     sum_variance += covariance.diagonal();
   }
   void print(const char* name, const char* unit, double scale) const {
+    if (samples == 0) {
+      std::printf("| %s | 0 | - | - | - | - | - | %s |\n", name, unit);
+      return;
+    }
     const double n = static_cast<double>(samples);
     const Eigen::Vector3d mean = sum_error / n * scale;
     const Eigen::Vector3d rms = (sum_error2 / n).cwiseSqrt() * scale;
@@ -212,6 +218,13 @@ int main(int argc, char** argv) {
                      read->size(), seq->size());
         return 1;
       }
+      for (std::size_t k = 0; k < read->size(); ++k) {
+        if (std::abs((*read)[k].time - seq->times()[k]) > 1e-6) {
+          std::fprintf(stderr, "error: %s: pose %zu is at t = %.6f but scan %zu at t = %.6f\n",
+                       estimate_path.c_str(), k, (*read)[k].time, k, seq->times()[k]);
+          return 1;
+        }
+      }
       estimate = std::move(*read);
     }
     const Status st = calibrate(
@@ -243,10 +256,10 @@ int main(int argc, char** argv) {
       "z "
       "| RMS sigma x / y / z | unit |\n|---|---|---|---|---|---|---|---|\n");
   calibrations.displacement.print("Doppler displacement", "m", 1.0);
-  calibrations.turn.print("constant turn", "deg", 180.0 / 3.14159265358979323846);
+  calibrations.turn.print("constant turn", "deg", 180.0 / std::numbers::pi);
   if (calibrations.turn_estimated.samples > 0) {
     calibrations.turn_estimated.print("constant turn from the estimate", "deg",
-                                      180.0 / 3.14159265358979323846);
+                                      180.0 / std::numbers::pi);
   }
   return 0;
 }

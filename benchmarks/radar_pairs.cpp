@@ -5,7 +5,7 @@
 //
 //   build/bin/radar_pairs [--seeds N] [--frames-apart K] [--strategies S1,S2,...] [--stages]
 //                         [--repeat R] [--association-sigma S] [--target-scans N]
-//                         [--guess-noise M,DEG] [--set sim.name=value ...]
+//                         [--guess-noise M,DEG] [--set name=value ...]
 //
 // --repeat R registers every pair R times and keeps each stage's fastest run (the result is the
 // same every time: registration is deterministic), which takes most of a shared machine's noise
