@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   double gate = 1.0;
   std::vector<std::pair<std::string, std::string>> sets;
   const bool parsed =
-      bench::parse_options(argc, argv, [&](const std::string& a, const std::string& v) {
+      bench::parse_options(argc, argv, sets, [&](const std::string& a, const std::string& v) {
         if (a == "--seeds") {
           seeds = std::atoi(v.c_str());
         } else if (a == "--keyframes") {
@@ -92,12 +92,10 @@ int main(int argc, char** argv) {
           step = std::atoi(v.c_str());
         } else if (a == "--gate") {
           gate = std::atof(v.c_str());
-        } else if (a == "--set") {
-          if (!bench::add_override(v, sets)) return bench::Option::kRejected;
         } else {
-          return bench::Option::kUnknown;
+          return false;
         }
-        return bench::Option::kTaken;
+        return true;
       });
   if (!parsed) return 2;
   if (seeds < 1 || keyframes < 1 || step < 1 || !(gate > 0.0)) {

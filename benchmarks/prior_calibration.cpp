@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   radar_gicp::OdometryParams odometry;
   std::vector<std::pair<std::string, std::string>> sets;
   const bool parsed =
-      bench::parse_options(argc, argv, [&](const std::string& a, const std::string& v) {
+      bench::parse_options(argc, argv, sets, [&](const std::string& a, const std::string& v) {
         if (a == "--seeds") {
           seeds = std::atoi(v.c_str());
         } else if (a == "--sequence") {
@@ -177,12 +177,10 @@ int main(int argc, char** argv) {
           odometry.doppler_model_sigma_m = std::atof(v.c_str());
         } else if (a == "--angular-acceleration") {
           odometry.angular_acceleration_radps2 = std::atof(v.c_str());
-        } else if (a == "--set") {
-          if (!bench::add_override(v, sets)) return bench::Option::kRejected;
         } else {
-          return bench::Option::kUnknown;
+          return false;
         }
-        return bench::Option::kTaken;
+        return true;
       });
   if (!parsed) return 2;
   if (seeds < 1 || !(odometry.doppler_model_sigma_m > 0.0) ||
@@ -208,22 +206,10 @@ int main(int argc, char** argv) {
     }
     std::optional<io::Trajectory> estimate;
     if (!estimate_path.empty()) {
-      Result<io::Trajectory> read = io::read_tum(estimate_path);
+      Result<io::Trajectory> read = io::read_scan_poses(estimate_path, seq->times());
       if (!read.ok()) {
         std::fprintf(stderr, "error: %s\n", read.status().message().c_str());
         return 1;
-      }
-      if (read->size() != seq->size()) {
-        std::fprintf(stderr, "error: %s has %zu poses for %zu scans\n", estimate_path.c_str(),
-                     read->size(), seq->size());
-        return 1;
-      }
-      for (std::size_t k = 0; k < read->size(); ++k) {
-        if (std::abs((*read)[k].time - seq->times()[k]) > 1e-6) {
-          std::fprintf(stderr, "error: %s: pose %zu is at t = %.6f but scan %zu at t = %.6f\n",
-                       estimate_path.c_str(), k, (*read)[k].time, k, seq->times()[k]);
-          return 1;
-        }
       }
       estimate = std::move(*read);
     }
@@ -252,9 +238,8 @@ int main(int argc, char** argv) {
   std::printf("%zu scans, %zu without an ego-velocity\n\n", calibrations.scans,
               calibrations.no_velocity);
   std::printf(
-      "| term | samples | mean NEES (3) | > 7.81 (5%%) | mean error x / y / z | RMS error x / y / "
-      "z "
-      "| RMS sigma x / y / z | unit |\n|---|---|---|---|---|---|---|---|\n");
+      "| term | samples | mean NEES (3) | > 7.81 (5%%) | mean error x / y / z "
+      "| RMS error x / y / z | RMS sigma x / y / z | unit |\n|---|---|---|---|---|---|---|---|\n");
   calibrations.displacement.print("Doppler displacement", "m", 1.0);
   calibrations.turn.print("constant turn", "deg", 180.0 / std::numbers::pi);
   if (calibrations.turn_estimated.samples > 0) {

@@ -27,22 +27,25 @@ inline bool add_override(const std::string& name_value,
   return true;
 }
 
-// What an option handler of parse_options reports.
-enum class Option { kTaken, kUnknown, kRejected };  // kRejected: the handler printed why
-
-// Arguments that are all "--name value" pairs: handle(name, value) for each in order. False, after
-// printing why, when an option has no value or is unknown, or when the handler rejected it.
+// Arguments that are all "--name value" pairs: `--set name=value` goes to `sets` (add_override),
+// every other pair to handle(name, value), which returns false for a name it does not know. False,
+// after printing why, when an option has no value, is unknown, or a --set has no '='.
 template <typename Handle>
-bool parse_options(int argc, char** argv, const Handle& handle) {
+bool parse_options(int argc, char** argv, std::vector<std::pair<std::string, std::string>>& sets,
+                   const Handle& handle) {
   for (int i = 1; i < argc; i += 2) {
     const std::string name = argv[i];
     if (i + 1 >= argc) {
       std::fprintf(stderr, "error: %s needs a value\n", name.c_str());
       return false;
     }
-    const Option taken = handle(name, std::string(argv[i + 1]));
-    if (taken == Option::kUnknown) std::fprintf(stderr, "error: unknown option %s\n", name.c_str());
-    if (taken != Option::kTaken) return false;
+    const std::string value = argv[i + 1];
+    if (name == "--set") {
+      if (!add_override(value, sets)) return false;
+    } else if (!handle(name, value)) {
+      std::fprintf(stderr, "error: unknown option %s\n", name.c_str());
+      return false;
+    }
   }
   return true;
 }

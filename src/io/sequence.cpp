@@ -43,10 +43,14 @@ std::string format(double v) {
 
 std::string_view to_string(DetectionLabel label) {
   switch (label) {
-    case DetectionLabel::kStatic: return "static";
-    case DetectionLabel::kGhost: return "ghost";
-    case DetectionLabel::kClutter: return "clutter";
-    case DetectionLabel::kDynamic: return "dynamic";
+    case DetectionLabel::kStatic:
+      return "static";
+    case DetectionLabel::kGhost:
+      return "ghost";
+    case DetectionLabel::kClutter:
+      return "clutter";
+    case DetectionLabel::kDynamic:
+      return "dynamic";
   }
   return "static";
 }
@@ -90,14 +94,13 @@ Result<SequenceMeta> parse_sequence_meta(const std::string& text, const std::str
   Result<std::map<std::string, FlatYamlValue>> flat = parse_flat_yaml(text, name);
   if (!flat.ok()) return flat.status();
   SequenceMeta meta;
-  std::map<std::string, double*> numbers{
-      {"sensor.rate_hz", &meta.rate_hz},
-      {"sensor.sigma_range_m", &meta.sigma_range_m},
-      {"sensor.sigma_azimuth_deg", &meta.sigma_azimuth_deg},
-      {"sensor.sigma_elevation_deg", &meta.sigma_elevation_deg},
-      {"sensor.max_range_m", &meta.max_range_m},
-      {"sensor.fov_azimuth_deg", &meta.fov_azimuth_deg},
-      {"sensor.fov_elevation_deg", &meta.fov_elevation_deg}};
+  std::map<std::string, double*> numbers{{"sensor.rate_hz", &meta.rate_hz},
+                                         {"sensor.sigma_range_m", &meta.sigma_range_m},
+                                         {"sensor.sigma_azimuth_deg", &meta.sigma_azimuth_deg},
+                                         {"sensor.sigma_elevation_deg", &meta.sigma_elevation_deg},
+                                         {"sensor.max_range_m", &meta.max_range_m},
+                                         {"sensor.fov_azimuth_deg", &meta.fov_azimuth_deg},
+                                         {"sensor.fov_elevation_deg", &meta.fov_elevation_deg}};
   std::map<std::string, std::string*> strings{{"sensor.type", &meta.sensor_type},
                                               {"scans.format", &meta.scan_format}};
   for (const auto& [key, value] : *flat) {
@@ -179,6 +182,23 @@ std::string scan_file_name(std::size_t index, const std::string& format) {
   return std::string(buffer) + format;
 }
 
+Result<Trajectory> read_scan_poses(const std::string& path, const std::vector<double>& times) {
+  Result<Trajectory> poses = read_tum(path);
+  if (!poses.ok()) return poses.status();
+  if (poses->size() != times.size()) {
+    return invalid_input(path + ": " + std::to_string(poses->size()) + " poses for " +
+                         std::to_string(times.size()) + " scans");
+  }
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (std::abs((*poses)[i].time - times[i]) > 1e-6) {
+      return invalid_input(path + ": pose " + std::to_string(i) +
+                           " at t = " + format((*poses)[i].time) + " but scan " +
+                           std::to_string(i) + " is at t = " + format(times[i]));
+    }
+  }
+  return poses;
+}
+
 Result<Sequence> Sequence::open(const std::string& directory) {
   if (!fs::is_directory(directory)) return io_error(directory + ": not a sequence folder");
   Sequence seq;
@@ -199,19 +219,8 @@ Result<Sequence> Sequence::open(const std::string& directory) {
   }
   const fs::path gt = dir / "groundtruth.txt";
   if (fs::exists(gt)) {
-    Result<Trajectory> poses = read_tum(gt.string());
+    Result<Trajectory> poses = read_scan_poses(gt.string(), seq.times_);
     if (!poses.ok()) return poses.status();
-    if (poses->size() != seq.size()) {
-      return invalid_input(gt.string() + ": " + std::to_string(poses->size()) +
-                           " poses for " + std::to_string(seq.size()) + " scans");
-    }
-    for (std::size_t i = 0; i < seq.size(); ++i) {
-      if (std::abs((*poses)[i].time - seq.times_[i]) > 1e-6) {
-        return invalid_input(gt.string() + ": pose " + std::to_string(i) + " at t = " +
-                             format((*poses)[i].time) + " but scan " + std::to_string(i) +
-                             " is at t = " + format(seq.times_[i]));
-      }
-    }
     seq.groundtruth_ = std::move(*poses);
   }
   const fs::path labels = dir / "labels";
@@ -248,10 +257,14 @@ Result<std::vector<DetectionLabel>> Sequence::load_labels(std::size_t index) con
     ++number;
     const std::string word = trim(line);
     if (word.empty()) continue;
-    if (word == "static") out.push_back(DetectionLabel::kStatic);
-    else if (word == "ghost") out.push_back(DetectionLabel::kGhost);
-    else if (word == "clutter") out.push_back(DetectionLabel::kClutter);
-    else if (word == "dynamic") out.push_back(DetectionLabel::kDynamic);
+    if (word == "static")
+      out.push_back(DetectionLabel::kStatic);
+    else if (word == "ghost")
+      out.push_back(DetectionLabel::kGhost);
+    else if (word == "clutter")
+      out.push_back(DetectionLabel::kClutter);
+    else if (word == "dynamic")
+      out.push_back(DetectionLabel::kDynamic);
     else {
       return invalid_input(path + ":" + std::to_string(number) + ": unknown label '" + word +
                            "' (valid: static, ghost, clutter, dynamic)");
@@ -265,8 +278,8 @@ Status write_sequence(const std::string& directory, const SequenceMeta& meta,
                       const Trajectory& groundtruth,
                       const std::vector<std::vector<DetectionLabel>>& labels) {
   if (times.size() != scans.size()) {
-    return invalid_argument("write_sequence: " + std::to_string(times.size()) +
-                            " timestamps for " + std::to_string(scans.size()) + " scans");
+    return invalid_argument("write_sequence: " + std::to_string(times.size()) + " timestamps for " +
+                            std::to_string(scans.size()) + " scans");
   }
   if (!groundtruth.empty() && groundtruth.size() != scans.size()) {
     return invalid_argument("write_sequence: ground truth must have one pose per scan");

@@ -68,6 +68,10 @@ class Sequence {
   bool has_labels_ = false;
 };
 
+// A TUM file with one pose at each of the scan `times` (a sequence's groundtruth.txt, or an
+// odometry trajectory of it); errors name the file and the first pose that disagrees.
+Result<Trajectory> read_scan_poses(const std::string& path, const std::vector<double>& times);
+
 // Writes a whole sequence folder (creating it); `labels` and `groundtruth` may be empty.
 Status write_sequence(const std::string& directory, const SequenceMeta& meta,
                       const std::vector<double>& times, const std::vector<PointCloud>& scans,
