@@ -42,6 +42,7 @@ target_link_libraries(concord_io PUBLIC concord_core)
 # concord::eval — trajectory metrics (RPE, ATE) as the KITTI devkit and evo define them.
 concord_add_library(eval ${PROJECT_SOURCE_DIR}/include
   eval/trajectory_metrics.cpp
+  eval/rejection_by_label.cpp
 )
 target_link_libraries(concord_eval PUBLIC concord_core concord_io)
 

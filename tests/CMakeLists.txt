@@ -69,7 +69,7 @@ target_link_libraries(pcl_oracle_tests PRIVATE concord_io pcl_common pcl_io)
 concord_test_executable(sim_tests sim/test_simulator.cpp)
 target_link_libraries(sim_tests PRIVATE concord_sim)
 
-concord_test_executable(eval_tests eval/test_trajectory_metrics.cpp)
+concord_test_executable(eval_tests eval/test_trajectory_metrics.cpp eval/test_rejection_by_label.cpp)
 target_link_libraries(eval_tests PRIVATE concord_eval)
 
 concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp

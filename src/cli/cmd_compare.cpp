@@ -46,6 +46,7 @@ struct StrategySummary {
   Stat path_m;  // distance travelled by the estimate: a sanity check without ground truth
   std::size_t failed_scans = 0;
   bool has_metrics = false;
+  std::optional<eval::RejectionByLabel> by_label;  // summed over the seeds; labelled sequences
 };
 
 StrategySummary summarise(const std::string& name, const std::vector<const Cell*>& cells,
@@ -58,6 +59,10 @@ StrategySummary summarise(const std::string& name, const std::vector<const Cell*
     path.push_back(eval::path_length_m(c->result->odometry.trajectory));
     inlier.push_back(c->result->odometry.mean_inlier_ratio());
     s.failed_scans += c->result->odometry.failed_frames;
+    if (const auto& tally = c->result->odometry.by_label_total) {
+      if (!s.by_label) s.by_label.emplace();
+      *s.by_label += *tally;
+    }
     if (!c->result->rpe.empty()) ate.push_back(c->result->ate_rmse_m);
   }
   s.ms = stat(ms);
@@ -109,6 +114,36 @@ std::string percent_change(double value, double reference) {
   if (std::isnan(value) || std::isnan(reference) || reference <= 0.0) return "-";
   const double change = 100.0 * (value - reference) / reference;
   return (change > 0 ? "+" : "") + fixed(change, 1) + "%";
+}
+
+std::string share_text(double share) {
+  return std::isnan(share) ? "-" : fixed(100.0 * share, 1) + "%";
+}
+
+// How each strategy treated each kind of detection, where the sequence has labels.
+std::string by_label_table(const std::vector<StrategySummary>& summaries, bool repeated) {
+  Table table({"strategy", "outliers in matches", "outliers in kept", "static kept", "ghost kept",
+               "clutter kept", "dynamic kept"});
+  for (const StrategySummary& s : summaries) {
+    if (!s.by_label) {
+      table.add_row({s.name, "-", "-", "-", "-", "-", "-"});
+      continue;
+    }
+    const eval::RejectionByLabel& t = *s.by_label;
+    std::vector<std::string> row{s.name, share_text(t.outlier_share_matched()),
+                                 share_text(t.outlier_share_kept())};
+    for (const io::DetectionLabel label : eval::RejectionByLabel::kAllLabels) {
+      row.push_back(share_text(t.kept_share(label)));
+    }
+    table.add_row(row);
+  }
+  return std::string(
+             "Against the labels: of the matches handed to each strategy (last ICP "
+             "iteration, every scan") +
+         (repeated ? " and seed" : "") +
+         "), the share on outliers (ghost, clutter, dynamic),\nthe share on outliers of those it "
+         "kept, and per label the share it kept (none and M-estimators keep all: they weigh)\n" +
+         table.to_string();
 }
 
 int run_compare(const CompareArgs& args) {
@@ -267,6 +302,7 @@ int run_compare(const CompareArgs& args) {
     j["inlier_ratio"] = s.inlier.mean;
     j["failed_scans"] = s.failed_scans;
     j["path_length_m"] = s.path_m.mean;
+    if (s.by_label) j["labels"] = by_label_to_json(*s.by_label);
     j["folder"] = folder_name(s.name);
     list.push_back(std::move(j));
   }
@@ -393,6 +429,10 @@ int run_compare(const CompareArgs& args) {
     std::cout << "RPE = translational RMSE (m) over segments of that length; * = best in column\n";
   }
   std::cout << table.to_string();
+  if (std::any_of(summaries.begin(), summaries.end(),
+                  [](const StrategySummary& s) { return s.by_label.has_value(); })) {
+    std::cout << "\n" << by_label_table(summaries, repeated);
+  }
   if (doppler) std::cout << doppler_reference_line(*doppler, reference.size()) << "\n";
   std::cout << "wrote " << (out / "summary.json").string() << ", " << (out / "summary.csv").string()
             << "\nplots:";

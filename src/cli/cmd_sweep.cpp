@@ -49,14 +49,21 @@ std::optional<std::string> read_text(const std::string& path) {
   return text.str();
 }
 
-// Reads a saved cell into `cell`; false when the file is missing or not one this sweep wrote.
-bool load_cell(const std::string& path, std::size_t lengths, SweepCell& cell) {
+// Reads a saved cell into `cell`; false when the file is missing or not one this sweep wrote
+// (other lengths, or the CSV columns of another concord version: the cell is run again).
+bool load_cell(const std::string& path, const std::vector<double>& lengths, SweepCell& cell) {
   const std::optional<std::string> text = read_text(path);
   if (!text) return false;
   const std::optional<io::Json> json = io::Json::parse(*text);
   if (!json || !json->find("csv") || !json->find("rpe_trans_rmse_m")) return false;
   const io::Json::Array& rpe = json->find("rpe_trans_rmse_m")->as_array();
-  if (rpe.size() != lengths) return false;
+  if (rpe.size() != lengths.size()) return false;
+  const std::string header = metric_csv_header(lengths);
+  const std::string& fields = json->find("csv")->as_string();
+  if (std::count(fields.begin(), fields.end(), ',') !=
+      std::count(header.begin(), header.end(), ',')) {
+    return false;
+  }
   cell.rpe_trans.clear();
   for (const io::Json& v : rpe) cell.rpe_trans.push_back(v.is_number() ? v.as_number() : NAN);
   cell.csv_fields = json->find("csv")->as_string();
@@ -170,7 +177,7 @@ int run_sweep(const SweepArgs& args) {
         c.strategy = k;
         c.id = settings[s].file_id() + "__" + folder_name(strategies[k]) +
                (seeds[r] ? "__seed" + seed_text(r) : "");
-        resumed += load_cell((cell_dir / (c.id + ".json")).string(), args.lengths.size(), c);
+        resumed += load_cell((cell_dir / (c.id + ".json")).string(), args.lengths, c);
         cells.push_back(std::move(c));
       }
     }

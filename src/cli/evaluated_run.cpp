@@ -96,7 +96,12 @@ std::string metric_csv_header(const std::vector<double>& lengths) {
     const std::string L = format_length(l);
     out += ",rpe" + L + "_trans_rmse_m,rpe" + L + "_trans_pct,rpe" + L + "_rot_deg_per_m";
   }
-  return out + ",ate_rmse_m,ms_per_scan,inlier_ratio,failed_scans";
+  out += ",ate_rmse_m,ms_per_scan,inlier_ratio,failed_scans";
+  for (const io::DetectionLabel label : eval::RejectionByLabel::kAllLabels) {
+    const std::string name(io::to_string(label));
+    out += "," + name + "_matched," + name + "_kept";
+  }
+  return out;
 }
 
 std::string metric_csv_fields(const EvaluatedRun& run, const std::vector<double>& lengths) {
@@ -116,6 +121,11 @@ std::string metric_csv_fields(const EvaluatedRun& run, const std::vector<double>
   field(format_number(run.odometry.ms_per_scan()));
   field(format_number(run.odometry.mean_inlier_ratio()));
   field(std::to_string(run.odometry.failed_frames));
+  const std::optional<eval::RejectionByLabel>& tally = run.odometry.by_label_total;
+  for (const io::DetectionLabel label : eval::RejectionByLabel::kAllLabels) {
+    field(tally ? std::to_string(tally->matched_of(label)) : "");
+    field(tally ? std::to_string(tally->kept_of(label)) : "");
+  }
   return out;
 }
 

@@ -67,8 +67,9 @@ std::string folder_name(const std::string& strategy);
 std::string csv_escape(const std::string& text);
 
 // The metric columns of summary.csv / sweep.csv: per length trans RMSE, trans %, rot deg/m,
-// then ATE, ms/scan, inlier ratio, failed scans. Fields start with a comma; missing metrics are
-// empty fields.
+// then ATE, ms/scan, inlier ratio, failed scans, and per label (static, ghost, clutter,
+// dynamic) the matches handed to the strategy and those it kept, summed over the scans. Fields
+// start with a comma; missing metrics (no ground truth, no labels) are empty fields.
 std::string metric_csv_header(const std::vector<double>& lengths);
 std::string metric_csv_fields(const EvaluatedRun& run, const std::vector<double>& lengths);
 

@@ -32,4 +32,15 @@ Result<TrajectoryMetrics> evaluate_trajectory(const io::Trajectory& gt, const io
   return TrajectoryMetrics{std::move(*rpe), ate->rmse_m};
 }
 
+io::Json by_label_to_json(const eval::RejectionByLabel& tally) {
+  io::Json out = io::Json::object();
+  for (const io::DetectionLabel label : eval::RejectionByLabel::kAllLabels) {
+    io::Json j = io::Json::object();
+    j["matched"] = tally.matched_of(label);
+    j["kept"] = tally.kept_of(label);
+    out[std::string(io::to_string(label))] = std::move(j);
+  }
+  return out;
+}
+
 }  // namespace concord::cli

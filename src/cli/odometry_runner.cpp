@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "metrics_json.h"
 #include "pcl_gicp_baseline.h"
 #include "table.h"
 
@@ -13,16 +14,28 @@ namespace {
 
 bool is_special(const std::string& name) { return name == "pcl-gicp" || name == "oracle"; }
 
-// The static-labelled detections of one scan.
-Result<PointCloud> static_only(const PointCloud& scan,
-                               const std::vector<io::DetectionLabel>& labels, std::size_t index) {
-  if (labels.size() != scan.size()) {
-    return invalid_input("scan " + std::to_string(index) + " has " + std::to_string(scan.size()) +
-                         " detections but " + std::to_string(labels.size()) + " labels");
-  }
+// The static-labelled detections of one scan (one label per detection: load_sequence_source
+// checks), and their indices in it.
+struct StaticDetections {
+  PointCloud cloud;
+  std::vector<std::size_t> scan_index;
+};
+StaticDetections static_only(const PointCloud& scan,
+                             const std::vector<io::DetectionLabel>& labels) {
+  StaticDetections out;
   std::vector<bool> keep(scan.size());
-  for (std::size_t i = 0; i < scan.size(); ++i) keep[i] = labels[i] == io::DetectionLabel::kStatic;
-  return scan.selected(keep);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    keep[i] = labels[i] == io::DetectionLabel::kStatic;
+    if (keep[i]) out.scan_index.push_back(i);
+  }
+  out.cloud = scan.selected(keep);
+  return out;
+}
+
+// Re-indexes a trace of a subset of the scan (`scan_index`: each subset point's index in it).
+void to_scan_indices(std::vector<std::size_t>& detections,
+                     const std::vector<std::size_t>& scan_index) {
+  for (std::size_t& d : detections) d = scan_index[d];
 }
 
 }  // namespace
@@ -91,19 +104,33 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
 
   OdometryRun run;
   run.strategy = strategy;
+  const bool labelled = !sequence.labels.empty();
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     if (cancel && cancel->load()) return Status(StatusCode::kCancelled, "interrupted");
-    Result<PointCloud> oracle_scan = PointCloud{};
-    if (strategy == "oracle") {
-      oracle_scan = static_only(sequence.scans[i], sequence.labels[i], i);
-      if (!oracle_scan.ok()) return oracle_scan.status();
-    }
-    const PointCloud& scan = strategy == "oracle" ? *oracle_scan : sequence.scans[i];
+    StaticDetections oracle_scan;
+    if (strategy == "oracle") oracle_scan = static_only(sequence.scans[i], sequence.labels[i]);
+    const PointCloud& scan = strategy == "oracle" ? oracle_scan.cloud : sequence.scans[i];
     Result<radar_gicp::OdometryFrame> frame = odometry->process(scan, sequence.times[i]);
     if (!frame.ok()) {
       return Status(frame.status().code(),
                     sequence.name + " scan " + std::to_string(i) + ": " + frame.status().message());
     }
+    std::optional<eval::RejectionByLabel> by_label;
+    if (labelled && frame->trace) {
+      radar_gicp::OdometryFrame::DetectionTrace& trace = *frame->trace;
+      if (strategy == "oracle") {
+        to_scan_indices(trace.matched, oracle_scan.scan_index);
+        to_scan_indices(trace.kept, oracle_scan.scan_index);
+      }
+      by_label.emplace();
+      if (Status s = by_label->add(trace.matched, trace.kept, sequence.labels[i]); !s.ok()) {
+        return Status(s.code(), sequence.name + " scan " + std::to_string(i) + ": " + s.message());
+      }
+      if (!run.by_label_total) run.by_label_total.emplace();
+      *run.by_label_total += *by_label;
+    }
+    frame->trace.reset();  // counted; a run keeps every frame, so not the indices too
+    run.by_label.push_back(by_label);
     if (!frame->status.ok() && frame->status.code() != StatusCode::kNotConverged) {
       ++run.failed_frames;
     }
@@ -145,6 +172,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
   out["degenerate_scans"] = run.degenerate_frames;
   out["clique_time_limit_scans"] = run.clique_time_limit_frames;
   out["inlier_ratio"] = run.mean_inlier_ratio();
+  if (run.by_label_total) out["labels"] = by_label_to_json(*run.by_label_total);
   io::Json frames = io::Json::array();
   for (std::size_t i = 0; i < run.frames.size(); ++i) {
     const radar_gicp::OdometryFrame& f = run.frames[i];
@@ -158,6 +186,8 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["correspondences"] = f.correspondences;
     j["inliers"] = f.inliers;
     if (f.prediction_gated > 0) j["prediction_gated"] = f.prediction_gated;
+    if (i < run.by_label.size() && run.by_label[i])
+      j["labels"] = by_label_to_json(*run.by_label[i]);
     j["iterations"] = f.iterations;
     if (f.clique_time_limits_hit > 0) j["clique_time_limits_hit"] = f.clique_time_limits_hit;
     j["degenerate"] = f.degenerate;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "concord/eval/rejection_by_label.h"
 #include "concord/io/json.h"
 #include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
@@ -27,7 +28,11 @@ struct OdometryRun {
   std::size_t failed_frames = 0;  // registration failed, prediction kept
   std::size_t degenerate_frames = 0;
   std::size_t clique_time_limit_frames = 0;  // frames where a clique search hit its time limit
-  double mean_inlier_ratio() const;          // inliers / correspondences, registered frames
+  // Labelled sequences: per frame, how the strategy treated each kind of detection (unset where
+  // the frame's matches could not be traced to detections: OdometryFrame::trace), and the sum.
+  std::vector<std::optional<eval::RejectionByLabel>> by_label;
+  std::optional<eval::RejectionByLabel> by_label_total;
+  double mean_inlier_ratio() const;  // inliers / correspondences, registered frames
   double ms_per_scan() const;
 };
 

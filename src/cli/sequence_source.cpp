@@ -43,6 +43,11 @@ Result<LoadedSequence> load_sequence_source(
     if (sequence->has_labels()) {
       Result<std::vector<io::DetectionLabel>> labels = sequence->load_labels(i);
       if (!labels.ok()) return labels.status();
+      if (labels->size() != out.scans.back().size()) {
+        return invalid_input(text + "/labels/" + io::scan_file_name(i, "txt") + ": " +
+                             std::to_string(labels->size()) + " labels for the " +
+                             std::to_string(out.scans.back().size()) + " detections of its scan");
+      }
       out.labels.push_back(std::move(*labels));
     }
     if (progress) progress(i + 1, sequence->size());

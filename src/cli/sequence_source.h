@@ -19,7 +19,8 @@ struct LoadedSequence {
   std::vector<double> times;
   std::vector<PointCloud> scans;
   std::optional<io::Trajectory> groundtruth;
-  std::vector<std::vector<io::DetectionLabel>> labels;  // empty, or one list per scan
+  // Empty, or one list per scan with one label per detection.
+  std::vector<std::vector<io::DetectionLabel>> labels;
   std::size_t size() const { return scans.size(); }
   radar::RadarNoise noise() const;
 };

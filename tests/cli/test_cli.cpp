@@ -5,12 +5,15 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <utility>
@@ -771,6 +774,41 @@ TEST(Cli, CompareWritesTablesAndPlotsIndependentOfJobs) {
   const io::Json& first = field(j, "strategies").as_array()[0];
   EXPECT_EQ(field(first, "name").as_string(), "none");
   EXPECT_TRUE(field(field(first, "rpe"), "10").contains("trans_rmse_m"));
+  // Against the labels: plain GICP and the M-estimator keep every match they are handed, the
+  // oracle is handed static detections only, PCM keeps a subset; and plain GICP's matches
+  // summed over the labels are the matches its stats.json counts scan by scan.
+  EXPECT_NE(one.out.find("Against the labels"), std::string::npos);
+  std::map<std::string, std::size_t> matched_sum, kept_sum;
+  for (const io::Json& strategy : field(j, "strategies").as_array()) {
+    const std::string name = field(strategy, "name").as_string();
+    const io::Json& labels = field(strategy, "labels");
+    for (const char* label : {"static", "ghost", "clutter", "dynamic"}) {
+      const auto matched =
+          static_cast<std::size_t>(field(field(labels, label), "matched").as_number());
+      const auto kept = static_cast<std::size_t>(field(field(labels, label), "kept").as_number());
+      EXPECT_LE(kept, matched) << name << " " << label;
+      if (name == "none" || name == "mest:tukey") {
+        EXPECT_EQ(kept, matched) << name << " " << label;
+      }
+      if (name == "oracle" && std::string(label) != "static") {
+        EXPECT_EQ(matched, 0u) << label;
+      }
+      matched_sum[name] += matched;
+      kept_sum[name] += kept;
+    }
+  }
+  EXPECT_GT(matched_sum["oracle"], 0u);
+  EXPECT_LT(kept_sum["pcm:euclidean:greedy"], matched_sum["pcm:euclidean:greedy"]);
+  std::size_t correspondences = 0;
+  const std::optional<io::Json> stats =
+      io::Json::parse(read_text(dir / "one" / "none" / "stats.json"));
+  ASSERT_TRUE(stats.has_value());
+  for (const io::Json& frame : field(*stats, "frames").as_array()) {
+    correspondences += static_cast<std::size_t>(field(frame, "correspondences").as_number());
+  }
+  EXPECT_EQ(matched_sum["none"], correspondences);
+  EXPECT_NE(read_text(dir / "one" / "summary.csv").find(",static_matched,static_kept,"),
+            std::string::npos);
   // summary.json on disk parses; summary.csv has a header and one row per strategy.
   EXPECT_TRUE(io::Json::parse(read_text(dir / "one" / "summary.json")).has_value());
   EXPECT_EQ(count(read_text(dir / "one" / "summary.csv"), "\n"), 5u);
@@ -806,6 +844,16 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
   EXPECT_EQ(r.out.find("RPE"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "none" / "trajectory.tum"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "rpe.svg"));
+  // A label file with a line fewer than its scan's detections is named.
+  const std::filesystem::path label_file = dir / "seq" / "labels" / "000003.txt";
+  std::string labels = read_text(label_file);
+  labels.erase(0, labels.find('\n') + 1);
+  std::ofstream(label_file, std::ios::trunc) << labels;
+  const CliRun short_labels = run_cli("compare --sequence " + (dir / "seq").string() +
+                                      " --strategies none --out " + (dir / "out3").string());
+  EXPECT_EQ(short_labels.code, 1);
+  expect_one_line_error(short_labels, "labels/000003.txt: ");
+  expect_one_line_error(short_labels, " labels for the ");
   // The oracle needs labels; this folder still has them, so it is accepted.
   std::filesystem::remove_all(dir / "seq" / "labels");
   const CliRun oracle = run_cli("compare --sequence " + (dir / "seq").string() +
@@ -815,18 +863,23 @@ TEST(Cli, CompareWithoutGroundTruthOmitsMetrics) {
   std::filesystem::remove_all(dir);
 }
 
-// The metric columns of a sweep.csv row that do not depend on timing: everything but
-// ms_per_scan (second to last but two).
+// The columns of a sweep.csv row that do not depend on timing: everything but ms_per_scan
+// (found by the header's name).
 std::vector<std::string> csv_rows_without_timing(const std::string& csv) {
   std::vector<std::string> rows;
   std::istringstream lines(csv);
   std::string line;
+  std::optional<std::size_t> timing;
   while (std::getline(lines, line)) {
     std::vector<std::string> fields;
     std::istringstream in(line);
     std::string f;
     while (std::getline(in, f, ',')) fields.push_back(f);
-    if (fields.size() > 3) fields.erase(fields.end() - 3);
+    if (!timing) {
+      timing = static_cast<std::size_t>(std::find(fields.begin(), fields.end(), "ms_per_scan") -
+                                        fields.begin());
+    }
+    if (*timing < fields.size()) fields.erase(fields.begin() + static_cast<long>(*timing));
     std::string joined;
     for (const std::string& x : fields) joined += x + ",";
     rows.push_back(joined);

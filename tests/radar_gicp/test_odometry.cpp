@@ -449,6 +449,10 @@ TEST(ScanFilter, CropsRangeAndFieldOfView) {
   }
   EXPECT_EQ(filtered->cloud.size(), expected);
   EXPECT_EQ(expected, 1u * 3u * 3u);  // range 10; azimuth -30, 0, 45; elevation -5, 0, 12
+  ASSERT_EQ(filtered->scan_index.size(), filtered->cloud.size());
+  for (std::size_t k = 0; k < filtered->cloud.size(); ++k) {
+    EXPECT_EQ(filtered->cloud.points[k], scan.points[filtered->scan_index[k]]);
+  }
   params.max_azimuth_deg = 0.0;
   EXPECT_FALSE(filter_scan(scan, params).ok());
   params.max_azimuth_deg = 180.0;
@@ -592,6 +596,63 @@ TEST(RadarOdometry, CleanMapLeavesTheRejectedDetectionsOut) {
     if (clean) {
       EXPECT_GT(cleaned, keyframes / 2);
     }
+  }
+}
+
+// A frame's trace names detections of the raw scan, not points of the filtered cloud: with a
+// 10 m range crop (which drops a good share of every scan before registration), every traced
+// detection is at least 10 m out, the trace holds as many matches and inliers as the frame
+// counts, kept within matched; plain GICP keeps every match. A voxel grid leaves no trace.
+TEST(RadarOdometry, TracesTheMatchedAndKeptDetectionsOfTheRawScan) {
+  sim::SimParams p;
+  p.frames = 12;
+  const Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
+  ASSERT_TRUE(seq.ok());
+  OdometryParams params = odometry_params(*seq);
+  params.filter.min_range_m = 10.0;
+  for (const std::string strategy : {"none", "pcm:mahalanobis:exact"}) {
+    params.gicp.strategy = *RejectionStrategy::parse(strategy);
+    Result<RadarOdometry> odometry =
+        RadarOdometry::create(params, seq->groundtruth.front().T_world_sensor);
+    ASSERT_TRUE(odometry.ok());
+    std::size_t near = 0, raw = 0, traced_frames = 0;
+    for (std::size_t i = 0; i < seq->scans.size(); ++i) {
+      const PointCloud& scan = seq->scans[i];
+      for (const Eigen::Vector3d& q : scan.points) near += q.norm() < 10.0;
+      raw += scan.size();
+      const Result<OdometryFrame> frame = odometry->process(scan, seq->times[i]);
+      ASSERT_TRUE(frame.ok());
+      if (i == 0) {
+        EXPECT_FALSE(frame->trace.has_value());  // the first scan starts the map
+        continue;
+      }
+      ASSERT_TRUE(frame->trace.has_value()) << strategy << " scan " << i;
+      ++traced_frames;
+      const OdometryFrame::DetectionTrace& trace = *frame->trace;
+      EXPECT_EQ(trace.matched.size(), frame->correspondences);
+      EXPECT_EQ(trace.kept.size(), frame->inliers);
+      EXPECT_TRUE(std::is_sorted(trace.matched.begin(), trace.matched.end()));
+      EXPECT_TRUE(std::includes(trace.matched.begin(), trace.matched.end(), trace.kept.begin(),
+                                trace.kept.end()));
+      if (strategy == "none") {
+        EXPECT_EQ(trace.kept, trace.matched);
+      }
+      for (const std::size_t d : trace.matched) {
+        ASSERT_LT(d, scan.size());
+        EXPECT_GE(scan.points[d].norm(), 10.0) << strategy << " scan " << i << " detection " << d;
+      }
+    }
+    EXPECT_EQ(traced_frames, seq->scans.size() - 1);
+    EXPECT_GT(near, raw / 10);  // the crop drops enough for a filtered index to be wrong
+  }
+  params.filter.voxel_m = 0.5;
+  Result<RadarOdometry> odometry =
+      RadarOdometry::create(params, seq->groundtruth.front().T_world_sensor);
+  ASSERT_TRUE(odometry.ok());
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Result<OdometryFrame> frame = odometry->process(seq->scans[i], seq->times[i]);
+    ASSERT_TRUE(frame.ok());
+    EXPECT_FALSE(frame->trace.has_value());
   }
 }
 

@@ -458,6 +458,8 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
     }
     result.timings.association_s += since(association_start);
     result.correspondences = matches.size();
+    result.matched.clear();
+    for (const Match& m : matches) result.matched.push_back(m.source);
     if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
       std::string message = std::to_string(matches.size()) + " matches within ";
       message += format_number(params.max_correspondence_distance_m);

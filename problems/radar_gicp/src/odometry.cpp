@@ -1,5 +1,6 @@
 #include "concord/radar_gicp/odometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -41,6 +42,19 @@ class GicpAligner final : public ScanAligner {
   GicpParams params_;
   const PreparedCloud* target_ = nullptr;
 };
+
+// The registration's matched and kept source points as detections of the raw scan.
+OdometryFrame::DetectionTrace trace_detections(const GicpResult& aligned,
+                                               const std::vector<std::size_t>& scan_index) {
+  const auto to_scan = [&](const std::vector<std::size_t>& points) {
+    std::vector<std::size_t> out;
+    out.reserve(points.size());
+    for (const std::size_t p : points) out.push_back(scan_index[p]);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  return {to_scan(aligned.matched), to_scan(aligned.inliers)};
+}
 
 }  // namespace
 
@@ -149,6 +163,11 @@ Result<FilteredScan> filter_scan(const PointCloud& scan, const ScanFilterParams&
     }
   }
   out.cloud = geometry::voxel_downsample(scan.selected(keep), params.voxel_m);
+  if (!(params.voxel_m > 0.0)) {
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (keep[i]) out.scan_index.push_back(i);
+    }
+  }
   return out;
 }
 
@@ -314,6 +333,9 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     frame.correspondences = aligned.correspondences;
     frame.prediction_gated = aligned.prediction_gated;
     frame.inliers = aligned.inliers.size();
+    if (!filtered->scan_index.empty() && aligned.matched.size() == aligned.correspondences) {
+      frame.trace = trace_detections(aligned, filtered->scan_index);
+    }
     frame.iterations = aligned.iterations;
     frame.clique_time_limits_hit = aligned.clique_time_limits_hit;
     frame.degenerate = aligned.degenerate;

@@ -90,7 +90,9 @@ GicpResult run(Gicp& gicp, std::size_t source_size, std::size_t target_size,
   result.timings.solve_s = result.timings.total_s;
   // Counted after the clock stops: reporting is not part of PCL's registration time.
   if (result.status.code() != StatusCode::kDiverged) {
+    // PCL's GICP uses every match within its distance gate: all matched, all kept.
     result.inliers = gicp.gated_sources(aligned);
+    result.matched = result.inliers;
     result.correspondences = result.inliers.size();
   }
   return result;

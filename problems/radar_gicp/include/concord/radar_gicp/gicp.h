@@ -157,8 +157,9 @@ struct GicpResult {
   // in the clique; GNC: weight below 0.5); empty for none and M-estimators, which reject nothing.
   std::vector<std::size_t> rejected;
   // Matches handed to the rejection strategy in the last iteration: within the distance gate
-  // and, when on, the prediction gate.
+  // and, when on, the prediction gate; `matched` holds their source indices, ascending.
   std::size_t correspondences = 0;
+  std::vector<std::size_t> matched;
   std::size_t prediction_gated = 0;  // matches the prediction gate held back, last iteration
   int iterations = 0;
   // ICP iterations whose clique search stopped at clique_time_limit_s (the best clique found

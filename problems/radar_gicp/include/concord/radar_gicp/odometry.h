@@ -92,6 +92,15 @@ struct OdometryFrame {
   std::optional<Eigen::Matrix<double, 6, 1>> sigma;
   bool keyframe = false;
   std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
+  // Which detections of the raw scan (indices into the scan given to process()) the last ICP
+  // iteration matched and handed to the strategy, and which of those it kept, both ascending:
+  // what a labelled sequence scores the rejection by. Unset when the registration did not run or
+  // did not report its matches, and when the voxel grid merged detections (a merged point is
+  // no single detection).
+  struct DetectionTrace {
+    std::vector<std::size_t> matched, kept;
+  };
+  std::optional<DetectionTrace> trace;
   GicpTimings timings;
   double seconds = 0.0;  // everything for this scan, filtering included
 };
@@ -100,6 +109,9 @@ struct OdometryFrame {
 struct FilteredScan {
   PointCloud cloud;
   std::optional<EgoVelocity> ego_velocity;
+  // For each point of `cloud`, the index of the scan detection it is; empty when the voxel grid
+  // merged detections.
+  std::vector<std::size_t> scan_index;
 };
 // The ego-velocity is estimated when params.remove_moving or `estimate_velocity` asks for it,
 // gated around `prediction` when one is given (EgoVelocityParams::max_acceleration_mps2).
