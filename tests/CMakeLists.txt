@@ -73,8 +73,11 @@ concord_test_executable(eval_tests eval/test_trajectory_metrics.cpp eval/test_re
 target_link_libraries(eval_tests PRIVATE concord_eval)
 
 concord_test_executable(radar_gicp_tests radar_gicp/test_gicp_factor.cpp radar_gicp/test_gicp.cpp
-                        radar_gicp/test_odometry.cpp radar_gicp/test_simulated_pairs.cpp)
+                        radar_gicp/test_odometry.cpp radar_gicp/test_simulated_pairs.cpp
+                        radar_gicp/test_prediction_gate.cpp)
 target_link_libraries(radar_gicp_tests PRIVATE concord_radar_gicp concord_pcl_gicp concord_sim concord_io concord_eval)
+# The prediction and body gates are internal to align(); their test reads them directly.
+target_include_directories(radar_gicp_tests PRIVATE ${PROJECT_SOURCE_DIR}/problems/radar_gicp/src)
 target_compile_definitions(radar_gicp_tests PRIVATE
   CONCORD_TEST_PLUGIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(radar_gicp_tests concord_pcl_gicp_plugin)

@@ -4,6 +4,7 @@ concord_add_library(radar_gicp ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/gicp_factor.cpp
   src/registration_cost.cpp
   src/gicp.cpp
+  src/prediction_gate.cpp
   src/ego_velocity.cpp
   src/odometry.cpp
   src/pcl_gicp_params.cpp

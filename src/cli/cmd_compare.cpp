@@ -423,6 +423,7 @@ int run_compare(const CompareArgs& args) {
             << (params->doppler_prior ? " + Doppler prior" : "")
             << (params->rotation_prior ? " + rotation prior" : "")
             << (params->gicp.prediction_gate ? " + prediction gate" : "")
+            << (params->gicp.body_gate ? " + body gate" : "")
             << (params->filter.remove_moving ? " + moving removal" : "")
             << (params->clean_map ? " + clean map" : "") << "\n";
   if (has_groundtruth) {

@@ -29,6 +29,13 @@ void add_odometry_options(CLI::App& command, OdometryOptions& o) {
       .add_option("--prediction-gate-chi2", p.gicp.prediction_gate_chi2,
                   "Prediction gate: chi2(3) bound on a match's residual at the prediction")
       ->capture_default_str();
+  command.add_flag("--body-gate", p.gicp.body_gate,
+                   "With the prediction gate: hold back whole bodies of matches (source points "
+                   "linked within --body-gate-radius) whose mean residual is off the prediction");
+  command
+      .add_option("--body-gate-radius", p.gicp.body_gate_radius_m,
+                  "Body gate: link source points of matches at most this far apart (m)")
+      ->capture_default_str();
   command.add_flag("--clean-map", p.clean_map,
                    "Leave the detections the strategy rejected out of the submap keyframes");
   command.add_flag("!--pcm-fresh-clique", p.gicp.pcm_warm_start,
@@ -107,6 +114,8 @@ io::Json odometry_settings_json(const radar_gicp::OdometryParams& p) {
   if (p.rotation_prior) settings["angular_acceleration_radps2"] = p.angular_acceleration_radps2;
   settings["prediction_gate"] = p.gicp.prediction_gate;
   if (p.gicp.prediction_gate) settings["prediction_gate_chi2"] = p.gicp.prediction_gate_chi2;
+  settings["body_gate"] = p.gicp.body_gate;
+  if (p.gicp.body_gate) settings["body_gate_radius_m"] = p.gicp.body_gate_radius_m;
   settings["remove_moving"] = p.filter.remove_moving;
   settings["clean_map"] = p.clean_map;
   settings["pcm_warm_start"] = p.gicp.pcm_warm_start;

@@ -186,6 +186,7 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["correspondences"] = f.correspondences;
     j["inliers"] = f.inliers;
     if (f.prediction_gated > 0) j["prediction_gated"] = f.prediction_gated;
+    if (f.body_gated > 0) j["body_gated"] = f.body_gated;
     if (i < run.by_label.size() && run.by_label[i])
       j["labels"] = by_label_to_json(*run.by_label[i]);
     j["iterations"] = f.iterations;

@@ -47,6 +47,13 @@ const std::vector<OdometryKey>& odometry_keys() {
          p.gicp.prediction_gate = v != 0.0;
          if (v != 0.0) p.gicp.prediction_gate_chi2 = v;
        }},
+      {"gicp.body_gate",
+       "link radius (m) of the body gate, 0 = off (--body-gate-radius; needs the prediction gate)",
+       false,
+       [](P& p, double v) {
+         p.gicp.body_gate = v != 0.0;
+         if (v != 0.0) p.gicp.body_gate_radius_m = v;
+       }},
       {"odometry.clean_map", "1: keyframes leave out rejected detections (--clean-map)", true,
        [](P& p, double v) { p.clean_map = v != 0.0; }},
       {"pcm.warm_start", "1: keep the last ICP iteration's clique on ties (0: --pcm-fresh-clique)",

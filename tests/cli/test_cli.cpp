@@ -518,6 +518,31 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
       (dir / "gate").string() + " --json");
   ASSERT_EQ(gate.code, 0) << gate.err;
   EXPECT_LT(field(parse_json_line(gate.out), "ate_rmse_m").as_number(), 2.0);
+  // And the body gate, on a drive with eight trucks: fewer of their matches reach the strategy
+  // than with the prediction gate alone, the static ones nearly all; what it held back is in
+  // stats.json.
+  std::map<std::string, io::Json> by_gate;
+  for (const std::string extra : {"", " --body-gate"}) {
+    const std::string out = (dir / (extra.empty() ? "trucks" : "trucks_body")).string();
+    const CliRun run = run_cli(
+        "odometry --sequence 'sim:open_pit?frames=120&radar.trucks=8' --strategy none "
+        "--doppler-prior --rotation-prior --prediction-gate" +
+        extra + " --out " + out + " --json");
+    ASSERT_EQ(run.code, 0) << run.err;
+    const std::optional<io::Json> stats = io::Json::parse(read_text(out + "/stats.json"));
+    ASSERT_TRUE(stats.has_value());
+    by_gate[extra] = *stats;
+  }
+  const auto matched = [&](const std::string& extra, const char* label) {
+    return field(field(field(by_gate[extra], "labels"), label), "matched").as_number();
+  };
+  EXPECT_LT(matched(" --body-gate", "dynamic"), 0.75 * matched("", "dynamic"));  // 53% measured
+  EXPECT_GT(matched(" --body-gate", "static"), 0.99 * matched("", "static"));
+  double body_gated = 0.0;
+  for (const io::Json& frame : field(by_gate[" --body-gate"], "frames").as_array()) {
+    if (frame.contains("body_gated")) body_gated += field(frame, "body_gated").as_number();
+  }
+  EXPECT_GT(body_gated, 0.0);
 
   CliRun bad = run_cli(
       "odometry --sequence 'sim:open_pit?frames=5' --rotation-prior --angular-acceleration 0 "
@@ -543,6 +568,18 @@ TEST(Cli, OdometryOnAShortSimulatedDrive) {
       (dir / "gate1").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "prediction_gate_chi2");
+  bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --rotation-prior --body-gate "
+      "--out " +
+      (dir / "body0").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "body_gate needs prediction_gate");
+  bad = run_cli(
+      "odometry --sequence 'sim:open_pit?frames=5' --doppler-prior --rotation-prior "
+      "--prediction-gate --body-gate --body-gate-radius 0 --out " +
+      (dir / "body1").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "body_gate_radius_m must be > 0");
   bad = run_cli("odometry --sequence 'sim:open_pit?frames=5' --surface-scale -1 --out " +
                 (dir / "surface").string());
   EXPECT_EQ(bad.code, 1);

@@ -419,6 +419,71 @@ TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
   EXPECT_NE(status.message().find("rotation_prior"), std::string::npos);
 }
 
+// What passes the prediction gate of the truck above, its sides and top moving within their own
+// planes, is still 0.6 m off the prediction as a whole: the body gate holds those matches back
+// too, and the estimate lands closer still (plain GICP: 12 cm -> 1.5 cm; PCM 5.6 -> 4.1 cm). On
+// the scene without a mover it holds back nothing.
+TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
+  const Result<PreparedCloud> target =
+      prepare_cloud(corridor_with_truck(1, Eigen::Isometry3d::Identity(), 6.0), {});
+  const Result<PreparedCloud> source = prepare_cloud(corridor_with_truck(2, truth, 6.6), {});
+  ASSERT_TRUE(target.ok() && source.ok());
+  GicpParams params;
+  params.motion_prior = MotionPrior{Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Vector3d(0.4, 0.0, 0.0),
+                                    Eigen::Matrix3d::Identity() / 0.02};
+  params.rotation_prior =
+      RotationPrior{Eigen::Quaterniond::Identity(), Eigen::Matrix3d::Identity() / 0.01};
+  params.prediction_gate = true;
+  const auto error_m = [&](const GicpResult& r) {
+    return (r.T_target_source.translation() - truth.translation()).norm();
+  };
+  for (const char* strategy : {"none", "pcm:mahalanobis:exact"}) {
+    SCOPED_TRACE(strategy);
+    params.strategy = *RejectionStrategy::parse(strategy);
+    params.body_gate = false;
+    const GicpResult gated = align(*source, *target, truth, params);
+    params.body_gate = true;
+    const GicpResult bodies = align(*source, *target, truth, params);
+    ASSERT_TRUE(gated.status.ok()) << gated.status.message();
+    ASSERT_TRUE(bodies.status.ok()) << bodies.status.message();  // converged: held back for good
+    EXPECT_EQ(gated.body_gated, 0u);
+    EXPECT_GT(bodies.body_gated, 500u);  // of the truck's 900 points
+    std::size_t truck_kept = 0;
+    for (const std::size_t i : bodies.inliers) truck_kept += i >= 600 ? 1 : 0;
+    EXPECT_LT(truck_kept, 20u);
+    EXPECT_LT(error_m(bodies), 0.8 * error_m(gated));
+    if (std::string(strategy) == "none") {
+      EXPECT_LT(error_m(bodies), 0.2 * error_m(gated));
+    }
+  }
+
+  const Result<PreparedCloud> static_source = [&] {
+    PointCloud c;
+    for (const Eigen::Vector3d& p : corridor(2).points) c.points.push_back(truth.inverse() * p);
+    return prepare_cloud(c, {});
+  }();
+  const Result<PreparedCloud> static_target = prepare_cloud(corridor(1), {});
+  ASSERT_TRUE(static_source.ok() && static_target.ok());
+  params.strategy = RejectionStrategy{};
+  params.body_gate = false;
+  const GicpResult gated = align(*static_source, *static_target, truth, params);
+  params.body_gate = true;
+  const GicpResult bodies = align(*static_source, *static_target, truth, params);
+  ASSERT_TRUE(gated.status.ok() && bodies.status.ok());
+  EXPECT_EQ(bodies.body_gated, 0u);
+  EXPECT_TRUE(bodies.T_target_source.matrix() == gated.T_target_source.matrix());
+
+  params.body_gate_radius_m = 0.0;
+  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  params.body_gate_radius_m = 2.0;
+  params.prediction_gate = false;  // the body gate tests what the prediction gate admits
+  const GicpResult alone = align(*source, *target, truth, params);
+  EXPECT_EQ(alone.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(alone.status.message().find("prediction_gate"), std::string::npos);
+}
+
 // Range and field-of-view crop: detections placed at known range, azimuth and elevation.
 TEST(ScanFilter, CropsRangeAndFieldOfView) {
   PointCloud scan;
@@ -626,7 +691,9 @@ TEST(RadarOdometry, TracesTheMatchedAndKeptDetectionsOfTheRawScan) {
         EXPECT_FALSE(frame->trace.has_value());  // the first scan starts the map
         continue;
       }
-      ASSERT_TRUE(frame->trace.has_value()) << strategy << " scan " << i;
+      const bool accepted = frame->status.ok() || frame->status.code() == StatusCode::kNotConverged;
+      ASSERT_EQ(frame->trace.has_value(), accepted) << strategy << " scan " << i;
+      if (!accepted) continue;
       ++traced_frames;
       const OdometryFrame::DetectionTrace& trace = *frame->trace;
       EXPECT_EQ(trace.matched.size(), frame->correspondences);
@@ -642,7 +709,7 @@ TEST(RadarOdometry, TracesTheMatchedAndKeptDetectionsOfTheRawScan) {
         EXPECT_GE(scan.points[d].norm(), 10.0) << strategy << " scan " << i << " detection " << d;
       }
     }
-    EXPECT_EQ(traced_frames, seq->scans.size() - 1);
+    EXPECT_GT(traced_frames, seq->scans.size() / 2);
     EXPECT_GT(near, raw / 10);  // the crop drops enough for a filtered index to be wrong
   }
   params.filter.voxel_m = 0.5;

@@ -16,6 +16,7 @@
 #include "concord/solvers/ceres_loss.h"
 #include "concord/solvers/gnc.h"
 #include "concord/solvers/pcm.h"
+#include "prediction_gate.h"
 
 namespace concord::radar_gicp {
 namespace {
@@ -24,10 +25,6 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
-
-struct Match {
-  std::size_t source, target;
-};
 
 // The Doppler motion prior as a Ceres residual on (q, t), differentiated automatically.
 struct MotionPriorCost {
@@ -63,50 +60,6 @@ struct RotationPriorCost {
     return true;
   }
   RotationPrior prior_;
-};
-
-// GicpParams::prediction_gate: where the priors put each source point in the target frame and
-// how uncertain that is. With R = R_p exp(theta) (theta ~ N(0, S_theta), the rotation prior) and
-// t = origin + R b + n (n ~ N(0, S_n), the motion prior), a source point p lands at
-// R (p + b) + origin + n ~ R_p (p + b) + origin + n - R_p [p + b]x theta, so its predicted
-// position is R_p (p + b) + origin with covariance S_n + R_p [p + b]x S_theta [p + b]x^T R_p^T,
-// plus R_p C_p R_p^T for the point's own GICP covariance C_p.
-class PredictionGate {
- public:
-  // The covariances are the priors' own: S_n of the translation, S_theta of the rotation.
-  PredictionGate(const PreparedCloud& source, const MotionPrior& translation,
-                 const Eigen::Matrix3d& translation_cov, const RotationPrior& rotation,
-                 const Eigen::Matrix3d& rotation_cov, double chi2)
-      : chi2_(chi2) {
-    const Eigen::Matrix3d r = rotation.rotation.normalized().toRotationMatrix();
-    position_.reserve(source.size());
-    covariance_.reserve(source.size());
-    for (std::size_t i = 0; i < source.size(); ++i) {
-      const Eigen::Vector3d arm = source.points[i] + translation.body_offset;
-      const Eigen::Matrix3d j = r * geometry::skew(arm);
-      position_.push_back(r * arm + translation.origin);
-      covariance_.push_back(r * source.covariances[i] * r.transpose() + translation_cov +
-                            j * rotation_cov * j.transpose());
-    }
-  }
-  // The covariance L^-1 L^-T a prior's square-root information L stands for; unset when L is
-  // singular (an infinite variance has no gate).
-  static std::optional<Eigen::Matrix3d> covariance_of(const Eigen::Matrix3d& sqrt_information) {
-    if (!(std::abs(sqrt_information.determinant()) > 0.0)) return std::nullopt;
-    const Eigen::Matrix3d inverse = sqrt_information.inverse();
-    if (!inverse.allFinite()) return std::nullopt;
-    return Eigen::Matrix3d(inverse * inverse.transpose());
-  }
-  bool admits(const Match& m, const PreparedCloud& target) const {
-    const Eigen::Vector3d e = target.points[m.target] - position_[m.source];
-    const Eigen::LLT<Eigen::Matrix3d> s(covariance_[m.source] + target.covariances[m.target]);
-    return s.info() == Eigen::Success && e.dot(s.solve(e)) <= chi2_;
-  }
-
- private:
-  double chi2_;
-  std::vector<Eigen::Vector3d> position_;
-  std::vector<Eigen::Matrix3d> covariance_;
 };
 
 // Relative eigenvalue below which a Hessian direction counts as unconstrained.
@@ -366,6 +319,14 @@ Status GicpParams::validate() const {
   if (!(prediction_gate_chi2 > 0.0) || !std::isfinite(prediction_gate_chi2)) {
     return invalid_argument("gicp prediction_gate_chi2 must be > 0");
   }
+  if (!(body_gate_radius_m > 0.0) || !std::isfinite(body_gate_radius_m)) {
+    return invalid_argument("gicp body_gate_radius_m must be > 0");
+  }
+  if (body_gate && !prediction_gate) {
+    return invalid_argument(
+        "gicp body_gate needs prediction_gate (it tests bodies of the "
+        "matches that gate admits)");
+  }
   if (strategy.ransac) {
     return invalid_argument("strategy '" + strategy.to_string() +
                             "': RANSAC needs fixed correspondences; radar GICP re-associates "
@@ -432,6 +393,7 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
   // Each source point's nearest target point under the current estimate; the previous
   // iteration's is the hint of PreparedCloud::nearest.
   std::vector<geometry::Neighbor> nearest(source.size(), geometry::Neighbor{UINT32_MAX, 0.0});
+  std::vector<unsigned char> held_as_body(source.size(), 0);  // GicpParams::body_gate
   for (int iteration = 0; iteration < params.max_iterations && !converged; ++iteration) {
     result.iterations = iteration + 1;
     // 1. Associate.
@@ -456,17 +418,36 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
         matches.push_back(m);
       }
     }
+    if (prediction_gate && params.body_gate) {
+      // A source point once held back as part of a moving body stays held back: the set only
+      // grows, so a body on the edge of the bound cannot flip in and out and keep ICP from
+      // converging.
+      std::vector<Match> tested;
+      for (const Match& m : matches) {
+        if (!held_as_body[m.source]) tested.push_back(m);
+      }
+      const std::vector<Match> before = tested;
+      prediction_gate->remove_bodies_off_prediction(tested, source, target,
+                                                    params.body_gate_radius_m);
+      for (std::size_t k = 0, j = 0; k < before.size(); ++k) {
+        if (j < tested.size() && tested[j].source == before[k].source) {
+          ++j;
+        } else {
+          held_as_body[before[k].source] = 1;
+        }
+      }
+      result.body_gated = matches.size() - tested.size();
+      matches = std::move(tested);
+    }
     result.timings.association_s += since(association_start);
     result.correspondences = matches.size();
-    result.matched.clear();
-    for (const Match& m : matches) result.matched.push_back(m.source);
     if (matches.size() < static_cast<std::size_t>(params.min_correspondences)) {
       std::string message = std::to_string(matches.size()) + " matches within ";
       message += format_number(params.max_correspondence_distance_m);
       message += " m";
       if (prediction_gate) {
         message += " and the prediction gate (";
-        message += std::to_string(result.prediction_gated);
+        message += std::to_string(result.prediction_gated + result.body_gated);
         message += " held back)";
       }
       message += " (need ";
@@ -475,6 +456,10 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       result.status = Status(StatusCode::kTooFewCorrespondences, message);
       break;
     }
+    // The matches `kept` and the inliers come from (an iteration that stops here leaves the
+    // last solved iteration's).
+    result.matched.clear();
+    for (const Match& m : matches) result.matched.push_back(m.source);
     // 2. Reject.
     kept = matches;
     gnc_weights.clear();

@@ -332,10 +332,8 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
     frame.status = aligned.status;
     frame.correspondences = aligned.correspondences;
     frame.prediction_gated = aligned.prediction_gated;
+    frame.body_gated = aligned.body_gated;
     frame.inliers = aligned.inliers.size();
-    if (!filtered->scan_index.empty() && aligned.matched.size() == aligned.correspondences) {
-      frame.trace = trace_detections(aligned, filtered->scan_index);
-    }
     frame.iterations = aligned.iterations;
     frame.clique_time_limits_hit = aligned.clique_time_limits_hit;
     frame.degenerate = aligned.degenerate;
@@ -349,6 +347,9 @@ Result<OdometryFrame> RadarOdometry::process(const PointCloud& scan, double time
         frame.sigma = variance.cwiseSqrt();
       }
       if (params_.clean_map) rejected = std::move(aligned.rejected);
+      if (!filtered->scan_index.empty() && aligned.matched.size() == aligned.correspondences) {
+        frame.trace = trace_detections(aligned, filtered->scan_index);
+      }
     }
   }
   if (source.ok()) {

@@ -133,6 +133,19 @@ struct GicpParams {
   // the covariances are right.
   bool prediction_gate = false;
   double prediction_gate_chi2 = 16.27;
+  // Body gate (with the prediction gate; off by default and in the paper configuration): the
+  // matches the prediction gate admits are grouped into bodies, their source points linked by
+  // chains of neighbours at most body_gate_radius_m apart, and a body of three or more matches
+  // whose mean residual at the prediction exceeds prediction_gate_chi2 (under the mean's own
+  // covariance plus the prediction's uncertainty at the body) is held back whole. A mover whose
+  // matches each pass the prediction gate (moving mostly within its own surfaces, or far away
+  // where the points' covariances are wide) is still off the prediction by one common motion,
+  // which the mean of many matches shows. 2 m: twice the spacing of a 1-degree radar's
+  // detections on one object at 50 m (0.9 m), so one object's detections link up, while a gap
+  // of more than 2 m between objects (a vehicle and the bench wall beside the road) keeps them
+  // apart.
+  bool body_gate = false;
+  double body_gate_radius_m = 2.0;
   // Called after every ICP iteration's PCM stage, e.g. to export the graphs for benchmarking
   // clique solvers on them (`concord register --export-graphs`); unset: nothing is called.
   std::function<void(const PcmIterationView&)> pcm_observer;
@@ -157,10 +170,14 @@ struct GicpResult {
   // in the clique; GNC: weight below 0.5); empty for none and M-estimators, which reject nothing.
   std::vector<std::size_t> rejected;
   // Matches handed to the rejection strategy in the last iteration: within the distance gate
-  // and, when on, the prediction gate; `matched` holds their source indices, ascending.
+  // and, when on, the prediction gate.
   std::size_t correspondences = 0;
+  // Their source indices, ascending, in the last iteration that went on to the strategy: the
+  // matches `inliers` were chosen from (when the last iteration stopped for too few matches,
+  // the one before; its count is then not `correspondences`).
   std::vector<std::size_t> matched;
   std::size_t prediction_gated = 0;  // matches the prediction gate held back, last iteration
+  std::size_t body_gated = 0;        // matches the body gate held back, last iteration
   int iterations = 0;
   // ICP iterations whose clique search stopped at clique_time_limit_s (the best clique found
   // was used; a faster or slower machine may then find another).

@@ -82,6 +82,7 @@ struct OdometryFrame {
   std::size_t points = 0;      // after filtering
   std::size_t correspondences = 0, inliers = 0;
   std::size_t prediction_gated = 0;  // GicpResult::prediction_gated
+  std::size_t body_gated = 0;        // GicpResult::body_gated
   std::size_t map_points = 0;        // detections this scan added to the submap (keyframes only)
   int iterations = 0;
   int clique_time_limits_hit = 0;  // GicpResult::clique_time_limits_hit
@@ -94,9 +95,9 @@ struct OdometryFrame {
   std::optional<Eigen::Vector3d> ego_velocity;  // sensor frame, when estimated
   // Which detections of the raw scan (indices into the scan given to process()) the last ICP
   // iteration matched and handed to the strategy, and which of those it kept, both ascending:
-  // what a labelled sequence scores the rejection by. Unset when the registration did not run or
-  // did not report its matches, and when the voxel grid merged detections (a merged point is
-  // no single detection).
+  // what a labelled sequence scores the rejection by. Unset when the registration did not run,
+  // failed (the prediction was kept) or did not report its matches, and when the voxel grid
+  // merged detections (a merged point is no single detection).
   struct DetectionTrace {
     std::vector<std::size_t> matched, kept;
   };
