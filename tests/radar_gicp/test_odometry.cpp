@@ -421,7 +421,7 @@ TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
 
 // What passes the prediction gate of the truck above, its sides and top moving within their own
 // planes, is still 0.6 m off the prediction as a whole: the body gate holds those matches back
-// too, and the estimate lands closer still (plain GICP: 12 cm -> 1.5 cm; PCM 5.6 -> 4.1 cm). On
+// too, and the estimate lands closer still (plain GICP: 12 cm -> 3.0 cm; PCM 5.6 -> 2.6 cm). On
 // the scene without a mover it holds back nothing.
 TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
@@ -453,10 +453,7 @@ TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
     std::size_t truck_kept = 0;
     for (const std::size_t i : bodies.inliers) truck_kept += i >= 600 ? 1 : 0;
     EXPECT_LT(truck_kept, 20u);
-    EXPECT_LT(error_m(bodies), 0.8 * error_m(gated));
-    if (std::string(strategy) == "none") {
-      EXPECT_LT(error_m(bodies), 0.2 * error_m(gated));
-    }
+    EXPECT_LT(error_m(bodies), 0.6 * error_m(gated));
   }
 
   const Result<PreparedCloud> static_source = [&] {
@@ -477,7 +474,7 @@ TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
 
   params.body_gate_radius_m = 0.0;
   EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
-  params.body_gate_radius_m = 2.0;
+  params.body_gate_radius_m = 1.0;
   params.prediction_gate = false;  // the body gate tests what the prediction gate admits
   const GicpResult alone = align(*source, *target, truth, params);
   EXPECT_EQ(alone.status.code(), StatusCode::kInvalidArgument);

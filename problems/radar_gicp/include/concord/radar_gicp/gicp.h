@@ -140,12 +140,14 @@ struct GicpParams {
   // covariance plus the prediction's uncertainty at the body) is held back whole. A mover whose
   // matches each pass the prediction gate (moving mostly within its own surfaces, or far away
   // where the points' covariances are wide) is still off the prediction by one common motion,
-  // which the mean of many matches shows. 2 m: twice the spacing of a 1-degree radar's
-  // detections on one object at 50 m (0.9 m), so one object's detections link up, while a gap
-  // of more than 2 m between objects (a vehicle and the bench wall beside the road) keeps them
-  // apart.
+  // which the mean of many matches shows. A source point held back once stays held back for
+  // the rest of the registration; when every body is off, nothing is (the prediction is then
+  // wrong). 1 m: a 1-degree radar's neighbouring detections on one object are 1 m apart at
+  // 57 m, so one object's detections link up out to there, while a gap of more than 1 m (a
+  // vehicle and the bench wall beside the road, or the ground beyond its wheels) keeps a mover
+  // from merging with static structure (docs/method.md "Body gate"; results.md measures 0.5-3 m).
   bool body_gate = false;
-  double body_gate_radius_m = 2.0;
+  double body_gate_radius_m = 1.0;
   // Called after every ICP iteration's PCM stage, e.g. to export the graphs for benchmarking
   // clique solvers on them (`concord register --export-graphs`); unset: nothing is called.
   std::function<void(const PcmIterationView&)> pcm_observer;
