@@ -187,8 +187,9 @@ io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& seque
     j["inliers"] = f.inliers;
     if (f.prediction_gated > 0) j["prediction_gated"] = f.prediction_gated;
     if (f.body_gated > 0) j["body_gated"] = f.body_gated;
-    if (i < run.by_label.size() && run.by_label[i])
+    if (i < run.by_label.size() && run.by_label[i]) {
       j["labels"] = by_label_to_json(*run.by_label[i]);
+    }
     j["iterations"] = f.iterations;
     if (f.clique_time_limits_hit > 0) j["clique_time_limits_hit"] = f.clique_time_limits_hit;
     j["degenerate"] = f.degenerate;

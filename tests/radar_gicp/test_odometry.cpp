@@ -343,6 +343,38 @@ PointCloud corridor_with_truck(std::uint64_t seed, const Eigen::Isometry3d& sens
   return out;
 }
 
+// The two gate tests' scene: the corridor with the truck seen from two poses 0.8 m apart (the
+// truck 0.6 m further on in the second), the same corridor without it, and the odometry's
+// priors at the truth: 8 m/s over 0.1 s, 2 cm; the rotation 0.01 rad.
+struct TruckScene {
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  Result<PreparedCloud> source = Status(), target = Status();
+  Result<PreparedCloud> static_source = Status(), static_target = Status();
+  GicpParams params;  // the priors only
+  bool ok() const { return source.ok() && target.ok() && static_source.ok() && static_target.ok(); }
+  double error_m(const GicpResult& r) const {
+    return (r.T_target_source.translation() - truth.translation()).norm();
+  }
+};
+TruckScene truck_scene() {
+  TruckScene scene;
+  scene.truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
+  scene.target = prepare_cloud(corridor_with_truck(1, Eigen::Isometry3d::Identity(), 6.0), {});
+  scene.source = prepare_cloud(corridor_with_truck(2, scene.truth, 6.6), {});
+  PointCloud moved;
+  for (const Eigen::Vector3d& p : corridor(2).points) {
+    moved.points.push_back(scene.truth.inverse() * p);
+  }
+  scene.static_source = prepare_cloud(moved, {});
+  scene.static_target = prepare_cloud(corridor(1), {});
+  scene.params.motion_prior =
+      MotionPrior{Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Vector3d(0.4, 0.0, 0.0),
+                  Eigen::Matrix3d::Identity() / 0.02};
+  scene.params.rotation_prior =
+      RotationPrior{Eigen::Quaterniond::Identity(), Eigen::Matrix3d::Identity() / 0.01};
+  return scene;
+}
+
 // A haul truck that outnumbers the static scene drags the registration along with it: its rear
 // and front faces pull the along-track translation, which the corridor's walls leave free, and
 // a maximum clique follows the larger consistent set, the truck. The prediction gate holds back
@@ -351,30 +383,21 @@ PointCloud corridor_with_truck(std::uint64_t seed, const Eigen::Isometry3d& sens
 // them from a static surface, so they pass the gate and still pull a little through GICP's
 // in-plane terms. On the scene without a mover the gate holds back next to nothing.
 TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
-  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
-  truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
-  const Result<PreparedCloud> target =
-      prepare_cloud(corridor_with_truck(1, Eigen::Isometry3d::Identity(), 6.0), {});
-  const Result<PreparedCloud> source = prepare_cloud(corridor_with_truck(2, truth, 6.6), {});
-  ASSERT_TRUE(target.ok() && source.ok());
-  // The odometry's priors at the truth: 8 m/s over 0.1 s, 2 cm; the rotation 0.01 rad.
-  GicpParams params;
-  params.motion_prior = MotionPrior{Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Vector3d(0.4, 0.0, 0.0),
-                                    Eigen::Matrix3d::Identity() / 0.02};
-  params.rotation_prior =
-      RotationPrior{Eigen::Quaterniond::Identity(), Eigen::Matrix3d::Identity() / 0.01};
-  const auto error_m = [&](const GicpResult& r) {
-    return (r.T_target_source.translation() - truth.translation()).norm();
-  };
+  const TruckScene scene = truck_scene();
+  ASSERT_TRUE(scene.ok());
+  const Eigen::Isometry3d& truth = scene.truth;
+  const PreparedCloud &source = *scene.source, &target = *scene.target;
+  GicpParams params = scene.params;
+  const auto error_m = [&](const GicpResult& r) { return scene.error_m(r); };
   for (const char* strategy : {"none", "pcm:mahalanobis:exact"}) {
     SCOPED_TRACE(strategy);
     params.strategy = *RejectionStrategy::parse(strategy);
     params.prediction_gate = false;
-    const GicpResult dragged = align(*source, *target, truth, params);
+    const GicpResult dragged = align(source, target, truth, params);
     EXPECT_GT(error_m(dragged), 0.4);  // nearly all of the truck's 0.6 m
     EXPECT_EQ(dragged.prediction_gated, 0u);
     params.prediction_gate = true;
-    const GicpResult gated = align(*source, *target, truth, params);
+    const GicpResult gated = align(source, target, truth, params);
     ASSERT_TRUE(gated.status.ok()) << gated.status.message();
     EXPECT_LT(error_m(gated), 0.3 * error_m(dragged));
     // Most of the rear and front faces' 360 matches are held back (rear-face points near an
@@ -388,18 +411,12 @@ TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
   }
 
   // Without the truck the gate changes nothing that matters.
-  const Result<PreparedCloud> static_source = [&] {
-    PointCloud c;
-    for (const Eigen::Vector3d& p : corridor(2).points) c.points.push_back(truth.inverse() * p);
-    return prepare_cloud(c, {});
-  }();
-  const Result<PreparedCloud> static_target = prepare_cloud(corridor(1), {});
-  ASSERT_TRUE(static_source.ok() && static_target.ok());
+  const PreparedCloud &static_source = *scene.static_source, &static_target = *scene.static_target;
   params.strategy = RejectionStrategy{};
   params.prediction_gate = false;
-  const GicpResult open = align(*static_source, *static_target, truth, params);
+  const GicpResult open = align(static_source, static_target, truth, params);
   params.prediction_gate = true;
-  const GicpResult gated = align(*static_source, *static_target, truth, params);
+  const GicpResult gated = align(static_source, static_target, truth, params);
   ASSERT_TRUE(open.status.ok() && gated.status.ok());
   EXPECT_LT(gated.prediction_gated, open.correspondences / 50);
   EXPECT_LT((gated.T_target_source.translation() - open.T_target_source.translation()).norm(),
@@ -407,10 +424,10 @@ TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
 
   // Bad settings are errors, never a silent no-op.
   params.prediction_gate_chi2 = 0.0;
-  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(align(source, target, truth, params).status.code(), StatusCode::kInvalidArgument);
   params.prediction_gate_chi2 = 16.27;
   params.rotation_prior->sqrt_information(2, 2) = 0.0;  // no information on the yaw
-  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(align(source, target, truth, params).status.code(), StatusCode::kInvalidArgument);
   OdometryParams odometry;
   odometry.gicp.prediction_gate = true;
   odometry.doppler_prior = true;
@@ -424,28 +441,20 @@ TEST(PredictionGate, HoldsBackAMoverThatOutnumbersTheScene) {
 // too, and the estimate lands closer still (plain GICP: 12 cm -> 3.0 cm; PCM 5.6 -> 2.6 cm). On
 // the scene without a mover it holds back nothing.
 TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
-  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
-  truth.translation() = Eigen::Vector3d(0.8, 0.0, 0.0);
-  const Result<PreparedCloud> target =
-      prepare_cloud(corridor_with_truck(1, Eigen::Isometry3d::Identity(), 6.0), {});
-  const Result<PreparedCloud> source = prepare_cloud(corridor_with_truck(2, truth, 6.6), {});
-  ASSERT_TRUE(target.ok() && source.ok());
-  GicpParams params;
-  params.motion_prior = MotionPrior{Eigen::Vector3d(0.4, 0.0, 0.0), Eigen::Vector3d(0.4, 0.0, 0.0),
-                                    Eigen::Matrix3d::Identity() / 0.02};
-  params.rotation_prior =
-      RotationPrior{Eigen::Quaterniond::Identity(), Eigen::Matrix3d::Identity() / 0.01};
+  const TruckScene scene = truck_scene();
+  ASSERT_TRUE(scene.ok());
+  const Eigen::Isometry3d& truth = scene.truth;
+  const PreparedCloud &source = *scene.source, &target = *scene.target;
+  GicpParams params = scene.params;
   params.prediction_gate = true;
-  const auto error_m = [&](const GicpResult& r) {
-    return (r.T_target_source.translation() - truth.translation()).norm();
-  };
+  const auto error_m = [&](const GicpResult& r) { return scene.error_m(r); };
   for (const char* strategy : {"none", "pcm:mahalanobis:exact"}) {
     SCOPED_TRACE(strategy);
     params.strategy = *RejectionStrategy::parse(strategy);
     params.body_gate = false;
-    const GicpResult gated = align(*source, *target, truth, params);
+    const GicpResult gated = align(source, target, truth, params);
     params.body_gate = true;
-    const GicpResult bodies = align(*source, *target, truth, params);
+    const GicpResult bodies = align(source, target, truth, params);
     ASSERT_TRUE(gated.status.ok()) << gated.status.message();
     ASSERT_TRUE(bodies.status.ok()) << bodies.status.message();  // converged: held back for good
     EXPECT_EQ(gated.body_gated, 0u);
@@ -456,27 +465,21 @@ TEST(BodyGate, HoldsBackTheMoverThePredictionGateLetsThrough) {
     EXPECT_LT(error_m(bodies), 0.6 * error_m(gated));
   }
 
-  const Result<PreparedCloud> static_source = [&] {
-    PointCloud c;
-    for (const Eigen::Vector3d& p : corridor(2).points) c.points.push_back(truth.inverse() * p);
-    return prepare_cloud(c, {});
-  }();
-  const Result<PreparedCloud> static_target = prepare_cloud(corridor(1), {});
-  ASSERT_TRUE(static_source.ok() && static_target.ok());
+  const PreparedCloud &static_source = *scene.static_source, &static_target = *scene.static_target;
   params.strategy = RejectionStrategy{};
   params.body_gate = false;
-  const GicpResult gated = align(*static_source, *static_target, truth, params);
+  const GicpResult gated = align(static_source, static_target, truth, params);
   params.body_gate = true;
-  const GicpResult bodies = align(*static_source, *static_target, truth, params);
+  const GicpResult bodies = align(static_source, static_target, truth, params);
   ASSERT_TRUE(gated.status.ok() && bodies.status.ok());
   EXPECT_EQ(bodies.body_gated, 0u);
   EXPECT_TRUE(bodies.T_target_source.matrix() == gated.T_target_source.matrix());
 
   params.body_gate_radius_m = 0.0;
-  EXPECT_EQ(align(*source, *target, truth, params).status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(align(source, target, truth, params).status.code(), StatusCode::kInvalidArgument);
   params.body_gate_radius_m = 1.0;
   params.prediction_gate = false;  // the body gate tests what the prediction gate admits
-  const GicpResult alone = align(*source, *target, truth, params);
+  const GicpResult alone = align(source, target, truth, params);
   EXPECT_EQ(alone.status.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(alone.status.message().find("prediction_gate"), std::string::npos);
 }

@@ -82,27 +82,23 @@ TEST(PredictionGate, HoldsBackABodyWhoseMeanIsOffThePrediction) {
   };
   for (const double d : {0.12, 0.15}) {
     const PreparedCloud target = shifted(d, 0.0);
-    std::vector<Match> matches = all_matches();
+    const std::vector<Match> matches = all_matches();
     for (const Match& m : matches) EXPECT_TRUE(gate.admits(m, target));  // each alone passes
-    const std::size_t removed = gate.remove_bodies_off_prediction(matches, source, target, 2.0);
+    const std::vector<std::size_t> held = gate.bodies_off_prediction(matches, source, target, 2.0);
     if (d < 0.13) {
-      EXPECT_EQ(removed, 0u);
-      EXPECT_EQ(matches.size(), 32u);
+      EXPECT_TRUE(held.empty());
     } else {
-      EXPECT_EQ(removed, 20u);
-      ASSERT_EQ(matches.size(), 12u);
-      EXPECT_EQ(matches.front().source, 20u);  // the static patch and the pair, in order
-      EXPECT_EQ(matches.back().source, 31u);
+      ASSERT_EQ(held.size(), 20u);  // the mover, in order; the patch and the pair stay
+      for (std::size_t i = 0; i < held.size(); ++i) EXPECT_EQ(held[i], i);
     }
   }
-  std::vector<Match> matches = all_matches();
-  EXPECT_EQ(gate.remove_bodies_off_prediction(matches, source, shifted(0.3, 0.3), 2.0), 0u);
-  EXPECT_EQ(matches.size(), 32u);
+  const std::vector<Match> matches = all_matches();
+  EXPECT_TRUE(gate.bodies_off_prediction(matches, source, shifted(0.3, 0.3), 2.0).empty());
   // The prediction's own uncertainty does not average out: with a 0.2 m translation spread the
   // same 0.15 m body is well within it.
   const PredictionGate loose(source, translation, 0.04 * Eigen::Matrix3d::Identity(), rotation,
                              rotation_cov, 16.27);
-  EXPECT_EQ(loose.remove_bodies_off_prediction(matches, source, shifted(0.15, 0.0), 2.0), 0u);
+  EXPECT_TRUE(loose.bodies_off_prediction(matches, source, shifted(0.15, 0.0), 2.0).empty());
 }
 
 }  // namespace

@@ -422,22 +422,18 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       // A source point once held back as part of a moving body stays held back: the set only
       // grows, so a body on the edge of the bound cannot flip in and out and keep ICP from
       // converging.
-      std::vector<Match> tested;
-      for (const Match& m : matches) {
-        if (!held_as_body[m.source]) tested.push_back(m);
+      const auto unheld = [&held_as_body](std::vector<Match> all) {
+        std::erase_if(all, [&](const Match& m) { return held_as_body[m.source] != 0; });
+        return all;
+      };
+      const std::vector<Match> tested = unheld(matches);
+      for (const std::size_t i : prediction_gate->bodies_off_prediction(
+               tested, source, target, params.body_gate_radius_m)) {
+        held_as_body[i] = 1;
       }
-      const std::vector<Match> before = tested;
-      prediction_gate->remove_bodies_off_prediction(tested, source, target,
-                                                    params.body_gate_radius_m);
-      for (std::size_t k = 0, j = 0; k < before.size(); ++k) {
-        if (j < tested.size() && tested[j].source == before[k].source) {
-          ++j;
-        } else {
-          held_as_body[before[k].source] = 1;
-        }
-      }
-      result.body_gated = matches.size() - tested.size();
-      matches = std::move(tested);
+      const std::size_t before = matches.size();
+      matches = unheld(std::move(matches));
+      result.body_gated = before - matches.size();
     }
     result.timings.association_s += since(association_start);
     result.correspondences = matches.size();
@@ -447,8 +443,13 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
       message += " m";
       if (prediction_gate) {
         message += " and the prediction gate (";
-        message += std::to_string(result.prediction_gated + result.body_gated);
-        message += " held back)";
+        message += std::to_string(result.prediction_gated);
+        message += " held back";
+        if (params.body_gate) {
+          message += ", the body gate ";
+          message += std::to_string(result.body_gated);
+        }
+        message += ")";
       }
       message += " (need ";
       message += std::to_string(params.min_correspondences);

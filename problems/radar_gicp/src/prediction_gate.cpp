@@ -44,10 +44,10 @@ bool PredictionGate::admits(const Match& m, const PreparedCloud& target) const {
   return s.info() == Eigen::Success && e.dot(s.solve(e)) <= chi2_;
 }
 
-std::size_t PredictionGate::remove_bodies_off_prediction(std::vector<Match>& matches,
-                                                         const PreparedCloud& source,
-                                                         const PreparedCloud& target,
-                                                         double radius_m) const {
+std::vector<std::size_t> PredictionGate::bodies_off_prediction(const std::vector<Match>& matches,
+                                                               const PreparedCloud& source,
+                                                               const PreparedCloud& target,
+                                                               double radius_m) const {
   std::vector<Eigen::Vector3d> points;
   points.reserve(matches.size());
   for (const Match& m : matches) points.push_back(source.points[m.source]);
@@ -92,14 +92,12 @@ std::size_t PredictionGate::remove_bodies_off_prediction(std::vector<Match>& mat
     off[b] = cov.info() == Eigen::Success && mean.dot(cov.solve(mean)) > chi2_;
     any_agrees = any_agrees || !off[b];
   }
-  if (!any_agrees) return 0;  // every body off: the prediction is
-  const std::size_t before = matches.size();
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < before; ++k) {
-    if (!off[body[k]]) matches[kept++] = matches[k];
+  std::vector<std::size_t> held_back;
+  if (!any_agrees) return held_back;  // every body off: the prediction is
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    if (off[body[k]]) held_back.push_back(matches[k].source);
   }
-  matches.resize(kept);
-  return before - kept;
+  return held_back;
 }
 
 std::vector<std::size_t> link_within(const std::vector<Eigen::Vector3d>& points, double radius_m) {

@@ -39,7 +39,7 @@ class PredictionGate {
 
   // The body gate: the matches are grouped into bodies (source points linked by chains of
   // neighbours at most `radius_m` apart), and every body of at least kMinBodyMatches whose mean
-  // residual at the prediction is off by more than chi2 allows is removed from `matches` whole.
+  // residual at the prediction is off by more than chi2 allows is held back whole.
   // The mean is information-weighted (each match's by its points' GICP covariances), and its
   // covariance is the inverse of the summed information (the matches' own noise, which
   // averages out) plus the prediction's uncertainty at the body's centroid (common to all its
@@ -48,9 +48,11 @@ class PredictionGate {
   // a static body's mean is off only by the prediction's error. When every body tested is off,
   // nothing is removed: then the prediction itself is wrong (a manoeuvre the motion model did
   // not foresee), not the scene moving. A mover may outnumber the static scene; it cannot be all
-  // of it. Returns how many were removed.
-  std::size_t remove_bodies_off_prediction(std::vector<Match>& matches, const PreparedCloud& source,
-                                           const PreparedCloud& target, double radius_m) const;
+  // of it. Returns the source indices of the matches held back, in the order of `matches`.
+  std::vector<std::size_t> bodies_off_prediction(const std::vector<Match>& matches,
+                                                 const PreparedCloud& source,
+                                                 const PreparedCloud& target,
+                                                 double radius_m) const;
 
   // Fewer matches are left to the per-match test: one is that test again, and two neighbouring
   // detections are as often two samples of one static surface as a body.
