@@ -64,8 +64,11 @@ TEST(PredictionGate, HoldsBackABodyWhoseMeanIsOffThePrediction) {
   const MotionPrior translation;  // the prediction: the identity
   const RotationPrior rotation;
   const Eigen::Matrix3d rotation_cov = 1e-8 * Eigen::Matrix3d::Identity();
-  const PredictionGate gate(source, translation, 1e-4 * Eigen::Matrix3d::Identity(), rotation,
-                            rotation_cov, 16.27);
+  // A gate per target cloud: it keeps each match's terms for the next call.
+  const auto gate = [&](double translation_var) {
+    return PredictionGate(source, translation, translation_var * Eigen::Matrix3d::Identity(),
+                          rotation, rotation_cov, 16.27);
+  };
   // The target: each source point shifted by `mover` (the first 20) or `rest`.
   const auto shifted = [&](double mover, double rest) {
     PreparedCloud target;
@@ -83,8 +86,11 @@ TEST(PredictionGate, HoldsBackABodyWhoseMeanIsOffThePrediction) {
   for (const double d : {0.12, 0.15}) {
     const PreparedCloud target = shifted(d, 0.0);
     const std::vector<Match> matches = all_matches();
-    for (const Match& m : matches) EXPECT_TRUE(gate.admits(m, target));  // each alone passes
-    const std::vector<std::size_t> held = gate.bodies_off_prediction(matches, source, target, 2.0);
+    PredictionGate tight = gate(1e-4);
+    for (const Match& m : matches) EXPECT_TRUE(tight.admits(m, target));  // each alone passes
+    const std::vector<std::size_t> held = tight.bodies_off_prediction(matches, source, target, 2.0);
+    // Called again (the next ICP iteration), the kept terms give the same answer.
+    EXPECT_EQ(tight.bodies_off_prediction(matches, source, target, 2.0), held);
     if (d < 0.13) {
       EXPECT_TRUE(held.empty());
     } else {
@@ -93,12 +99,10 @@ TEST(PredictionGate, HoldsBackABodyWhoseMeanIsOffThePrediction) {
     }
   }
   const std::vector<Match> matches = all_matches();
-  EXPECT_TRUE(gate.bodies_off_prediction(matches, source, shifted(0.3, 0.3), 2.0).empty());
+  EXPECT_TRUE(gate(1e-4).bodies_off_prediction(matches, source, shifted(0.3, 0.3), 2.0).empty());
   // The prediction's own uncertainty does not average out: with a 0.2 m translation spread the
   // same 0.15 m body is well within it.
-  const PredictionGate loose(source, translation, 0.04 * Eigen::Matrix3d::Identity(), rotation,
-                             rotation_cov, 16.27);
-  EXPECT_TRUE(loose.bodies_off_prediction(matches, source, shifted(0.15, 0.0), 2.0).empty());
+  EXPECT_TRUE(gate(0.04).bodies_off_prediction(matches, source, shifted(0.15, 0.0), 2.0).empty());
 }
 
 }  // namespace

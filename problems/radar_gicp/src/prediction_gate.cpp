@@ -44,10 +44,28 @@ bool PredictionGate::admits(const Match& m, const PreparedCloud& target) const {
   return s.info() == Eigen::Success && e.dot(s.solve(e)) <= chi2_;
 }
 
+const PredictionGate::MatchTerms& PredictionGate::terms_of(const Match& m,
+                                                           const PreparedCloud& source,
+                                                           const PreparedCloud& target) {
+  if (terms_.empty()) terms_.resize(position_.size());
+  MatchTerms& t = terms_[m.source];
+  if (t.target == m.target) return t;
+  t.target = m.target;
+  const Eigen::LLT<Eigen::Matrix3d> noise(rotation_ * source.covariances[m.source] *
+                                              rotation_.transpose() +
+                                          target.covariances[m.target]);
+  t.usable = noise.info() == Eigen::Success;
+  if (t.usable) {
+    t.information = noise.solve(Eigen::Matrix3d::Identity());
+    t.weighted_residual = t.information * (target.points[m.target] - position_[m.source]);
+  }
+  return t;
+}
+
 std::vector<std::size_t> PredictionGate::bodies_off_prediction(const std::vector<Match>& matches,
                                                                const PreparedCloud& source,
                                                                const PreparedCloud& target,
-                                                               double radius_m) const {
+                                                               double radius_m) {
   std::vector<Eigen::Vector3d> points;
   points.reserve(matches.size());
   for (const Match& m : matches) points.push_back(source.points[m.source]);
@@ -61,18 +79,14 @@ std::vector<std::size_t> PredictionGate::bodies_off_prediction(const std::vector
   };
   std::vector<Sums> sums(matches.size());  // indexed by the body's smallest member
   for (std::size_t k = 0; k < matches.size(); ++k) {
-    const Match& m = matches[k];
     Sums& s = sums[body[k]];
-    const Eigen::Matrix3d noise = rotation_ * source.covariances[m.source] * rotation_.transpose() +
-                                  target.covariances[m.target];
-    const Eigen::LLT<Eigen::Matrix3d> llt(noise);
-    if (llt.info() != Eigen::Success) {
+    const MatchTerms& t = terms_of(matches[k], source, target);
+    if (!t.usable) {
       s.usable = false;
       continue;
     }
-    const Eigen::Matrix3d information = llt.solve(Eigen::Matrix3d::Identity());
-    s.information += information;
-    s.weighted_residual += information * (target.points[m.target] - position_[m.source]);
+    s.information += t.information;
+    s.weighted_residual += t.weighted_residual;
     s.point_sum += points[k];
     ++s.count;
   }

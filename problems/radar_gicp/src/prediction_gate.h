@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -49,10 +50,12 @@ class PredictionGate {
   // nothing is removed: then the prediction itself is wrong (a manoeuvre the motion model did
   // not foresee), not the scene moving. A mover may outnumber the static scene; it cannot be all
   // of it. Returns the source indices of the matches held back, in the order of `matches`.
+  // Not const: each match's information and weighted residual at the prediction depend only on
+  // its two points, so they are kept for the next call (ICP iterations keep most matches);
+  // `source` and `target` must therefore be the same clouds in every call.
   std::vector<std::size_t> bodies_off_prediction(const std::vector<Match>& matches,
                                                  const PreparedCloud& source,
-                                                 const PreparedCloud& target,
-                                                 double radius_m) const;
+                                                 const PreparedCloud& target, double radius_m);
 
   // Fewer matches are left to the per-match test: one is that test again, and two neighbouring
   // detections are as often two samples of one static surface as a body.
@@ -64,6 +67,17 @@ class PredictionGate {
   Eigen::Vector3d body_offset_;
   std::vector<Eigen::Vector3d> position_;    // predicted, per source point
   std::vector<Eigen::Matrix3d> covariance_;  // of the per-match test, per source point
+  // Per source point, the body test's terms of its last match: W = (R C_p R^T + C_q)^-1 and W e
+  // (usable false when that covariance is not positive definite).
+  struct MatchTerms {
+    std::size_t target = SIZE_MAX;
+    bool usable = false;
+    Eigen::Matrix3d information;
+    Eigen::Vector3d weighted_residual;
+  };
+  std::vector<MatchTerms> terms_;
+  const MatchTerms& terms_of(const Match& m, const PreparedCloud& source,
+                             const PreparedCloud& target);
 };
 
 // Single-linkage groups: for each point, the smallest index of the points it is linked to by a
