@@ -968,6 +968,20 @@ TEST(Cli, SweepWritesRowsPlotsAndResumes) {
   EXPECT_NE(resumed.err.find("resuming: 7 of 8"), std::string::npos) << resumed.err;
   EXPECT_EQ(csv_rows_without_timing(csv),
             csv_rows_without_timing(read_text(dir / "one" / "sweep.csv")));
+  // A cell whose CSV fields are another version's (the label columns missing) is run again.
+  {
+    std::optional<io::Json> cell = io::Json::parse(read_text(cells.back()));
+    ASSERT_TRUE(cell.has_value());
+    std::string fields = field(*cell, "csv").as_string();
+    for (int k = 0; k < 8; ++k) fields.erase(fields.rfind(','));
+    (*cell)["csv"] = fields;
+    std::ofstream(cells.back(), std::ios::trunc) << cell->dump() << "\n";
+  }
+  const CliRun older = run_cli(common + (dir / "one").string());
+  ASSERT_EQ(older.code, 0) << older.err;
+  EXPECT_NE(older.err.find("resuming: 7 of 8"), std::string::npos) << older.err;
+  EXPECT_EQ(csv_rows_without_timing(csv),
+            csv_rows_without_timing(read_text(dir / "one" / "sweep.csv")));
   // Other base settings in the same folder are refused, not mixed in.
   const CliRun other = run_cli(common + (dir / "one").string() + " --doppler-prior");
   EXPECT_EQ(other.code, 1);
