@@ -66,7 +66,7 @@ bool load_cell(const std::string& path, const std::vector<double>& lengths, Swee
   }
   cell.rpe_trans.clear();
   for (const io::Json& v : rpe) cell.rpe_trans.push_back(v.is_number() ? v.as_number() : NAN);
-  cell.csv_fields = json->find("csv")->as_string();
+  cell.csv_fields = fields;
   cell.done = true;
   return true;
 }

@@ -426,12 +426,12 @@ GicpResult align(const PreparedCloud& source, const PreparedCloud& target,
         std::erase_if(all, [&](const Match& m) { return held_as_body[m.source] != 0; });
         return all;
       };
-      const std::vector<Match> tested = unheld(matches);
+      const std::size_t before = matches.size();
+      matches = unheld(std::move(matches));
       for (const std::size_t i : prediction_gate->bodies_off_prediction(
-               tested, source, target, params.body_gate_radius_m)) {
+               matches, source, target, params.body_gate_radius_m)) {
         held_as_body[i] = 1;
       }
-      const std::size_t before = matches.size();
       matches = unheld(std::move(matches));
       result.body_gated = before - matches.size();
     }

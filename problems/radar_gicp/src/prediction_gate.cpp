@@ -22,12 +22,15 @@ PredictionGate::PredictionGate(const PreparedCloud& source, const MotionPrior& t
   position_.reserve(source.size());
   covariance_.reserve(source.size());
   for (std::size_t i = 0; i < source.size(); ++i) {
-    const Eigen::Vector3d arm = source.points[i] + body_offset_;
-    const Eigen::Matrix3d j = rotation_ * geometry::skew(arm);
-    position_.push_back(rotation_ * arm + translation.origin);
+    position_.push_back(rotation_ * (source.points[i] + body_offset_) + translation.origin);
     covariance_.push_back(rotation_ * source.covariances[i] * rotation_.transpose() +
-                          translation_cov + j * rotation_cov * j.transpose());
+                          prediction_covariance(source.points[i]));
   }
+}
+
+Eigen::Matrix3d PredictionGate::prediction_covariance(const Eigen::Vector3d& point) const {
+  const Eigen::Matrix3d j = rotation_ * geometry::skew(point + body_offset_);
+  return translation_cov_ + j * rotation_cov_ * j.transpose();
 }
 
 std::optional<Eigen::Matrix3d> PredictionGate::covariance_of(
@@ -99,10 +102,8 @@ std::vector<std::size_t> PredictionGate::bodies_off_prediction(const std::vector
     if (information.info() != Eigen::Success) continue;
     const Eigen::Matrix3d mean_cov = information.solve(Eigen::Matrix3d::Identity());
     const Eigen::Vector3d mean = mean_cov * s.weighted_residual;
-    const Eigen::Vector3d arm = s.point_sum / static_cast<double>(s.count) + body_offset_;
-    const Eigen::Matrix3d j = rotation_ * geometry::skew(arm);
-    const Eigen::LLT<Eigen::Matrix3d> cov(mean_cov + translation_cov_ +
-                                          j * rotation_cov_ * j.transpose());
+    const Eigen::LLT<Eigen::Matrix3d> cov(
+        mean_cov + prediction_covariance(s.point_sum / static_cast<double>(s.count)));
     off[b] = cov.info() == Eigen::Success && mean.dot(cov.solve(mean)) > chi2_;
     any_agrees = any_agrees || !off[b];
   }

@@ -76,6 +76,8 @@ class PredictionGate {
     Eigen::Vector3d weighted_residual;
   };
   std::vector<MatchTerms> terms_;
+  // The prediction's own uncertainty carried to a source-frame point: S_n + J S_theta J^T.
+  Eigen::Matrix3d prediction_covariance(const Eigen::Vector3d& point) const;
   const MatchTerms& terms_of(const Match& m, const PreparedCloud& source,
                              const PreparedCloud& target);
 };
