@@ -23,8 +23,8 @@ concord_add_library(core ${PROJECT_SOURCE_DIR}/include
 target_link_libraries(concord_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 
 # concord::io — file formats: JSON, DIMACS graphs, trajectories, scans (binary, CSV, PCD),
-# sequence folders, flat YAML, SVG. Eigen and the standard library only (src/io/pcd.cpp says why
-# PCD is read without PCL). Headers live in include/ with core's.
+# sequence folders, ROS 1 bags, flat YAML, SVG. Eigen and the standard library only
+# (src/io/pcd.cpp says why PCD is read without PCL). Headers live in include/ with core's.
 concord_add_library(io ${PROJECT_SOURCE_DIR}/include
   io/json.cpp
   io/dimacs.cpp
@@ -33,6 +33,9 @@ concord_add_library(io ${PROJECT_SOURCE_DIR}/include
   io/pcd.cpp
   io/ply.cpp
   io/g2o.cpp
+  io/rosbag.cpp
+  io/bag_recording.cpp
+  io/ros_messages.cpp
   io/sequence.cpp
   io/flat_yaml.cpp
   io/svg.cpp

@@ -41,6 +41,7 @@ concord_test_executable(io_tests
   io/test_scan_io.cpp
   io/test_sequence.cpp
   io/test_ply.cpp
+  io/test_rosbag.cpp
 )
 target_link_libraries(io_tests PRIVATE concord_io)
 

@@ -2,12 +2,15 @@
 //  [--times-csv FILE --join COL] [--groundtruth TUM [--T-base-sensor 16 numbers]]
 //  [sensor options] [--json]`: a recording exported as one CSV table (one row per detection)
 // becomes a sequence folder that odometry and compare read.
+// `concord import --bag FILE [--topic T] [--stamps header|record | --trigger-topic T]
+//  [--groundtruth-topic T | --groundtruth TUM] --out DIR ...`: the same from a ROS 1 bag.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
 
 #include "cli_common.h"
 #include "concord/eval/trajectory_metrics.h"
+#include "concord/io/bag_recording.h"
 #include "concord/io/scan_io.h"
 #include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
@@ -18,11 +21,17 @@ namespace {
 
 struct ImportArgs {
   std::string csv;
+  std::string bag;
   std::string scan_column;
   std::vector<std::string> time_columns;
   std::string time_unit = "s";
   std::string times_csv;
   std::string join;
+  std::string topic;              // bag: the PointCloud2 topic
+  std::string stamps = "header";  // bag: header | record
+  bool stamps_given = false;
+  std::string trigger_topic;      // bag: scan times from its header stamps, joined on seq
+  std::string groundtruth_topic;  // bag: stamped poses of the base
   std::string out;
   io::SequenceMeta meta;
   std::vector<double> T_base_sensor;  // 16 numbers, row-major
@@ -35,35 +44,35 @@ struct ImportArgs {
 // The ground truth at the scan times (interpolated), as poses of the sensor. With `trim`, scans
 // outside the ground truth's span are dropped first (a motion-capture recording usually starts
 // after the sensor and stops before it); the count dropped goes to `trimmed`.
-Result<io::Trajectory> groundtruth_at_scans(const ImportArgs& args, std::vector<double>& times,
+// `gt` is named `name` in errors (the TUM file, or the bag's topic).
+Result<io::Trajectory> groundtruth_at_scans(const ImportArgs& args, const io::Trajectory& gt,
+                                            const std::string& name, std::vector<double>& times,
                                             std::vector<PointCloud>& scans, std::size_t* trimmed) {
-  Result<io::Trajectory> gt = io::read_tum(args.groundtruth);
-  if (!gt.ok()) return gt.status();
-  if (gt->empty()) return invalid_input(args.groundtruth + ": no pose");
+  if (gt.empty()) return invalid_input(name + ": no pose");
   *trimmed = 0;
   if (args.trim_to_groundtruth) {
     std::vector<double> kept_times;
     std::vector<PointCloud> kept_scans;
     for (std::size_t i = 0; i < times.size(); ++i) {
-      if (times[i] >= gt->front().time && times[i] <= gt->back().time) {
+      if (times[i] >= gt.front().time && times[i] <= gt.back().time) {
         kept_times.push_back(times[i]);
         kept_scans.push_back(std::move(scans[i]));
       }
     }
     *trimmed = times.size() - kept_times.size();
     if (kept_times.size() < 2) {
-      return invalid_input(args.groundtruth +
+      return invalid_input(name +
                            ": its span holds fewer than 2 scans (are both on "
                            "the same clock?)");
     }
     times = std::move(kept_times);
     scans = std::move(kept_scans);
   }
-  Result<io::Trajectory> at = eval::interpolate_poses(*gt, times, args.groundtruth_max_gap_s);
+  Result<io::Trajectory> at = eval::interpolate_poses(gt, times, args.groundtruth_max_gap_s);
   if (!at.ok()) {
     return Status(
         at.status().code(),
-        args.groundtruth + ": " + at.status().message() +
+        name + ": " + at.status().message() +
             (args.trim_to_groundtruth ? "" : " (--trim-to-groundtruth drops such scans)"));
   }
   for (io::StampedPose& p : *at) p.T_world_sensor = p.T_world_sensor * args.meta.T_base_sensor;
@@ -110,13 +119,112 @@ Result<std::vector<double>> scan_times(const ImportArgs& args, const io::CsvReco
   return times;
 }
 
-int run_import(ImportArgs args) {
+// What either source gives: the scans in time order, their times and (from a bag's topic) a
+// ground truth of the base.
+struct LoadedRecording {
+  std::vector<PointCloud> scans;
+  std::vector<double> times;
+  std::string time_source;
+  io::Trajectory groundtruth;  // empty unless --groundtruth-topic
+  std::size_t dropped_non_finite = 0;
+};
+
+Result<LoadedRecording> load_csv(const ImportArgs& args) {
+  if (args.scan_column.empty()) {
+    return invalid_argument("--csv needs --scan-column (the column naming each row's scan)");
+  }
+  // With a times table the scan table's time columns are not read; its join column is.
+  io::CsvRecordingColumns columns;
+  columns.scan_column = args.scan_column;
+  if (args.times_csv.empty()) columns.time_columns = args.time_columns;
+  columns.join_column = args.join;
+  columns.time_unit_s = time_unit_s(args);
+  Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
+  if (!recording.ok()) return recording.status();
+  if (recording->scans.empty()) {
+    return invalid_input(args.csv + ": no detection rows after the header");
+  }
+  LoadedRecording out;
+  Result<std::vector<double>> times = scan_times(args, *recording, &out.time_source);
+  if (!times.ok()) return times.status();
+  for (std::size_t i = 1; i < times->size(); ++i) {
+    if (!((*times)[i] > (*times)[i - 1])) {
+      return invalid_input(args.csv + ": scan " + std::to_string(i) + " ('" +
+                           recording->scan_keys[i] + "') at " + fixed((*times)[i], 6) +
+                           " s is not after scan " + std::to_string(i - 1) + " ('" +
+                           recording->scan_keys[i - 1] + "') at " + fixed((*times)[i - 1], 6) +
+                           " s (times must increase strictly; from " + out.time_source + ")");
+    }
+  }
+  if (args.time_columns.empty() && args.times_csv.empty()) {
+    report_warning("no --time-columns or --times-csv: scan i is given the time i / rate_hz");
+  }
+  out.scans = std::move(recording->scans);
+  out.times = std::move(*times);
+  return out;
+}
+
+Result<LoadedRecording> load_bag(const ImportArgs& args) {
+  io::BagRecordingOptions options;
+  options.scan_topic = args.topic;
+  options.stamps = args.stamps == "record" ? io::BagStamps::kRecord : io::BagStamps::kHeader;
+  options.trigger_topic = args.trigger_topic;
+  options.groundtruth_topic = args.groundtruth_topic;
+  Result<io::BagRecording> bag = io::read_bag_recording(args.bag, options);
+  if (!bag.ok()) return bag.status();
+  LoadedRecording out;
+  out.scans = std::move(bag->scans);
+  out.times = std::move(bag->times);
+  out.time_source = bag->time_source;
+  out.groundtruth = std::move(bag->groundtruth);
+  out.dropped_non_finite = bag->dropped_non_finite;
+  return out;
+}
+
+// Options of the other source are refused by name rather than ignored.
+Status check_source_options(const ImportArgs& args) {
+  if (args.csv.empty() == args.bag.empty()) {
+    return invalid_argument("give one recording: --csv FILE or --bag FILE");
+  }
+  if (!args.bag.empty()) {
+    for (const auto& [given, name] : {std::pair{!args.scan_column.empty(), "--scan-column"},
+                                      std::pair{!args.time_columns.empty(), "--time-columns"},
+                                      std::pair{!args.times_csv.empty(), "--times-csv"},
+                                      std::pair{!args.join.empty(), "--join"},
+                                      std::pair{args.time_unit != "s", "--time-unit"}}) {
+      if (given) return invalid_argument(std::string(name) + " is for --csv, not --bag");
+    }
+    if (args.stamps_given && !args.trigger_topic.empty()) {
+      return invalid_argument(
+          "--stamps and --trigger-topic are two ways to time the scans: give one");
+    }
+    if (!args.groundtruth.empty() && !args.groundtruth_topic.empty()) {
+      return invalid_argument("--groundtruth and --groundtruth-topic: give one ground truth");
+    }
+    return ok_status();
+  }
+  for (const auto& [given, name] :
+       {std::pair{!args.topic.empty(), "--topic"}, std::pair{args.stamps_given, "--stamps"},
+        std::pair{!args.trigger_topic.empty(), "--trigger-topic"},
+        std::pair{!args.groundtruth_topic.empty(), "--groundtruth-topic"}}) {
+    if (given) return invalid_argument(std::string(name) + " is for --bag, not --csv");
+  }
   if (args.times_csv.empty() != args.join.empty()) {
-    return report_error("--times-csv and --join go together (the column both tables share)");
+    return invalid_argument("--times-csv and --join go together (the column both tables share)");
   }
   if (!args.times_csv.empty() && args.time_columns.empty()) {
-    return report_error("--times-csv needs --time-columns (the time columns of that table)");
+    return invalid_argument("--times-csv needs --time-columns (the time columns of that table)");
   }
+  if (args.time_unit != "s" && args.time_columns.size() != 1) {
+    return invalid_argument(
+        "--time-unit applies to a single time column (two are seconds and "
+        "nanoseconds)");
+  }
+  return ok_status();
+}
+
+int run_import(ImportArgs args) {
+  if (Status s = check_source_options(args); !s.ok()) return report_error(s);
   if (!args.T_base_sensor.empty()) {
     if (args.T_base_sensor.size() != 16) {
       return report_error("--T-base-sensor needs 16 numbers (a row-major 4x4), got " +
@@ -129,51 +237,35 @@ int run_import(ImportArgs args) {
     }
     args.meta.T_base_sensor.matrix() = m;
   }
-  if (args.time_unit != "s" && args.time_columns.size() != 1) {
-    return report_error(
-        "--time-unit applies to a single time column (two are seconds and "
-        "nanoseconds)");
-  }
   if (!(args.groundtruth_max_gap_s > 0.0)) {
     return report_error("--groundtruth-max-gap must be > 0");
   }
-  if (args.trim_to_groundtruth && args.groundtruth.empty()) {
-    return report_error("--trim-to-groundtruth needs --groundtruth");
+  if (args.trim_to_groundtruth && args.groundtruth.empty() && args.groundtruth_topic.empty()) {
+    return report_error("--trim-to-groundtruth needs --groundtruth or --groundtruth-topic");
   }
   if (Status s = args.meta.validate("import: "); !s.ok()) return report_error(s);
 
-  // With a times table the scan table's time columns are not read; its join column is.
-  io::CsvRecordingColumns columns;
-  columns.scan_column = args.scan_column;
-  if (args.times_csv.empty()) columns.time_columns = args.time_columns;
-  columns.join_column = args.join;
-  columns.time_unit_s = time_unit_s(args);
-  Result<io::CsvRecording> recording = io::read_csv_recording(args.csv, columns);
+  Result<LoadedRecording> recording = args.bag.empty() ? load_csv(args) : load_bag(args);
   if (!recording.ok()) return report_error(recording.status());
-  if (recording->scans.empty()) {
-    return report_error(args.csv + ": no detection rows after the header");
+  if (recording->dropped_non_finite > 0) {
+    report_warning(std::to_string(recording->dropped_non_finite) +
+                   " points with a non-finite value dropped (NaN marks holes in organised clouds)");
   }
-  std::string time_source;
-  Result<std::vector<double>> times = scan_times(args, *recording, &time_source);
-  if (!times.ok()) return report_error(times.status());
-  for (std::size_t i = 1; i < times->size(); ++i) {
-    if (!((*times)[i] > (*times)[i - 1])) {
-      return report_error(args.csv + ": scan " + std::to_string(i) + " ('" +
-                          recording->scan_keys[i] + "') at " + fixed((*times)[i], 6) +
-                          " s is not after scan " + std::to_string(i - 1) + " ('" +
-                          recording->scan_keys[i - 1] + "') at " + fixed((*times)[i - 1], 6) +
-                          " s (times must increase strictly; from " + time_source + ")");
-    }
-  }
-  if (args.time_columns.empty() && args.times_csv.empty()) {
-    report_warning("no --time-columns or --times-csv: scan i is given the time i / rate_hz");
-  }
-
   std::vector<PointCloud>& scans = recording->scans;
+  std::vector<double>* times = &recording->times;
+  const std::string& time_source = recording->time_source;
   io::Trajectory groundtruth;
   std::size_t trimmed = 0;
-  if (!args.groundtruth.empty()) {
-    Result<io::Trajectory> gt = groundtruth_at_scans(args, *times, scans, &trimmed);
+  if (!args.groundtruth.empty() || !args.groundtruth_topic.empty()) {
+    io::Trajectory base = std::move(recording->groundtruth);
+    std::string name = args.bag + ": " + args.groundtruth_topic;
+    if (!args.groundtruth.empty()) {
+      Result<io::Trajectory> tum = io::read_tum(args.groundtruth);
+      if (!tum.ok()) return report_error(tum.status());
+      base = std::move(*tum);
+      name = args.groundtruth;
+    }
+    Result<io::Trajectory> gt = groundtruth_at_scans(args, base, name, *times, scans, &trimmed);
     if (!gt.ok()) return report_error(gt.status());
     groundtruth = std::move(*gt);
     if (trimmed > 0) {
@@ -211,6 +303,7 @@ int run_import(ImportArgs args) {
     out["times"] = time_source;
     out["groundtruth"] = !groundtruth.empty();
     out["trimmed_scans"] = trimmed;
+    out["dropped_non_finite"] = recording->dropped_non_finite;
     print_json(out);
     return kExitOk;
   }
@@ -225,15 +318,29 @@ int run_import(ImportArgs args) {
 
 void add_import_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
-      "import", "Turn a recording exported as one CSV table into a sequence folder");
+      "import", "Turn a recording (a ROS 1 bag, or one CSV table) into a sequence folder");
   auto args = std::make_shared<ImportArgs>();
   cmd->add_option("--csv", args->csv,
                   "CSV, header line naming the columns (x, y, z; doppler/velocity/v_r; "
-                  "intensity/rcs), one row per detection")
-      ->required();
+                  "intensity/rcs), one row per detection");
   cmd->add_option("--scan-column", args->scan_column,
-                  "Column whose value names each row's scan (rows of one scan share it)")
-      ->required();
+                  "CSV: column whose value names each row's scan (rows of one scan share it)");
+  cmd->add_option("--bag", args->bag,
+                  "ROS 1 bag (format 2.0, uncompressed): one scan per sensor_msgs/PointCloud2 "
+                  "message");
+  cmd->add_option("--topic", args->topic,
+                  "Bag: the PointCloud2 topic (default: the bag's only one)");
+  cmd->add_option("--stamps", args->stamps,
+                  "Bag: scan times from the clouds' header stamps, or the bag's receive times")
+      ->check(CLI::IsMember({"header", "record"}))
+      ->each([args](const std::string&) { args->stamps_given = true; })
+      ->capture_default_str();
+  cmd->add_option("--trigger-topic", args->trigger_topic,
+                  "Bag: scan times from this topic's header stamps, joined on header.seq");
+  cmd->add_option("--groundtruth-topic", args->groundtruth_topic,
+                  "Bag: ground truth of the base from this topic (PoseStamped, "
+                  "PoseWithCovarianceStamped, TransformStamped or Odometry), interpolated to "
+                  "the scan times");
   cmd->add_option("--out", args->out, "Sequence folder to write")->required();
   cmd->add_option("--time-columns", args->time_columns,
                   "Time of each scan: one column of seconds, or seconds,nanoseconds (of the "

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <vector>
 
+#include "concord/io/scan_io.h"
+
 namespace concord::io {
 namespace {
 
@@ -233,14 +235,16 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
   return op == out_size;
 }
 
-const PcdField* find_field(const PcdHeader& h, std::initializer_list<const char*> names) {
-  for (const char* name : names) {
-    for (const PcdField& f : h.fields) {
-      if (f.name == name) return &f;
-    }
+const PcdField* find_field(const PcdHeader& h, bool (*named)(const std::string&)) {
+  for (const PcdField& f : h.fields) {
+    if (named(f.name)) return &f;
   }
   return nullptr;
 }
+
+bool is_x(const std::string& name) { return name == "x"; }
+bool is_y(const std::string& name) { return name == "y"; }
+bool is_z(const std::string& name) { return name == "z"; }
 
 }  // namespace
 
@@ -254,15 +258,15 @@ Result<PointCloud> read_pcd(const std::string& path, const PcdReadOptions& optio
   Result<PcdHeader> parsed = parse_header(bytes, path);
   if (!parsed.ok()) return parsed.status();
   const PcdHeader& h = *parsed;
-  const PcdField* fx = find_field(h, {"x"});
-  const PcdField* fy = find_field(h, {"y"});
-  const PcdField* fz = find_field(h, {"z"});
+  const PcdField* fx = find_field(h, is_x);
+  const PcdField* fy = find_field(h, is_y);
+  const PcdField* fz = find_field(h, is_z);
   if (!fx || !fy || !fz) return invalid_input(path + ": PCD has no x, y, z fields");
   if (fx->type != 'F' || fy->type != 'F' || fz->type != 'F') {
     return invalid_input(path + ": x, y, z must be float fields (TYPE F)");
   }
-  const PcdField* fi = find_field(h, {"intensity"});
-  const PcdField* fd = find_field(h, {"doppler", "velocity", "v_r"});
+  const PcdField* fi = find_field(h, is_intensity_field);
+  const PcdField* fd = find_field(h, is_doppler_field);
   const std::size_t n = h.points();
 
   // Bring every layout to "value k of point i" access.

@@ -17,8 +17,8 @@ Role role_of(const std::string& name) {
   if (name == "x") return Role::kX;
   if (name == "y") return Role::kY;
   if (name == "z") return Role::kZ;
-  if (name == "doppler" || name == "velocity" || name == "v_r") return Role::kDoppler;
-  if (name == "intensity" || name == "rcs") return Role::kIntensity;
+  if (is_doppler_field(name)) return Role::kDoppler;
+  if (is_intensity_field(name)) return Role::kIntensity;
   return Role::kIgnored;
 }
 
@@ -130,6 +130,12 @@ bool split_csv(const std::string& line, std::vector<std::string>& out) {
 }
 
 }  // namespace
+
+bool is_doppler_field(const std::string& name) {
+  return name == "doppler" || name == "velocity" || name == "v_r";
+}
+
+bool is_intensity_field(const std::string& name) { return name == "intensity" || name == "rcs"; }
 
 Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields) {
   Result<std::vector<Role>> roles = roles_for(fields, path);

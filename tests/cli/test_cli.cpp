@@ -22,6 +22,7 @@
 #include "concord/io/json.h"
 #include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
+#include "support/ros_bag_writer.h"
 #include "support/test_support.h"
 
 namespace concord {
@@ -687,6 +688,91 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
                 (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "no detection rows after the header");
+  std::filesystem::remove_all(dir);
+}
+
+// The same recording read from its ROS bag gives the same sequence folder, file for file, as its
+// CSV export above (the stager's own conversion); a bag's ground-truth topic is interpolated to
+// the scan times; options of the other source are refused by name.
+TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("concord_cli_bag_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string data = test::shared_data("radar_real/rio_ti_mmwave/");
+  const std::string bag = data + "ti_mmwave_rospkg_demo.bag";
+  const CliRun from_bag =
+      run_cli("import --bag " + bag + " --trigger-topic /sensor_platform/radar_right/trigger " +
+              "--out " + (dir / "bag").string() + " --json");
+  ASSERT_EQ(from_bag.code, 0) << from_bag.err;
+  const io::Json j = parse_json_line(from_bag.out);
+  EXPECT_EQ(field(j, "scans").as_number(), 412);
+  EXPECT_EQ(field(j, "detections").as_number(), 17872);
+  EXPECT_EQ(field(j, "dropped_non_finite").as_number(), 0);
+  const CliRun from_csv = run_cli(
+      "import --csv " + data + "radar_scans.csv --scan-column scan_idx --times-csv " + data +
+      "radar_triggers.csv --join header_seq --time-columns header_stamp_sec,header_stamp_nsec "
+      "--out " +
+      (dir / "csv").string());
+  ASSERT_EQ(from_csv.code, 0) << from_csv.err;
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir / "csv")) {
+    if (!entry.is_regular_file()) continue;
+    const auto twin = dir / "bag" / std::filesystem::relative(entry.path(), dir / "csv");
+    ASSERT_TRUE(std::filesystem::exists(twin)) << twin;
+    ASSERT_EQ(read_text(entry.path()), read_text(twin)) << twin;
+    ++files;
+  }
+  EXPECT_EQ(files, 2u + 412u);  // meta.yaml, times.txt and the scans
+
+  // Unstamped clouds: the error says what to give instead.
+  CliRun bad = run_cli("import --bag " + bag + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "header stamp 0 (the driver does not stamp its clouds)");
+  bad = run_cli("import --bag " + bag + " --scan-column scan_idx --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--scan-column is for --csv, not --bag");
+  bad =
+      run_cli("import --csv " + data + "radar_scans.csv --scan-column scan_idx --topic /x --out " +
+              (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--topic is for --bag, not --csv");
+  bad = run_cli("import --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "give one recording: --csv FILE or --bag FILE");
+  bad = run_cli("import --bag " + bag + " --stamps record --trigger-topic /t --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--stamps and --trigger-topic");
+
+  // Ground truth from a topic: PoseStamped at 9.9 .. 10.3 s with x = 2 (t - 10), scans at 10.0,
+  // 10.05 and 10.2 s: interpolated, x = 0, 0.1, 0.4.
+  std::vector<test::TestMessage> messages;
+  for (const std::uint32_t ms : {0u, 50u, 200u}) {
+    messages.push_back(
+        {1, 70, ms, test::radar_cloud(test::ros_header(ms, 10, ms * 1000000u), {{5, 1, 0, 0}})});
+  }
+  for (std::uint32_t k = 0; k < 5; ++k) {
+    const double t = 9.9 + 0.1 * k;
+    messages.push_back(
+        {2, 70, 300 + k,
+         test::ros_header(k, static_cast<std::uint32_t>(t),
+                          static_cast<std::uint32_t>(std::lround((t - std::floor(t)) * 1e9))) +
+             test::ros_pose(2 * (t - 10), 0, 0, 0, 0, 0, 1)});
+  }
+  const auto gt_bag = dir / "gt.bag";
+  std::ofstream(gt_bag, std::ios::binary) << test::make_bag(
+      {{1, "/radar", "sensor_msgs/PointCloud2"}, {2, "/gt", "geometry_msgs/PoseStamped"}},
+      messages);
+  const CliRun with_gt = run_cli("import --bag " + gt_bag.string() +
+                                 " --groundtruth-topic /gt --out " + (dir / "gt").string());
+  ASSERT_EQ(with_gt.code, 0) << with_gt.err;
+  EXPECT_NE(with_gt.out.find("with ground truth"), std::string::npos) << with_gt.out;
+  const Result<io::Trajectory> gt = io::read_tum((dir / "gt" / "groundtruth.txt").string());
+  ASSERT_TRUE(gt.ok()) << gt.status().message();
+  ASSERT_EQ(gt->size(), 3u);
+  EXPECT_NEAR(gt->at(0).T_world_sensor.translation().x(), 0.0, 1e-6);
+  EXPECT_NEAR(gt->at(1).T_world_sensor.translation().x(), 0.1, 1e-6);
+  EXPECT_NEAR(gt->at(2).T_world_sensor.translation().x(), 0.4, 1e-6);
   std::filesystem::remove_all(dir);
 }
 

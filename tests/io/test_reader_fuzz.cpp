@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "concord/io/bag_recording.h"
 #include "concord/io/dimacs.h"
 #include "concord/io/flat_yaml.h"
 #include "concord/io/g2o.h"
@@ -30,6 +31,7 @@
 #include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
 #include "concord/registration/correspondence_io.h"
+#include "support/ros_bag_writer.h"
 #include "support/test_support.h"
 
 namespace concord::io {
@@ -292,6 +294,39 @@ TEST(ReaderFuzz, BinScan) {
   fuzz(read_bytes(path), 0, path, kCases, 5, [&] {
     const Result<PointCloud> r = read_bin_scan(path, fields);
     return outcome_of(r, !r.ok() || finite(*r));
+  });
+}
+
+// A bag of four radar scans, their trigger topic and a ground-truth topic, read as a recording.
+TEST(ReaderFuzz, RosBag) {
+  std::vector<test::TestMessage> messages;
+  for (std::uint32_t i = 0; i < 4; ++i) {
+    const float s = static_cast<float>(i);
+    messages.push_back(
+        {1, 60, i,
+         test::radar_cloud(test::ros_header(20 + i, 0, 0),
+                           {{5.0f + s, 1.0f, 0.2f, -1.0f}, {7.0f, s, -0.5f, 0.3f}})});
+    messages.push_back({2, 60, i, test::ros_header(20 + i, 100, 100000000u * i)});
+    messages.push_back(
+        {3, 60, i, test::ros_header(i, 100, 100000000u * i) + test::ros_pose(s, 0, 0, 0, 0, 0, 1)});
+  }
+  const std::string bag = test::make_bag({{1, "/radar", "sensor_msgs/PointCloud2"},
+                                          {2, "/trigger", "std_msgs/Header"},
+                                          {3, "/gt", "geometry_msgs/PoseStamped"}},
+                                         messages);
+  BagRecordingOptions options;
+  options.trigger_topic = "/trigger";
+  options.groundtruth_topic = "/gt";
+  const std::string path = temp("recording.bag");
+  fuzz(bag, 0, path, kCases, 23, [&] {
+    const Result<BagRecording> r = read_bag_recording(path, options);
+    bool ok = true;
+    if (r.ok()) {
+      for (const PointCloud& scan : r->scans) ok = ok && finite(scan);
+      ok = ok && finite(r->groundtruth);
+      for (const double t : r->times) ok = ok && std::isfinite(t);
+    }
+    return outcome_of(r, ok);
   });
 }
 

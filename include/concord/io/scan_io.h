@@ -15,6 +15,11 @@
 
 namespace concord::io {
 
+// The field names every scan reader (binary, CSV, PCD, ROS PointCloud2) takes Doppler and
+// intensity from.
+bool is_doppler_field(const std::string& name);    // doppler, velocity, v_r
+bool is_intensity_field(const std::string& name);  // intensity, rcs
+
 // Little-endian float32 records, one value per field, in this order.
 Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields);
 Status write_bin_scan(const PointCloud& cloud, const std::string& path,

@@ -1,0 +1,230 @@
+#include "concord/io/bag_recording.h"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "concord/io/ros_messages.h"
+#include "concord/io/rosbag.h"
+
+namespace concord::io {
+namespace {
+
+constexpr char kPointCloud2[] = "sensor_msgs/PointCloud2";
+
+std::string join(const std::set<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+// Topic -> its type; a topic recorded under two types is an error.
+Result<std::map<std::string, const BagConnection*>> topics_of(const Bag& bag,
+                                                              const std::string& path) {
+  std::map<std::string, const BagConnection*> topics;
+  for (const BagConnection& c : bag.connections) {
+    const auto [it, added] = topics.emplace(c.topic, &c);
+    if (!added && it->second->type != c.type) {
+      return invalid_input(path + ": topic " + c.topic + " is recorded as both " +
+                           it->second->type + " and " + c.type);
+    }
+  }
+  return topics;
+}
+
+std::set<std::string> topics_where(const std::map<std::string, const BagConnection*>& topics,
+                                   bool (*accept)(const BagConnection&)) {
+  std::set<std::string> out;
+  for (const auto& [name, c] : topics) {
+    if (accept(*c)) out.insert(name);
+  }
+  return out;
+}
+
+bool is_point_cloud2(const BagConnection& c) { return c.type == kPointCloud2; }
+bool is_stamped_pose(const BagConnection& c) { return is_stamped_pose_type(c.type); }
+
+// Checks that `topic` is in the bag and accepted; `what` says what it should be.
+Status check_topic(const std::map<std::string, const BagConnection*>& topics,
+                   const std::string& topic, bool (*accept)(const BagConnection&),
+                   const std::string& what, const std::string& option, const std::string& path) {
+  const auto it = topics.find(topic);
+  const std::string candidates = join(topics_where(topics, accept));
+  if (it == topics.end()) {
+    return invalid_argument(path + ": no topic " + topic + " (" + option + "; topics of " + what +
+                            ": " + candidates + ")");
+  }
+  if (!accept(*it->second)) {
+    return invalid_argument(path + ": topic " + topic + " is " + it->second->type + ", not " +
+                            what + " (" + option + "; such topics: " + candidates + ")");
+  }
+  return ok_status();
+}
+
+std::string describe(const std::string& path, const std::string& topic, std::size_t index,
+                     const BagMessage& m) {
+  return path + ": " + topic + " message " + std::to_string(index) + " (record at byte " +
+         std::to_string(m.file_offset) + ")";
+}
+
+double record_time(const BagMessage& m) {
+  return static_cast<double>(m.record_sec) + 1e-9 * static_cast<double>(m.record_nsec);
+}
+
+}  // namespace
+
+Result<BagRecording> read_bag_recording(const std::string& path,
+                                        const BagRecordingOptions& options) {
+  Result<Bag> listing = read_rosbag(path);
+  if (!listing.ok()) return listing.status();
+  Result<std::map<std::string, const BagConnection*>> topics = topics_of(*listing, path);
+  if (!topics.ok()) return topics.status();
+
+  BagRecording out;
+  out.scan_topic = options.scan_topic;
+  if (out.scan_topic.empty()) {
+    const std::set<std::string> clouds = topics_where(*topics, is_point_cloud2);
+    if (clouds.size() != 1) {
+      std::set<std::string> all;
+      for (const auto& [name, c] : *topics) all.insert(name + " (" + c->type + ")");
+      return invalid_argument(path + ": " +
+                              (clouds.empty() ? "no " + std::string(kPointCloud2) + " topic"
+                                              : std::to_string(clouds.size()) + " " + kPointCloud2 +
+                                                    " topics: choose one with --topic") +
+                              " (topics: " + join(all) + ")");
+    }
+    out.scan_topic = *clouds.begin();
+  }
+  if (Status s =
+          check_topic(*topics, out.scan_topic, is_point_cloud2, kPointCloud2, "--topic", path);
+      !s.ok()) {
+    return s;
+  }
+  if (!options.trigger_topic.empty()) {
+    if (Status s = check_topic(*topics, options.trigger_topic, starts_with_header,
+                               "a message with a header", "--trigger-topic", path);
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (!options.groundtruth_topic.empty()) {
+    if (Status s = check_topic(*topics, options.groundtruth_topic, is_stamped_pose,
+                               "stamped poses (PoseStamped, PoseWithCovarianceStamped, "
+                               "TransformStamped, Odometry)",
+                               "--groundtruth-topic", path);
+        !s.ok()) {
+      return s;
+    }
+  }
+
+  const std::set<std::string> wanted{out.scan_topic, options.trigger_topic,
+                                     options.groundtruth_topic};
+  Result<Bag> bag =
+      read_rosbag(path, [&wanted](const BagConnection& c) { return wanted.count(c.topic) > 0; });
+  if (!bag.ok()) return bag.status();
+
+  // Decode each wanted topic's messages, in file order.
+  std::vector<RosPointCloud> clouds;
+  std::vector<double> receive_times;
+  std::vector<std::string> cloud_names;
+  std::map<std::uint32_t, std::pair<RosHeader, std::string>> triggers;  // seq -> header, name
+  std::vector<std::pair<RosStampedPose, std::string>> poses;
+  std::map<std::string, std::size_t> counts;
+  for (const BagMessage& m : bag->messages) {
+    const BagConnection* c = bag->connection(m.connection);
+    const std::string name = describe(path, c->topic, counts[c->topic]++, m);
+    if (c->topic == out.scan_topic) {
+      Result<RosPointCloud> cloud = decode_point_cloud2(m.data, name);
+      if (!cloud.ok()) return cloud.status();
+      out.dropped_non_finite += cloud->dropped_non_finite;
+      clouds.push_back(std::move(*cloud));
+      receive_times.push_back(record_time(m));
+      cloud_names.push_back(name);
+    }
+    if (c->topic == options.trigger_topic) {
+      Result<RosHeader> h = decode_leading_header(m.data, name);
+      if (!h.ok()) return h.status();
+      const auto [it, added] = triggers.emplace(h->seq, std::pair{*h, name});
+      if (!added && (it->second.first.sec != h->sec || it->second.first.nsec != h->nsec)) {
+        return invalid_input(name + ": header.seq " + std::to_string(h->seq) + " again, at " +
+                             std::to_string(h->stamp_s()) + " s; " + it->second.second +
+                             " had it at " + std::to_string(it->second.first.stamp_s()) + " s");
+      }
+    }
+    if (c->topic == options.groundtruth_topic) {
+      Result<RosStampedPose> pose = decode_stamped_pose(c->type, m.data, name);
+      if (!pose.ok()) return pose.status();
+      if (pose->header.stamp_is_zero()) {
+        return invalid_input(name + ": header stamp 0 (a ground-truth pose needs its time)");
+      }
+      poses.emplace_back(std::move(*pose), name);
+    }
+  }
+  if (clouds.empty()) return invalid_input(path + ": topic " + out.scan_topic + " has no message");
+
+  // One time per scan.
+  std::vector<double> times(clouds.size());
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    const RosHeader& h = clouds[i].header;
+    if (!options.trigger_topic.empty()) {
+      const auto it = triggers.find(h.seq);
+      if (it == triggers.end()) {
+        return invalid_input(cloud_names[i] + ": header.seq " + std::to_string(h.seq) +
+                             " has no message on " + options.trigger_topic +
+                             (triggers.empty()
+                                  ? " (it has none)"
+                                  : " (its seqs run " + std::to_string(triggers.begin()->first) +
+                                        ".." + std::to_string(triggers.rbegin()->first) + ")"));
+      }
+      times[i] = it->second.first.stamp_s();
+    } else if (options.stamps == BagStamps::kRecord) {
+      times[i] = receive_times[i];
+    } else {
+      if (h.stamp_is_zero()) {
+        return invalid_input(cloud_names[i] +
+                             ": header stamp 0 (the driver does not stamp its clouds): give "
+                             "--trigger-topic, or --stamps record for the bag's receive times");
+      }
+      times[i] = h.stamp_s();
+    }
+  }
+  out.time_source = !options.trigger_topic.empty()
+                        ? "header stamps of " + options.trigger_topic + " joined on header.seq"
+                    : options.stamps == BagStamps::kRecord ? "receive times of " + out.scan_topic
+                                                           : "header stamps of " + out.scan_topic;
+
+  std::vector<std::size_t> order(clouds.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&times](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    if (k > 0 && !(times[i] > times[order[k - 1]])) {
+      return invalid_input(cloud_names[i] + " and " + cloud_names[order[k - 1]] +
+                           " have the same time, " + std::to_string(times[i]) + " s (from the " +
+                           out.time_source + ")");
+    }
+    out.times.push_back(times[i]);
+    out.seqs.push_back(clouds[i].header.seq);
+    out.scans.push_back(std::move(clouds[i].cloud));
+  }
+
+  std::stable_sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) {
+    return a.first.header.stamp_s() < b.first.header.stamp_s();
+  });
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const double t = poses[k].first.header.stamp_s();
+    if (k > 0 && !(t > out.groundtruth.back().time)) {
+      return invalid_input(poses[k].second + " and " + poses[k - 1].second +
+                           " have the same stamp, " + std::to_string(t) + " s");
+    }
+    out.groundtruth.push_back({t, poses[k].first.pose});
+  }
+  if (!options.groundtruth_topic.empty() && out.groundtruth.empty()) {
+    return invalid_input(path + ": topic " + options.groundtruth_topic + " has no message");
+  }
+  return out;
+}
+
+}  // namespace concord::io
