@@ -44,6 +44,8 @@ concord_test_executable(io_tests
   io/test_rosbag.cpp
 )
 target_link_libraries(io_tests PRIVATE concord_io)
+# The bag reader's decompressors are private to concord::io; their tests read them directly.
+target_include_directories(io_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 
 # Every file reader against seeded mutations of valid files.
 concord_test_executable(fuzz_tests io/test_reader_fuzz.cpp)

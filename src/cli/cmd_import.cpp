@@ -326,8 +326,8 @@ void add_import_command(CLI::App& app, Action& action) {
   cmd->add_option("--scan-column", args->scan_column,
                   "CSV: column whose value names each row's scan (rows of one scan share it)");
   cmd->add_option("--bag", args->bag,
-                  "ROS 1 bag (format 2.0, uncompressed): one scan per sensor_msgs/PointCloud2 "
-                  "message");
+                  "ROS 1 bag (format 2.0; chunks none, lz4 or bz2): one scan per "
+                  "sensor_msgs/PointCloud2 message");
   cmd->add_option("--topic", args->topic,
                   "Bag: the PointCloud2 topic (default: the bag's only one)");
   cmd->add_option("--stamps", args->stamps,

@@ -14,11 +14,15 @@
 #include <map>
 #include <set>
 
+#include "decompress.h"
+
 namespace concord::io {
 namespace {
 
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr std::size_t kMagicSize = sizeof(kMagic) - 1;
+// rosbag's chunks are 768 KB by default; a header announcing more than this is taken as damage.
+constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;
 
 enum Op : std::uint8_t {
   kMessageData = 0x02,
@@ -172,6 +176,33 @@ class BagReader {
     return bytes;
   }
 
+  // A chunk's records: its data as stored, or decompressed to the size its header announces.
+  Result<std::vector<std::uint8_t>> read_chunk(const Fields& fields, const RecordSpan& s,
+                                               const std::string& where) {
+    Result<std::string> compression = field(fields, "compression", 0, where);
+    if (!compression.ok()) return compression.status();
+    Result<std::uint32_t> size = field_u32(fields, "size", where);
+    if (!size.ok()) return size.status();
+    const bool lz4 = *compression == "lz4", bz2 = *compression == "bz2";
+    if (*compression != "none" && !lz4 && !bz2) {
+      return invalid_input(where + ": a chunk compressed with '" + *compression +
+                           "' (concord reads none, lz4 and bz2)");
+    }
+    if (*compression == "none" && *size != s.data_size) {
+      return invalid_input(where + ": an uncompressed chunk of " + std::to_string(s.data_size) +
+                           " bytes whose header says " + std::to_string(*size));
+    }
+    if (*size > kMaxChunkBytes) {
+      return invalid_input(where + ": a chunk announcing " + std::to_string(*size) +
+                           " bytes (more than concord's limit of 1 GiB; a damaged header?)");
+    }
+    Result<std::vector<std::uint8_t>> stored = read_bytes(s.data_offset, s.data_size, where);
+    if (!stored.ok() || *compression == "none") return stored;
+    const std::string in_chunk = where + " (" + *compression + " chunk)";
+    return lz4 ? decompress_lz4_frames(stored->data(), stored->size(), *size, in_chunk)
+               : decompress_bzip2(stored->data(), stored->size(), *size, in_chunk);
+  }
+
   // One top-level record at `offset`; returns the offset of the next.
   Result<std::uint64_t> read_top_record(std::uint64_t offset) {
     const std::string where = at_byte(path_, offset);
@@ -192,14 +223,7 @@ class BagReader {
         return next;
       }
       case kChunk: {
-        Result<std::string> compression = field(*fields, "compression", 0, where);
-        if (!compression.ok()) return compression.status();
-        if (*compression != "none") {
-          return invalid_input(where + ": a chunk compressed with " + *compression +
-                               "; concord reads uncompressed bags (`rosbag decompress " + path_ +
-                               "` writes one)");
-        }
-        Result<std::vector<std::uint8_t>> chunk = read_bytes(s->data_offset, s->data_size, where);
+        Result<std::vector<std::uint8_t>> chunk = read_chunk(*fields, *s, where);
         if (!chunk.ok()) return chunk.status();
         std::uint64_t inner = 0;
         while (inner < chunk->size()) {

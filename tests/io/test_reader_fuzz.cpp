@@ -297,7 +297,8 @@ TEST(ReaderFuzz, BinScan) {
   });
 }
 
-// A bag of four radar scans, their trigger topic and a ground-truth topic, read as a recording.
+// A bag of four radar scans, their trigger topic and a ground-truth topic, read as a recording:
+// uncompressed, and with its chunk in bz2 and in lz4.
 TEST(ReaderFuzz, RosBag) {
   std::vector<test::TestMessage> messages;
   for (std::uint32_t i = 0; i < 4; ++i) {
@@ -318,7 +319,7 @@ TEST(ReaderFuzz, RosBag) {
   options.trigger_topic = "/trigger";
   options.groundtruth_topic = "/gt";
   const std::string path = temp("recording.bag");
-  fuzz(bag, 0, path, kCases, 23, [&] {
+  const auto read = [&] {
     const Result<BagRecording> r = read_bag_recording(path, options);
     bool ok = true;
     if (r.ok()) {
@@ -327,7 +328,17 @@ TEST(ReaderFuzz, RosBag) {
       for (const double t : r->times) ok = ok && std::isfinite(t);
     }
     return outcome_of(r, ok);
-  });
+  };
+  fuzz(bag, 0, path, kCases, 23, read);
+  // The same with its chunk compressed (by the Debian tools): the decompressors' turn.
+  std::uint64_t rng_seed = 24;
+  for (const auto& [compression, command] :
+       {std::pair{"bz2", "bzip2 -c -9"}, std::pair{"lz4", "lz4 -c -q -B4 -BD -BX"}}) {
+    const std::string compressed = test::recompress_bag(
+        bag, compression,
+        [&](const std::string& chunk) { return test::encode_with(command, chunk); });
+    fuzz(compressed, 0, path, kCases, rng_seed++, read);
+  }
 }
 
 // The first lines of the real TI recording's table.

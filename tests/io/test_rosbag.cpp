@@ -8,12 +8,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <limits>
 
 #include "concord/io/bag_recording.h"
 #include "concord/io/ros_messages.h"
 #include "concord/io/rosbag.h"
 #include "concord/io/scan_io.h"
+#include "decompress.h"
 #include "support/ros_bag_writer.h"
 #include "support/test_support.h"
 
@@ -314,10 +317,13 @@ TEST(RosBag, TopicsTimesAndDamageAreNamedErrors) {
       << m;
   options = {};
 
-  // A compressed chunk says how to get an uncompressed bag.
-  m = message_of(test::make_bag({kRadar}, three_scans(), true, "lz4"), options);
-  EXPECT_NE(m.find("compressed with lz4"), std::string::npos) << m;
-  EXPECT_NE(m.find("rosbag decompress"), std::string::npos) << m;
+  // A compression concord does not know, and a chunk whose data are not what it says.
+  m = message_of(test::make_bag({kRadar}, three_scans(), true, "zstd"), options);
+  EXPECT_NE(m.find("compressed with 'zstd'"), std::string::npos) << m;
+  m = message_of(test::make_bag({kRadar}, three_scans(), true, "bz2"), options);
+  EXPECT_NE(m.find("(bz2 chunk): bzip2 stream byte 3: not a bzip2 stream (no 'BZh')"),
+            std::string::npos)
+      << m;
   // Not a bag.
   m = message_of("#ROSBAG V1.2\n", options);
   EXPECT_NE(m.find("not a ROS bag of format 2.0"), std::string::npos) << m;
@@ -335,6 +341,140 @@ TEST(RosBag, TopicsTimesAndDamageAreNamedErrors) {
       EXPECT_NE(r.status().message().find(path), std::string::npos) << r.status().message();
     }
     fs::remove(path);
+  }
+}
+
+void expect_same_recording(const BagRecording& a, const BagRecording& b, const std::string& what) {
+  ASSERT_EQ(a.scans.size(), b.scans.size()) << what;
+  EXPECT_EQ(a.times, b.times) << what;
+  for (std::size_t i = 0; i < a.scans.size(); ++i) {
+    ASSERT_EQ(a.scans[i].points, b.scans[i].points) << what << " scan " << i;
+    ASSERT_EQ(a.scans[i].doppler, b.scans[i].doppler) << what << " scan " << i;
+    ASSERT_EQ(a.scans[i].intensity, b.scans[i].intensity) << what << " scan " << i;
+  }
+}
+
+// The TI bag with its five 768 KB chunks compressed by bzip2 and lz4 (several block sizes and
+// frame options) reads as the bag itself.
+TEST(RosBag, CompressedChunksReadAsTheUncompressedBag) {
+  const std::string original =
+      test::file_bytes(test::shared_data(kTi + "ti_mmwave_rospkg_demo.bag"));
+  BagRecordingOptions options;
+  options.trigger_topic = "/sensor_platform/radar_right/trigger";
+  const std::string plain_path = temp_bag("plain_ti", original);
+  const Result<BagRecording> plain = read_bag_recording(plain_path, options);
+  ASSERT_TRUE(plain.ok()) << plain.status().to_string();
+  fs::remove(plain_path);
+  // bzip2 -1: 100 KB blocks, eight per chunk; -9: one. lz4 -B4 -BD -BX --content-size: 64 KB
+  // linked blocks with block checksums and the content size; -B6: roslz4's 1 MB independent
+  // blocks with the content checksum.
+  for (const auto& [compression, command] :
+       {std::pair{"bz2", "bzip2 -c -1"}, std::pair{"bz2", "bzip2 -c -9"},
+        std::pair{"lz4", "lz4 -c -q -B4 -BD -BX --content-size"},
+        std::pair{"lz4", "lz4 -c -q -B6"}}) {
+    const std::string bag = test::recompress_bag(
+        original, compression,
+        [&](const std::string& chunk) { return test::encode_with(command, chunk); });
+    ASSERT_LT(bag.size(), original.size()) << command;
+    const std::string path = temp_bag("compressed", bag);
+    const Result<BagRecording> r = read_bag_recording(path, options);
+    ASSERT_TRUE(r.ok()) << command << ": " << r.status().to_string();
+    expect_same_recording(*plain, *r, command);
+    // A flipped byte in the middle of the compressed data is caught (a checksum, a CRC or a
+    // code that does not exist), and named.
+    std::string damaged = bag;
+    damaged[damaged.size() / 2] = static_cast<char>(damaged[damaged.size() / 2] ^ 0x10);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << damaged;
+    const Result<BagRecording> d = read_bag_recording(path, options);
+    ASSERT_FALSE(d.ok()) << command;
+    EXPECT_NE(d.status().message().find(compression + std::string(" chunk")), std::string::npos)
+        << d.status().message();
+    fs::remove(path);
+  }
+}
+
+// Frames the lz4 command line wrote (`printf '' | lz4 -c`, `printf abc | lz4 -c -BX`): their XXH32
+// checksums, a stored block, and an empty frame.
+TEST(RosBag, Lz4FramesAndXxh32AgainstTheLz4Tool) {
+  const std::vector<std::uint8_t> empty{0x04, 0x22, 0x4d, 0x18, 0x64, 0x40, 0xa7, 0x00,
+                                        0x00, 0x00, 0x00, 0x05, 0x5d, 0xcc, 0x02};
+  const std::vector<std::uint8_t> abc{0x04, 0x22, 0x4d, 0x18, 0x74, 0x40, 0xbd, 0x03, 0x00,
+                                      0x00, 0x80, 0x61, 0x62, 0x63, 0xff, 0x53, 0xd1, 0x32,
+                                      0x00, 0x00, 0x00, 0x00, 0xff, 0x53, 0xd1, 0x32};
+  EXPECT_EQ(xxh32(nullptr, 0, 0), 0x02CC5D05u);
+  const std::uint8_t text[] = {'a', 'b', 'c'};
+  EXPECT_EQ(xxh32(text, 3, 0), 0x32D153FFu);
+  Result<std::vector<std::uint8_t>> r = decompress_lz4_frames(empty.data(), empty.size(), 0, "e");
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->empty());
+  r = decompress_lz4_frames(abc.data(), abc.size(), 3, "abc");
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_EQ(*r, (std::vector<std::uint8_t>{'a', 'b', 'c'}));
+  // The announced size is held to: more or less output is an error.
+  EXPECT_FALSE(decompress_lz4_frames(abc.data(), abc.size(), 2, "abc").ok());
+  EXPECT_FALSE(decompress_lz4_frames(abc.data(), abc.size(), 4, "abc").ok());
+  // Every truncation and every single-bit flip: an error or the same bytes, never a crash.
+  for (std::size_t n = 0; n < abc.size(); ++n) {
+    EXPECT_FALSE(decompress_lz4_frames(abc.data(), n, 3, "abc").ok()) << n;
+  }
+  for (std::size_t bit = 0; bit < 8 * abc.size(); ++bit) {
+    std::vector<std::uint8_t> flipped = abc;
+    flipped[bit / 8] = static_cast<std::uint8_t>(flipped[bit / 8] ^ (1u << (bit % 8)));
+    const auto f = decompress_lz4_frames(flipped.data(), flipped.size(), 3, "abc");
+    if (f.ok()) {
+      EXPECT_EQ(*f, *r) << bit;
+    }
+  }
+}
+
+// Texts with long runs (the first stage's run-length code, zero runs past RUNA / RUNB's first
+// digits), every byte value, and many blocks, through the bzip2 and lz4 tools and back.
+TEST(RosBag, DecodersAgainstTheCommandLineEncoders) {
+  std::string text;
+  std::uint32_t state = 12345;
+  const auto next = [&state] { return state = state * 1103515245u + 12345u; };
+  for (int part = 0; part < 60; ++part) {
+    switch (part % 4) {
+      case 0:
+        text += std::string(1 + next() % 3000, static_cast<char>(next() >> 16));
+        break;
+      case 1:
+        for (int k = 0; k < 2000; ++k) text += static_cast<char>(next() >> 24);
+        break;
+      case 2:
+        for (int k = 0; k < 400; ++k) text += "radar scan " + std::to_string(next() % 50) + " ";
+        break;
+      default:
+        for (int k = 0; k < 256; ++k) text += static_cast<char>(k);
+        text += std::string(4, 'q') + std::string(5, 'r') + std::string(259, 's');
+    }
+  }
+  const std::vector<std::uint8_t> plain(text.begin(), text.end());
+  for (const char* command : {"bzip2 -c -1", "bzip2 -c -9"}) {
+    const std::string encoded = test::encode_with(command, text);
+    const auto* data = reinterpret_cast<const std::uint8_t*>(encoded.data());
+    const auto r = decompress_bzip2(data, encoded.size(), plain.size(), command);
+    ASSERT_TRUE(r.ok()) << command << ": " << r.status().to_string();
+    EXPECT_TRUE(*r == plain) << command;
+    // Two streams one after the other (pbzip2 writes such files).
+    const std::string twice = encoded + encoded;
+    const auto t = decompress_bzip2(reinterpret_cast<const std::uint8_t*>(twice.data()),
+                                    twice.size(), 2 * plain.size(), command);
+    ASSERT_TRUE(t.ok()) << t.status().to_string();
+    EXPECT_TRUE(std::equal(plain.begin(), plain.end(), t->begin() + plain.size()));
+    for (std::size_t n = 0; n < encoded.size(); n += 1 + encoded.size() / 97) {
+      EXPECT_FALSE(decompress_bzip2(data, n, plain.size(), command).ok()) << n;
+    }
+  }
+  for (const char* command : {"lz4 -c -q -B4", "lz4 -c -q -B4 -BD", "lz4 -c -q -9 -B5 -BX"}) {
+    const std::string encoded = test::encode_with(command, text);
+    const auto* data = reinterpret_cast<const std::uint8_t*>(encoded.data());
+    const auto r = decompress_lz4_frames(data, encoded.size(), plain.size(), command);
+    ASSERT_TRUE(r.ok()) << command << ": " << r.status().to_string();
+    EXPECT_TRUE(*r == plain) << command;
+    for (std::size_t n = 0; n < encoded.size(); n += 1 + encoded.size() / 97) {
+      EXPECT_FALSE(decompress_lz4_frames(data, n, plain.size(), command).ok()) << n;
+    }
   }
 }
 

@@ -2,11 +2,20 @@
 // description (wiki.ros.org/Bags/Format/2.0) and roscpp's serialisation, not from concord's
 // reader: records of a header (length-prefixed "name=value" fields) and length-prefixed data; one
 // chunk holding the connection records and then the messages; the index section after it (the
-// connection records again), located by the bag header's index_pos.
+// connection records again), located by the bag header's index_pos. Also: a bag's chunks
+// recompressed by a command-line encoder, for the decompressors' tests.
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -133,6 +142,68 @@ inline std::string make_bag(const std::vector<TestConnection>& connections,
     for (const TestConnection& c : connections) bag += connection_record(c);
   }
   return bag;
+}
+
+inline std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// `bytes` through a Debian command-line encoder (bzip2, lz4: installed by scripts/install-deps
+// as the tests' independent oracle), e.g. "bzip2 -c -1".
+inline std::string encode_with(const std::string& command, const std::string& bytes) {
+  const std::filesystem::path in =
+      std::filesystem::temp_directory_path() / ("concord_encode_" + std::to_string(getpid()));
+  const std::filesystem::path out = in.string() + ".out";
+  std::ofstream(in, std::ios::binary | std::ios::trunc) << bytes;
+  const int rc = std::system((command + " < " + in.string() + " > " + out.string()).c_str());
+  EXPECT_EQ(rc, 0) << command << " failed (scripts/install-deps installs it)";
+  const std::string encoded = file_bytes(out.string());
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+  return encoded;
+}
+
+inline std::uint32_t u32_at(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int k = 3; k >= 0; --k) v = v << 8 | static_cast<std::uint8_t>(s[at + k]);
+  return v;
+}
+
+// The bag with each chunk's records compressed by `encode` and its header saying so (compression
+// and the uncompressed size), everything else copied, and the bag header's index_pos moved to
+// where the index section now starts. A test-side walk of the records, not concord's reader.
+inline std::string recompress_bag(const std::string& bag, const std::string& compression,
+                                  const std::function<std::string(const std::string&)>& encode) {
+  const std::size_t magic = 13;
+  std::string out = bag.substr(0, magic);
+  std::size_t index_pos_field = 0;  // where in `out` the bag header's index_pos value sits
+  std::uint64_t old_index_pos = 0, new_index_pos = 0;
+  for (std::size_t at = magic; at < bag.size();) {
+    if (at == old_index_pos) new_index_pos = out.size();
+    const std::uint32_t header_size = u32_at(bag, at);
+    const std::string header = bag.substr(at + 4, header_size);
+    const std::uint32_t data_size = u32_at(bag, at + 4 + header_size);
+    const std::string data = bag.substr(at + 8 + header_size, data_size);
+    const std::size_t op = header.find("op=");
+    const char kind = header[op + 3];
+    if (kind == '\x03') {
+      const std::size_t field = header.find("index_pos=") + 10;
+      old_index_pos = u32_at(header, field) | static_cast<std::uint64_t>(u32_at(header, field + 4))
+                                                  << 32;
+      index_pos_field = out.size() + 4 + field;
+      out += bag.substr(at, 8 + header_size + data_size);
+    } else if (kind == '\x05') {
+      out += bag_record(bag_field("op", "\x05") + bag_field("compression", compression) +
+                            bag_field("size", le32(data_size)),
+                        encode(data));
+    } else {
+      out += bag.substr(at, 8 + header_size + data_size);
+    }
+    at += 8 + header_size + data_size;
+  }
+  out.replace(index_pos_field, 8, le64(new_index_pos));
+  return out;
 }
 
 }  // namespace concord::test

@@ -2,8 +2,8 @@
 // definition) and the serialised messages of chosen topics, read record by record in file order.
 // Decoding a message's bytes is ros_messages.h's job.
 //
-// Chunks must be uncompressed (`compression=none`); a bz2 or lz4 chunk is an error that says so
-// (`rosbag decompress FILE` writes an uncompressed copy). Every length is checked against the
+// Chunks may be uncompressed, lz4 or bz2 (`rosbag record --lz4 / --bz2`, `rosbag compress`),
+// decompressed by concord's own decoders (src/io/decompress.h). Every length is checked against the
 // file before it is used, so a truncated or corrupt bag is an error naming the byte offset of the
 // record, never a crash or an allocation the size of a garbage field.
 #pragma once
