@@ -1,5 +1,6 @@
 #include "concord/io/scan_io.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -131,11 +132,28 @@ bool split_csv(const std::string& line, std::vector<std::string>& out) {
 
 }  // namespace
 
+namespace {
+// Drivers spell these as they like ("Doppler", "Power"): compared without case.
+bool named_one_of(const std::string& name, std::initializer_list<const char*> names) {
+  for (const char* candidate : names) {
+    if (name.size() != std::strlen(candidate)) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < name.size() && same; ++k) {
+      same = std::tolower(static_cast<unsigned char>(name[k])) == candidate[k];
+    }
+    if (same) return true;
+  }
+  return false;
+}
+}  // namespace
+
 bool is_doppler_field(const std::string& name) {
-  return name == "doppler" || name == "velocity" || name == "v_r";
+  return named_one_of(name, {"doppler", "velocity", "v_r", "radial_velocity"});
 }
 
-bool is_intensity_field(const std::string& name) { return name == "intensity" || name == "rcs"; }
+bool is_intensity_field(const std::string& name) {
+  return named_one_of(name, {"intensity", "rcs", "power"});
+}
 
 Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields) {
   Result<std::vector<Role>> roles = roles_for(fields, path);

@@ -107,6 +107,31 @@ TEST(CsvScan, RealRadarRecording) {
   EXPECT_LT(max_range, 60.0);  // an indoor/short-range mmWave radar
 }
 
+// Drivers' spellings of the Doppler and intensity fields, in any letter case; a second name for
+// one of them is a repeat.
+TEST(CsvScan, DopplerAndIntensityAliases) {
+  EXPECT_TRUE(is_doppler_field("Doppler"));
+  EXPECT_TRUE(is_doppler_field("radial_velocity"));
+  EXPECT_TRUE(is_doppler_field("V_R"));
+  EXPECT_FALSE(is_doppler_field("v_r_compensated"));
+  EXPECT_FALSE(is_doppler_field("doppler2"));
+  EXPECT_TRUE(is_intensity_field("Power"));
+  EXPECT_TRUE(is_intensity_field("RCS"));
+  EXPECT_FALSE(is_intensity_field("snr"));
+  const std::string path = temp_path("concord_aliases.csv");
+  std::ofstream(path) << "x,y,z,Doppler,POWER\n1,2,3,-0.5,12\n";
+  const Result<PointCloud> c = read_csv_scan(path);
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_EQ(c->doppler, (std::vector<float>{-0.5f}));
+  EXPECT_EQ(c->intensity, (std::vector<float>{12.0f}));
+  std::ofstream(path) << "x,y,z,doppler,velocity\n1,2,3,-0.5,1\n";
+  const Result<PointCloud> twice = read_csv_scan(path);
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.status().message().find("repeats"), std::string::npos)
+      << twice.status().message();
+  std::filesystem::remove(path);
+}
+
 TEST(CsvScan, ErrorsNameTheLine) {
   const std::string path = temp_path("concord_bad.csv");
   struct Case {

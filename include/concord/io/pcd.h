@@ -1,7 +1,8 @@
 // PCD point clouds (PCL's format: ascii, binary and binary_compressed with LZF), read by
 // concord's own reader, which tests check against PCL's on every shared PCD file. Fields x, y, z
-// are required (float32 or float64); intensity (`intensity` or `rcs`) and Doppler (`doppler`,
-// `velocity` or `v_r`) are read when present; other fields (normals, rgba, padding) are skipped.
+// are required (float32 or float64); intensity and Doppler (the names of scan_io.h's
+// is_intensity_field and is_doppler_field) are read when present; other fields (normals, rgba,
+// padding) are skipped.
 #pragma once
 
 #include <string>

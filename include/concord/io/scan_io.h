@@ -1,9 +1,10 @@
 // Scan files other than PCD: binary float32 records (the sequence format's `.bin`, KITTI lidar
 // `.bin`, View-of-Delft radar `.bin`) and CSV with a header naming the columns.
 //
-// Field names: x, y, z (required), doppler (aliases velocity, v_r), intensity (alias rcs); any
-// other name is read and ignored. Errors name the file and the record (binary) or line (CSV):
-// truncated records, NaN/Inf values, header/field mismatches.
+// Field names: x, y, z (required), doppler (aliases velocity, v_r, radial_velocity), intensity
+// (aliases rcs, power), the last two in any letter case; any other name is read and ignored.
+// Errors name the file and the record (binary) or line (CSV): truncated records, NaN/Inf values,
+// header/field mismatches.
 #pragma once
 
 #include <map>
@@ -16,9 +17,9 @@
 namespace concord::io {
 
 // The field names every scan reader (binary, CSV, PCD, ROS PointCloud2) takes Doppler and
-// intensity from.
-bool is_doppler_field(const std::string& name);    // doppler, velocity, v_r
-bool is_intensity_field(const std::string& name);  // intensity, rcs
+// intensity from, in any letter case.
+bool is_doppler_field(const std::string& name);    // doppler, velocity, v_r, radial_velocity
+bool is_intensity_field(const std::string& name);  // intensity, rcs, power
 
 // Little-endian float32 records, one value per field, in this order.
 Result<PointCloud> read_bin_scan(const std::string& path, const std::vector<std::string>& fields);
