@@ -120,19 +120,15 @@ Result<BagRecording> read_bag_recording(const std::string& path,
 
   const std::set<std::string> wanted{out.scan_topic, options.trigger_topic,
                                      options.groundtruth_topic};
-  Result<Bag> bag =
-      read_rosbag(path, [&wanted](const BagConnection& c) { return wanted.count(c.topic) > 0; });
-  if (!bag.ok()) return bag.status();
-
-  // Decode each wanted topic's messages, in file order.
+  // Decode each wanted topic's messages as they are read, in file order.
   std::vector<RosPointCloud> clouds;
   std::vector<double> receive_times;
   std::vector<std::string> cloud_names;
   std::map<std::uint32_t, std::pair<RosHeader, std::string>> triggers;  // seq -> header, name
   std::vector<std::pair<RosStampedPose, std::string>> poses;
   std::map<std::string, std::size_t> counts;
-  for (const BagMessage& m : bag->messages) {
-    const BagConnection* c = bag->connection(m.connection);
+  const auto decode = [&](const BagConnection& connection, const BagMessage& m) -> Status {
+    const BagConnection* c = &connection;
     const std::string name = describe(path, c->topic, counts[c->topic]++, m);
     if (c->topic == out.scan_topic) {
       Result<RosPointCloud> cloud = decode_point_cloud2(m.data, name);
@@ -160,6 +156,12 @@ Result<BagRecording> read_bag_recording(const std::string& path,
       }
       poses.emplace_back(std::move(*pose), name);
     }
+    return ok_status();
+  };
+  if (Status s = visit_rosbag_messages(
+          path, [&wanted](const BagConnection& c) { return wanted.count(c.topic) > 0; }, decode);
+      !s.ok()) {
+    return s;
   }
   if (clouds.empty()) return invalid_input(path + ": topic " + out.scan_topic + " has no message");
 

@@ -22,7 +22,7 @@ std::string unquote(const std::string& s) {
 }  // namespace
 
 Result<std::map<std::string, FlatYamlValue>> parse_flat_yaml(const std::string& text,
-                                                             const std::string& name) {
+                                                         const std::string& name) {
   std::map<std::string, FlatYamlValue> out;
   std::istringstream in(text);
   std::string raw, section;

@@ -93,8 +93,9 @@ std::string at_byte(const std::string& path, std::uint64_t offset) {
 
 class BagReader {
  public:
-  BagReader(std::string path, const std::function<bool(const BagConnection&)>& keep)
-      : path_(std::move(path)), keep_(keep) {}
+  BagReader(std::string path, const std::function<bool(const BagConnection&)>& keep,
+            const MessageVisitor* visit)
+      : path_(std::move(path)), keep_(keep), visit_(visit) {}
 
   Result<Bag> read() {
     std::error_code ec;
@@ -126,8 +127,8 @@ class BagReader {
   }
 
  private:
-  // Reads the header and data lengths of the record at `offset` (in the file, or in a chunk
-  // buffer of `limit` bytes starting at `base`), checking both fit.
+  // Reads the header and data lengths of the record at `offset` (in the file when `buffer` is
+  // null, else in that chunk buffer of `limit` bytes), checking both fit.
   struct RecordSpan {
     std::uint64_t header_offset, header_size, data_offset, data_size;
   };
@@ -314,12 +315,14 @@ class BagReader {
     m.record_nsec = load_u32(reinterpret_cast<const std::uint8_t*>(time->data()) + 4);
     m.file_offset = file_offset;
     m.data = std::move(data);
+    if (visit_ != nullptr) return (*visit_)(*bag_.connection(m.connection), m);
     bag_.messages.push_back(std::move(m));
     return ok_status();
   }
 
   std::string path_;
   const std::function<bool(const BagConnection&)>& keep_;
+  const MessageVisitor* visit_;  // null: messages are kept in bag_
   std::ifstream in_;
   std::uint64_t file_size_ = 0;
   std::uint64_t index_pos_ = 0;
@@ -338,7 +341,14 @@ const BagConnection* Bag::connection(std::uint32_t id) const {
 
 Result<Bag> read_rosbag(const std::string& path,
                         const std::function<bool(const BagConnection&)>& keep) {
-  return BagReader(path, keep).read();
+  return BagReader(path, keep, nullptr).read();
+}
+
+Status visit_rosbag_messages(const std::string& path,
+                             const std::function<bool(const BagConnection&)>& keep,
+                             const MessageVisitor& visit) {
+  Result<Bag> bag = BagReader(path, keep, &visit).read();
+  return bag.ok() ? ok_status() : bag.status();
 }
 
 }  // namespace concord::io

@@ -14,6 +14,19 @@ namespace {
 
 enum class Role { kX, kY, kZ, kDoppler, kIntensity, kIgnored };
 
+// Drivers spell these as they like ("Doppler", "Power"): compared without case.
+bool named_one_of(const std::string& name, std::initializer_list<const char*> names) {
+  for (const char* candidate : names) {
+    if (name.size() != std::strlen(candidate)) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < name.size() && same; ++k) {
+      same = std::tolower(static_cast<unsigned char>(name[k])) == candidate[k];
+    }
+    if (same) return true;
+  }
+  return false;
+}
+
 Role role_of(const std::string& name) {
   if (name == "x") return Role::kX;
   if (name == "y") return Role::kY;
@@ -130,21 +143,6 @@ bool split_csv(const std::string& line, std::vector<std::string>& out) {
   return true;
 }
 
-}  // namespace
-
-namespace {
-// Drivers spell these as they like ("Doppler", "Power"): compared without case.
-bool named_one_of(const std::string& name, std::initializer_list<const char*> names) {
-  for (const char* candidate : names) {
-    if (name.size() != std::strlen(candidate)) continue;
-    bool same = true;
-    for (std::size_t k = 0; k < name.size() && same; ++k) {
-      same = std::tolower(static_cast<unsigned char>(name[k])) == candidate[k];
-    }
-    if (same) return true;
-  }
-  return false;
-}
 }  // namespace
 
 bool is_doppler_field(const std::string& name) {

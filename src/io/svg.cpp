@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+
 namespace concord::io {
 namespace {
 
@@ -18,20 +19,11 @@ std::string escape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
     }
   }
   return out;
@@ -64,8 +56,8 @@ Eigen::Vector2d SvgCanvas::to_px(const Eigen::Vector2d& w) const {
 void SvgCanvas::polyline(const std::vector<Eigen::Vector2d>& points, const std::string& colour,
                          double stroke_width, const std::string& extra_attributes) {
   if (points.empty()) return;
-  body_ += "<polyline fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"" + num(stroke_width) +
-           "\" " + extra_attributes + " points=\"";
+  body_ += "<polyline fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"" +
+           num(stroke_width) + "\" " + extra_attributes + " points=\"";
   for (const Eigen::Vector2d& p : points) {
     const Eigen::Vector2d q = to_px(p);
     body_ += num(q.x()) + "," + num(q.y()) + " ";
@@ -91,11 +83,9 @@ void SvgCanvas::rect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const s
 
 void SvgCanvas::text_px(double x, double y, const std::string& text, int size,
                         const std::string& colour, const std::string& anchor) {
-  body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) +
-           "\" font-family=\"sans-serif\" "
-           "font-size=\"" +
-           std::to_string(size) + "\" fill=\"" + colour + "\" text-anchor=\"" + anchor + "\">" +
-           escape(text) + "</text>\n";
+  body_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" font-family=\"sans-serif\" "
+           "font-size=\"" + std::to_string(size) + "\" fill=\"" + colour + "\" text-anchor=\"" +
+           anchor + "\">" + escape(text) + "</text>\n";
 }
 
 void SvgCanvas::line_px(double x0, double y0, double x1, double y1, const std::string& colour,
@@ -121,19 +111,20 @@ void SvgCanvas::axes(const std::string& x_title, const std::string& y_title, int
   text_px(0.5 * (lo.x() + hi.x()), height_ - 6.0, x_title, 12, "#222", "middle");
   body_ += "<text x=\"12\" y=\"" + num(0.5 * (lo.y() + hi.y())) +
            "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\" text-anchor=\"middle\" "
-           "transform=\"rotate(-90 12 " +
-           num(0.5 * (lo.y() + hi.y())) + ")\">" + escape(y_title) + "</text>\n";
+           "transform=\"rotate(-90 12 " + num(0.5 * (lo.y() + hi.y())) + ")\">" + escape(y_title) +
+           "</text>\n";
 }
 
-void SvgCanvas::open_group(const std::string& id) { body_ += "<g id=\"" + escape(id) + "\">\n"; }
+void SvgCanvas::open_group(const std::string& id) {
+  body_ += "<g id=\"" + escape(id) + "\">\n";
+}
 
 void SvgCanvas::close_group() { body_ += "</g>\n"; }
 
 std::string SvgCanvas::str() const {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
-         "width=\"" +
-         std::to_string(width_) + "\" height=\"" + std::to_string(height_) + "\" viewBox=\"0 0 " +
-         std::to_string(width_) + " " + std::to_string(height_) +
+         "width=\"" + std::to_string(width_) + "\" height=\"" + std::to_string(height_) +
+         "\" viewBox=\"0 0 " + std::to_string(width_) + " " + std::to_string(height_) +
          "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" + body_ + "</svg>\n";
 }
 

@@ -106,9 +106,9 @@ Status write_tum(const Trajectory& trajectory, const std::string& path) {
   for (const StampedPose& p : trajectory) {
     const Eigen::Quaterniond q(p.T_world_sensor.linear());
     const Eigen::Vector3d t = p.T_world_sensor.translation();
-    file << format(p.time) << ' ' << format(t.x()) << ' ' << format(t.y()) << ' ' << format(t.z())
-         << ' ' << format(q.x()) << ' ' << format(q.y()) << ' ' << format(q.z()) << ' '
-         << format(q.w()) << '\n';
+    file << format(p.time) << ' ' << format(t.x()) << ' ' << format(t.y()) << ' '
+         << format(t.z()) << ' ' << format(q.x()) << ' ' << format(q.y()) << ' '
+         << format(q.z()) << ' ' << format(q.w()) << '\n';
   }
   if (!file) return io_error(path + ": write error");
   return ok_status();

@@ -46,4 +46,12 @@ struct Bag {
 Result<Bag> read_rosbag(const std::string& path,
                         const std::function<bool(const BagConnection&)>& keep = {});
 
+// The same, handing each kept message to `visit` (with its connection) as it is read instead of
+// keeping them all: a recording's memory is then its decoded scans, not also its raw bytes. The
+// first non-ok Status `visit` returns stops the reading and is returned.
+using MessageVisitor = std::function<Status(const BagConnection&, const BagMessage&)>;
+Status visit_rosbag_messages(const std::string& path,
+                             const std::function<bool(const BagConnection&)>& keep,
+                             const MessageVisitor& visit);
+
 }  // namespace concord::io
