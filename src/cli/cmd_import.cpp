@@ -6,6 +6,7 @@
 //  [--groundtruth-topic T | --groundtruth TUM] --out DIR ...`: the same from a ROS 1 bag.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "cli_common.h"
@@ -40,6 +41,42 @@ struct ImportArgs {
   bool trim_to_groundtruth = false;
   bool json = false;
 };
+
+// --T-base-sensor: 16 numbers (a row-major 4x4 whose last row is 0 0 0 1 and whose rotation is
+// orthonormal within 1e-6), or 7 (x y z qx qy qz qw, TUM's order, as calibration files give it;
+// the quaternion of norm 1 within 1%).
+Result<Eigen::Isometry3d> base_sensor_transform(const std::vector<double>& v) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (const double x : v) {
+    if (!std::isfinite(x)) return invalid_argument("--T-base-sensor: a non-finite number");
+  }
+  if (v.size() == 7) {
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    if (std::abs(q.norm() - 1.0) > 0.01) {
+      return invalid_argument("--T-base-sensor: the quaternion qx qy qz qw has norm " +
+                              fixed(q.norm(), 4) + ", not 1");
+    }
+    T.linear() = q.normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    return T;
+  }
+  if (v.size() != 16) {
+    return invalid_argument(
+        "--T-base-sensor needs 16 numbers (a row-major 4x4) or 7 (x y z qx qy qz qw), got " +
+        std::to_string(v.size()));
+  }
+  const Eigen::Matrix4d m =
+      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(v.data());
+  if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+    return invalid_argument("--T-base-sensor: the last row must be 0 0 0 1");
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0) {
+    return invalid_argument("--T-base-sensor: the top-left 3x3 is not a rotation");
+  }
+  T.matrix() = m;
+  return T;
+}
 
 // The ground truth at the scan times (interpolated), as poses of the sensor. With `trim`, scans
 // outside the ground truth's span are dropped first (a motion-capture recording usually starts
@@ -226,16 +263,9 @@ Status check_source_options(const ImportArgs& args) {
 int run_import(ImportArgs args) {
   if (Status s = check_source_options(args); !s.ok()) return report_error(s);
   if (!args.T_base_sensor.empty()) {
-    if (args.T_base_sensor.size() != 16) {
-      return report_error("--T-base-sensor needs 16 numbers (a row-major 4x4), got " +
-                          std::to_string(args.T_base_sensor.size()));
-    }
-    const Eigen::Matrix4d m =
-        Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(args.T_base_sensor.data());
-    if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
-      return report_error("--T-base-sensor: the last row must be 0 0 0 1");
-    }
-    args.meta.T_base_sensor.matrix() = m;
+    Result<Eigen::Isometry3d> T = base_sensor_transform(args.T_base_sensor);
+    if (!T.ok()) return report_error(T.status());
+    args.meta.T_base_sensor = *T;
   }
   if (!(args.groundtruth_max_gap_s > 0.0)) {
     return report_error("--groundtruth-max-gap must be > 0");
@@ -369,8 +399,8 @@ void add_import_command(CLI::App& app, Action& action) {
   cmd->add_option("--fov-elevation", meta.fov_elevation_deg, "Elevation field of view (deg)")
       ->capture_default_str();
   cmd->add_option("--T-base-sensor", args->T_base_sensor,
-                  "Sensor pose in the base frame the ground truth is of: 16 numbers, row-major "
-                  "(default identity)")
+                  "Sensor pose in the base frame the ground truth is of: 16 numbers (row-major "
+                  "4x4) or 7 (x,y,z,qx,qy,qz,qw); default identity")
       ->delimiter(',');
   cmd->add_option("--groundtruth", args->groundtruth,
                   "TUM trajectory of the base, on the scans' clock: interpolated to the scan "

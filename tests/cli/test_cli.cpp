@@ -843,6 +843,18 @@ TEST(Cli, ImportWithGroundTruthReproducesTheSequence) {
     EXPECT_TRUE((*moved_seq->groundtruth())[i].T_world_sensor.isApprox(expected, 1e-6)) << i;
   }
   EXPECT_TRUE(moved_seq->meta().T_base_sensor.isApprox(base_sensor));
+  // The same mounting as x y z qx qy qz qw (90 degrees about z: qz = qw = sqrt(1/2)).
+  const CliRun moved7 =
+      run_cli(import + " --T-base-sensor 1,0,0.5,0,0,0.70710678,0.70710678 --out " +
+              (dir / "moved7").string());
+  ASSERT_EQ(moved7.code, 0) << moved7.err;
+  const Result<io::Sequence> moved7_seq = io::Sequence::open((dir / "moved7").string());
+  ASSERT_TRUE(moved7_seq.ok()) << moved7_seq.status().message();
+  for (const std::size_t i : {0u, 17u, 39u}) {
+    EXPECT_TRUE((*moved7_seq->groundtruth())[i].T_world_sensor.isApprox(
+        (*moved_seq->groundtruth())[i].T_world_sensor, 1e-6))
+        << i;
+  }
 
   // A ground truth covering scans 5..34 only: an error naming the first scan outside it, or,
   // with --trim-to-groundtruth, the 30 scans inside.
@@ -867,6 +879,13 @@ TEST(Cli, ImportWithGroundTruthReproducesTheSequence) {
   bad = run_cli(import + " --T-base-sensor 1,0,0 --out " + (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "16 numbers");
+  bad = run_cli(import + " --T-base-sensor 2,0,0,0,1,0,0,0,0,0,1,0,0,0,0,1 --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "is not a rotation");
+  bad = run_cli(import + " --T-base-sensor 1,0,0,0,0,0,2 --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "has norm 2.0000, not 1");
   std::filesystem::remove_all(dir);
 }
 
