@@ -40,6 +40,7 @@ struct ImportArgs {
   double groundtruth_max_gap_s = 0.2;
   bool trim_to_groundtruth = false;
   bool json = false;
+  bool list = false;  // bag: list the topics instead of importing
 };
 
 // --T-base-sensor: 16 numbers (a row-major 4x4 whose last row is 0 0 0 1 and whose rotation is
@@ -260,7 +261,73 @@ Status check_source_options(const ImportArgs& args) {
   return ok_status();
 }
 
+// `--list`: the bag's topics, and for each what import can do with it.
+int list_bag(const ImportArgs& args) {
+  Result<std::vector<io::BagTopicSummary>> topics = io::summarize_bag(args.bag);
+  if (!topics.ok()) return report_error(topics.status());
+  const auto stamps = [](const io::BagTopicSummary& t) -> std::string {
+    if (!t.has_header) return "-";
+    if (t.zero_stamps == 0) return "set";
+    if (t.zero_stamps == t.messages) return "all 0";
+    return std::to_string(t.zero_stamps) + " are 0";
+  };
+  const auto use = [](const io::BagTopicSummary& t) -> std::string {
+    if (t.point_cloud) return "--topic (scans)";
+    if (t.stamped_pose) return "--groundtruth-topic";
+    std::string out;
+    for (const std::string& cloud : t.trigger_for) {
+      out += (out.empty() ? "--trigger-topic (of " : ", ") + cloud;
+    }
+    return out.empty() ? out : out + ")";
+  };
+  if (args.json) {
+    io::Json list = io::Json::array();
+    for (const io::BagTopicSummary& t : *topics) {
+      io::Json j = io::Json::object();
+      j["topic"] = t.topic;
+      j["type"] = t.type;
+      j["messages"] = t.messages;
+      j["first_record_s"] = t.first_record_s;
+      j["last_record_s"] = t.last_record_s;
+      j["has_header"] = t.has_header;
+      j["zero_stamps"] = t.zero_stamps;
+      if (t.point_cloud) {
+        j["min_points"] = t.min_points;
+        j["max_points"] = t.max_points;
+        j["doppler"] = t.doppler;
+        j["intensity"] = t.intensity;
+      }
+      io::Json triggers = io::Json::array();
+      for (const std::string& cloud : t.trigger_for) triggers.push_back(cloud);
+      j["trigger_for"] = std::move(triggers);
+      j["use"] = use(t);
+      list.push_back(std::move(j));
+    }
+    io::Json out = io::Json::object();
+    out["bag"] = args.bag;
+    out["topics"] = std::move(list);
+    print_json(out);
+    return kExitOk;
+  }
+  Table table({"topic", "type", "messages", "span s", "header stamps", "points", "Doppler", "use"});
+  for (const io::BagTopicSummary& t : *topics) {
+    table.add_row({t.topic, t.type, std::to_string(t.messages),
+                   t.messages > 0 ? fixed(t.last_record_s - t.first_record_s, 2) : "-", stamps(t),
+                   t.point_cloud && t.messages > 0
+                       ? std::to_string(t.min_points) + ".." + std::to_string(t.max_points)
+                       : "-",
+                   t.point_cloud ? (t.doppler ? "yes" : "no") : "-", use(t)});
+  }
+  std::cout << args.bag << "\n" << table.to_string();
+  return kExitOk;
+}
+
 int run_import(ImportArgs args) {
+  if (args.list) {
+    if (args.bag.empty()) return report_error("--list lists a bag's topics: it needs --bag");
+    return list_bag(args);
+  }
+  if (args.out.empty()) return report_error("--out is required (the sequence folder to write)");
   if (Status s = check_source_options(args); !s.ok()) return report_error(s);
   if (!args.T_base_sensor.empty()) {
     Result<Eigen::Isometry3d> T = base_sensor_transform(args.T_base_sensor);
@@ -371,7 +438,10 @@ void add_import_command(CLI::App& app, Action& action) {
                   "Bag: ground truth of the base from this topic (PoseStamped, "
                   "PoseWithCovarianceStamped, TransformStamped or Odometry), interpolated to "
                   "the scan times");
-  cmd->add_option("--out", args->out, "Sequence folder to write")->required();
+  cmd->add_option("--out", args->out, "Sequence folder to write (required unless --list)");
+  cmd->add_flag("--list", args->list,
+                "Bag: list its topics (type, messages, header stamps, points per cloud, what "
+                "import can use each for) and write nothing");
   cmd->add_option("--time-columns", args->time_columns,
                   "Time of each scan: one column of seconds, or seconds,nanoseconds (of the "
                   "--times-csv table when given)")

@@ -229,4 +229,67 @@ Result<BagRecording> read_bag_recording(const std::string& path,
   return out;
 }
 
+Result<std::vector<BagTopicSummary>> summarize_bag(const std::string& path) {
+  std::vector<BagTopicSummary> out;
+  std::map<std::string, std::size_t> index;             // topic -> row of `out`
+  std::map<std::string, std::set<std::uint32_t>> seqs;  // topic -> the header.seq values seen
+  const auto row_of = [&](const BagConnection& c) -> BagTopicSummary& {
+    const auto [it, added] = index.emplace(c.topic, out.size());
+    if (added) {
+      BagTopicSummary t;
+      t.topic = c.topic;
+      t.type = c.type;
+      t.has_header = starts_with_header(c);
+      t.point_cloud = is_point_cloud2(c);
+      t.stamped_pose = is_stamped_pose(c);
+      out.push_back(t);
+    }
+    return out[it->second];
+  };
+  const auto visit = [&](const BagConnection& c, const BagMessage& m) -> Status {
+    BagTopicSummary& t = row_of(c);
+    const double received = record_time(m);
+    if (t.messages == 0) t.first_record_s = received;
+    t.last_record_s = received;
+    const std::string name = describe(path, c.topic, t.messages++, m);
+    if (t.point_cloud) {
+      Result<RosPointCloud> cloud = decode_point_cloud2(m.data, name);
+      if (!cloud.ok()) return cloud.status();
+      const std::size_t n = cloud->cloud.size();
+      t.min_points = t.messages == 1 ? n : std::min(t.min_points, n);
+      t.max_points = std::max(t.max_points, n);
+      t.doppler = cloud->cloud.has_doppler();
+      t.intensity = cloud->cloud.has_intensity();
+      if (cloud->header.stamp_is_zero()) ++t.zero_stamps;
+      seqs[c.topic].insert(cloud->header.seq);
+    } else if (t.has_header) {
+      Result<RosHeader> h = decode_leading_header(m.data, name);
+      if (!h.ok()) return h.status();
+      if (h->stamp_is_zero()) ++t.zero_stamps;
+      seqs[c.topic].insert(h->seq);
+    }
+    return ok_status();
+  };
+  Result<Bag> listing = read_rosbag(path);
+  if (!listing.ok()) return listing.status();
+  for (const BagConnection& c : listing->connections) row_of(c);  // topics without messages too
+  if (Status s = visit_rosbag_messages(
+          path, [](const BagConnection&) { return true; }, visit);
+      !s.ok()) {
+    return s;
+  }
+  for (BagTopicSummary& t : out) {
+    if (!t.has_header || t.point_cloud || t.zero_stamps > 0 || t.messages == 0) continue;
+    for (const BagTopicSummary& cloud : out) {
+      if (!cloud.point_cloud || cloud.messages == 0) continue;
+      if (t.messages < cloud.messages || 10 * t.messages > 11 * cloud.messages) continue;
+      const std::set<std::uint32_t>& mine = seqs[t.topic];
+      bool covers = true;
+      for (const std::uint32_t q : seqs[cloud.topic]) covers = covers && mine.count(q) > 0;
+      if (covers) t.trigger_for.push_back(cloud.topic);
+    }
+  }
+  return out;
+}
+
 }  // namespace concord::io

@@ -724,8 +724,20 @@ TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
   }
   EXPECT_EQ(files, 2u + 412u);  // meta.yaml, times.txt and the scans
 
+  // The listing names the trigger topic; --list needs a bag, an import needs --out.
+  const CliRun listing = run_cli("import --bag " + bag + " --list");
+  ASSERT_EQ(listing.code, 0) << listing.err;
+  EXPECT_NE(listing.out.find("--trigger-topic (of /ti_mmwave/radar_scan_pcl)"), std::string::npos)
+      << listing.out;
+  CliRun bad = run_cli("import --csv " + data + "radar_scans.csv --list");
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--list lists a bag's topics: it needs --bag");
+  bad = run_cli("import --bag " + bag + " --trigger-topic /sensor_platform/radar_right/trigger");
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--out is required");
+
   // Unstamped clouds: the error says what to give instead.
-  CliRun bad = run_cli("import --bag " + bag + " --out " + (dir / "bad").string());
+  bad = run_cli("import --bag " + bag + " --out " + (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
   expect_one_line_error(bad, "header stamp 0 (the driver does not stamp its clouds)");
   bad = run_cli("import --bag " + bag + " --scan-column scan_idx --out " + (dir / "bad").string());

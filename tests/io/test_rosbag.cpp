@@ -11,6 +11,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <map>
 
 #include "concord/io/bag_recording.h"
 #include "concord/io/ros_messages.h"
@@ -118,6 +119,33 @@ TEST(RosBag, TheTiRecordingMatchesTheStagersCsvConversion) {
   for (const BagConnection& c : listing->connections) EXPECT_TRUE(starts_with_header(c)) << c.type;
   EXPECT_FALSE(starts_with_header({0, "/t", "geometry_msgs/Point", "", "float64 x\nfloat64 y\n"}));
   EXPECT_TRUE(starts_with_header({0, "/t", "my/Stamped", "", "# comment\n\n  Header header\n"}));
+}
+
+// The listing of the TI bag: its README's message counts, the clouds' 19..87 points and missing
+// stamps, and the trigger topic found as the one that can time the clouds (not the IMU, whose
+// sequence numbers also cover theirs but come 20 times as often).
+TEST(RosBag, SummaryOfTheTiBag) {
+  const Result<std::vector<BagTopicSummary>> topics =
+      summarize_bag(test::shared_data(kTi + "ti_mmwave_rospkg_demo.bag"));
+  ASSERT_TRUE(topics.ok()) << topics.status().to_string();
+  ASSERT_EQ(topics->size(), 4u);
+  std::map<std::string, BagTopicSummary> by_topic;
+  for (const BagTopicSummary& t : *topics) by_topic[t.topic] = t;
+  EXPECT_EQ(by_topic["/sensor_platform/imu"].messages, 8270u);
+  EXPECT_EQ(by_topic["/sensor_platform/baro"].messages, 2057u);
+  const BagTopicSummary& trigger = by_topic["/sensor_platform/radar_right/trigger"];
+  const BagTopicSummary& clouds = by_topic["/ti_mmwave/radar_scan_pcl"];
+  EXPECT_EQ(trigger.messages, 413u);
+  EXPECT_EQ(trigger.zero_stamps, 0u);
+  EXPECT_EQ(trigger.trigger_for, (std::vector<std::string>{"/ti_mmwave/radar_scan_pcl"}));
+  EXPECT_TRUE(by_topic["/sensor_platform/imu"].trigger_for.empty());
+  EXPECT_EQ(clouds.messages, 412u);
+  EXPECT_TRUE(clouds.point_cloud);
+  EXPECT_EQ(clouds.zero_stamps, 412u);
+  EXPECT_EQ(clouds.min_points, 19u);
+  EXPECT_EQ(clouds.max_points, 87u);
+  EXPECT_TRUE(clouds.doppler);
+  EXPECT_NEAR(clouds.last_record_s - clouds.first_record_s, 40.15, 0.01);
 }
 
 TEST(RosBag, ScansInTimeOrderWithTheirValues) {

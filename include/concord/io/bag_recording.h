@@ -43,4 +43,25 @@ struct BagRecording {
 Result<BagRecording> read_bag_recording(const std::string& path,
                                         const BagRecordingOptions& options);
 
+// What a bag holds, per topic (as `rosbag info` would tell, plus what import needs to know: whose
+// header stamps are 0, how many points its clouds have, which topics can time or ground-truth
+// the scans).
+struct BagTopicSummary {
+  std::string topic;
+  std::string type;
+  std::size_t messages = 0;
+  double first_record_s = 0.0, last_record_s = 0.0;  // receive times
+  bool has_header = false;                           // starts with a std_msgs/Header
+  std::size_t zero_stamps = 0;                       // messages whose header stamp is 0
+  bool point_cloud = false;                          // sensor_msgs/PointCloud2: then
+  std::size_t min_points = 0, max_points = 0;        // finite points per message
+  bool doppler = false, intensity = false;           // fields read as Doppler / intensity
+  bool stamped_pose = false;                         // usable as --groundtruth-topic
+  // Cloud topics this one can time as a trigger topic: its header stamps are set, it carries the
+  // header.seq of every cloud, and it has about one message per cloud (at most 10% more), which
+  // tells a trigger from a fast sensor whose sequence numbers merely overlap.
+  std::vector<std::string> trigger_for;
+};
+Result<std::vector<BagTopicSummary>> summarize_bag(const std::string& path);
+
 }  // namespace concord::io
