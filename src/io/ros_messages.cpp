@@ -273,6 +273,7 @@ Result<RosPointCloud> decode_point_cloud2(const std::vector<std::uint8_t>& data,
     }
   }
 
+  if (points == 0) return out;  // (a height of 4e9 rows of width 0 is no loop to run)
   const bool swap = big_endian != 0;
   PointCloud& cloud = out.cloud;
   cloud.points.reserve(points);

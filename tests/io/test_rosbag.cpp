@@ -240,6 +240,11 @@ TEST(RosBag, MessagesOfAnotherShapeAreErrors) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("need 32 data bytes"), std::string::npos)
       << r.status().message();
+  // No points (an empty scan), even with a huge height: an empty cloud, at once.
+  r = decode(
+      test::point_cloud2(h, 4000000000u, 0, {{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 16, 0, ""));
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->cloud.empty());
   // Cut short anywhere: an error naming the message, never a read past its end.
   const std::string whole =
       test::point_cloud2(h, 1, 1, {{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 16, 16, four);
