@@ -3,7 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+
+#include "concord/io/pcd.h"
+#include "concord/io/scan_io.h"
 
 namespace concord::cli {
 
@@ -48,6 +52,14 @@ int report_error(const Status& status) { return report_error(status.message()); 
 void report_warning(const std::string& message) { std::cerr << "warning: " << message << '\n'; }
 
 void print_json(const io::Json& json) { std::cout << json.dump() << '\n'; }
+
+Result<PointCloud> read_cloud_file(const std::string& path, bool drop_non_finite,
+                                   const std::vector<std::string>& bin_fields) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".pcd") return io::read_pcd(path, {drop_non_finite});
+  if (ext == ".csv") return io::read_csv_scan(path);
+  return io::read_bin_scan(path, bin_fields.empty() ? io::kitti_bin_fields() : bin_fields);
+}
 
 bool parse_number(const std::string& text, double* value) {
   const char* end = text.data() + text.size();

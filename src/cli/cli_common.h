@@ -5,8 +5,10 @@
 #include <functional>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "concord/core/result.h"
+#include "concord/geometry/point_cloud.h"
 #include "concord/io/json.h"
 
 namespace CLI {
@@ -51,6 +53,11 @@ void add_import_command(CLI::App& app, Action& action);
 // prints them. Both the thin executable (main.cpp) and the full command line (full_cli.cpp).
 using AddCommand = void (*)(CLI::App& app, Action& action);
 int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands);
+
+// A cloud file by its extension: .pcd (NaN points dropped with `drop_non_finite`), .csv with a
+// header, else binary float32 records of `bin_fields` (KITTI's x y z intensity when empty).
+Result<PointCloud> read_cloud_file(const std::string& path, bool drop_non_finite,
+                                   const std::vector<std::string>& bin_fields = {});
 
 // The whole of `text` as a number (std::from_chars: no spaces, no trailing characters).
 bool parse_number(const std::string& text, double* value);

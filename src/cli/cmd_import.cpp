@@ -3,10 +3,13 @@
 //  [sensor options] [--json]`: a recording exported as one CSV table (one row per detection)
 // becomes a sequence folder that odometry and compare read.
 // `concord import --bag FILE [--topic T] [--stamps header|record | --trigger-topic T]
-//  [--groundtruth-topic T | --groundtruth TUM] --out DIR ...`: the same from a ROS 1 bag.
+//  [--groundtruth-topic T | --groundtruth TUM] --out DIR ...`: the same from a ROS 1 bag, and
+//  `--scans-dir DIR [--times FILE | --times-from-names] [--bin-fields LIST]` from a folder of scan
+//  files; `--bag FILE --list` lists a bag's topics.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.h"
@@ -31,8 +34,12 @@ struct ImportArgs {
   std::string topic;              // bag: the PointCloud2 topic
   std::string stamps = "header";  // bag: header | record
   bool stamps_given = false;
-  std::string trigger_topic;      // bag: scan times from its header stamps, joined on seq
-  std::string groundtruth_topic;  // bag: stamped poses of the base
+  std::string trigger_topic;            // bag: scan times from its header stamps, joined on seq
+  std::string groundtruth_topic;        // bag: stamped poses of the base
+  std::string scans_dir;                // one scan per file
+  std::string times_file;               // scans dir: one time per line (else from the file names)
+  std::vector<std::string> bin_fields;  // scans dir: fields of .bin records (default KITTI's)
+  bool times_from_names = false;        // scans dir: each file's stem is its time
   std::string out;
   io::SequenceMeta meta;
   std::vector<double> T_base_sensor;  // 16 numbers, row-major
@@ -219,19 +226,129 @@ Result<LoadedRecording> load_bag(const ImportArgs& args) {
   return out;
 }
 
-// Options of the other source are refused by name rather than ignored.
+// --scans-dir: one scan per file (.pcd, .bin or .csv, one kind), timed by --times (one line per
+// file, in name order: zero-padded names as KITTI's), by the file names themselves
+// (--times-from-names: each stem a number in --time-unit, "1632233878.936484.pcd"; not by default,
+// since zero-padded frame numbers are numbers too), or else i / rate.
+Result<LoadedRecording> load_scans_dir(const ImportArgs& args) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(args.scans_dir, ec)) {
+    return io_error(args.scans_dir + ": not a directory");
+  }
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(args.scans_dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || e.path().filename().string().front() == '.') continue;
+    if (ext == ".pcd" || ext == ".bin" || ext == ".csv") files.push_back(e.path());
+  }
+  if (ec) return io_error(args.scans_dir + ": " + ec.message());
+  if (files.empty()) return invalid_input(args.scans_dir + ": no .pcd, .bin or .csv file");
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    if (f.extension() != files.front().extension()) {
+      return invalid_input(args.scans_dir + ": both " + files.front().extension().string() +
+                           " and " + f.extension().string() + " scans (" +
+                           files.front().filename().string() + ", " + f.filename().string() +
+                           "; one kind per folder)");
+    }
+  }
+
+  LoadedRecording out;
+  std::vector<double> times;
+  if (!args.times_file.empty()) {
+    Result<std::vector<double>> read = io::read_times(args.times_file);
+    if (!read.ok()) return read.status();
+    if (read->size() != files.size()) {
+      return invalid_input(args.times_file + ": " + std::to_string(read->size()) +
+                           " times for the " + std::to_string(files.size()) + " scans of " +
+                           args.scans_dir);
+    }
+    times = std::move(*read);
+    out.time_source = args.times_file;
+  } else {
+    if (args.times_from_names) {
+      for (const fs::path& f : files) {
+        double t = 0.0;
+        if (!parse_number(f.stem().string(), &t) || !std::isfinite(t)) {
+          return invalid_input(f.string() + ": the name is not a time (--times-from-names)");
+        }
+        times.push_back(t * time_unit_s(args));
+      }
+    }
+    if (args.times_from_names) {
+      // Names are times: their order is the times' ("9.5" sorts after "10.0" as text).
+      std::vector<std::size_t> order(files.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+      std::vector<fs::path> sorted_files;
+      std::vector<double> sorted_times;
+      for (const std::size_t i : order) {
+        if (!sorted_times.empty() && !(times[i] > sorted_times.back())) {
+          return invalid_input(args.scans_dir + ": " + files[i].filename().string() + " and " +
+                               sorted_files.back().filename().string() + " name the same time");
+        }
+        sorted_files.push_back(files[i]);
+        sorted_times.push_back(times[i]);
+      }
+      files = std::move(sorted_files);
+      times = std::move(sorted_times);
+      out.time_source = "the file names (" + args.time_unit + ")";
+    } else {
+      times.clear();
+      for (std::size_t i = 0; i < files.size(); ++i) {
+        times.push_back(static_cast<double>(i) / args.meta.rate_hz);
+      }
+      out.time_source = "the rate (" + fixed(args.meta.rate_hz, 1) + " Hz)";
+      report_warning("no --times or --times-from-names: scan i is given the time i / rate_hz");
+    }
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    Result<PointCloud> cloud = read_cloud_file(files[i].string(), true, args.bin_fields);
+    if (!cloud.ok()) return cloud.status();
+    out.scans.push_back(std::move(*cloud));
+  }
+  out.times = std::move(times);
+  return out;
+}
+
+// Options of another source are refused by name rather than ignored.
 Status check_source_options(const ImportArgs& args) {
-  if (args.csv.empty() == args.bag.empty()) {
-    return invalid_argument("give one recording: --csv FILE or --bag FILE");
+  const int sources = !args.csv.empty() + !args.bag.empty() + !args.scans_dir.empty();
+  if (sources != 1) {
+    return invalid_argument("give one recording: --csv FILE, --bag FILE or --scans-dir DIR");
+  }
+  const std::string source = !args.csv.empty()   ? "--csv"
+                             : !args.bag.empty() ? "--bag"
+                                                 : "--scans-dir";
+  struct Use {
+    bool given;
+    const char* option;
+    std::initializer_list<const char*> sources;
+  };
+  for (const Use& u : {Use{!args.scan_column.empty(), "--scan-column", {"--csv"}},
+                       Use{!args.time_columns.empty(), "--time-columns", {"--csv"}},
+                       Use{!args.times_csv.empty(), "--times-csv", {"--csv"}},
+                       Use{!args.join.empty(), "--join", {"--csv"}},
+                       Use{args.time_unit != "s", "--time-unit", {"--csv", "--scans-dir"}},
+                       Use{!args.topic.empty(), "--topic", {"--bag"}},
+                       Use{args.stamps_given, "--stamps", {"--bag"}},
+                       Use{!args.trigger_topic.empty(), "--trigger-topic", {"--bag"}},
+                       Use{!args.groundtruth_topic.empty(), "--groundtruth-topic", {"--bag"}},
+                       Use{!args.times_file.empty(), "--times", {"--scans-dir"}},
+                       Use{!args.bin_fields.empty(), "--bin-fields", {"--scans-dir"}},
+                       Use{args.times_from_names, "--times-from-names", {"--scans-dir"}}}) {
+    if (!u.given) continue;
+    bool belongs = false;
+    for (const char* s : u.sources) belongs = belongs || source == s;
+    if (!belongs) {
+      std::string owners;
+      for (const char* s : u.sources) owners += std::string(owners.empty() ? "" : " or ") + s;
+      return invalid_argument(std::string(u.option) + " is for " + owners + ", not " + source);
+    }
   }
   if (!args.bag.empty()) {
-    for (const auto& [given, name] : {std::pair{!args.scan_column.empty(), "--scan-column"},
-                                      std::pair{!args.time_columns.empty(), "--time-columns"},
-                                      std::pair{!args.times_csv.empty(), "--times-csv"},
-                                      std::pair{!args.join.empty(), "--join"},
-                                      std::pair{args.time_unit != "s", "--time-unit"}}) {
-      if (given) return invalid_argument(std::string(name) + " is for --csv, not --bag");
-    }
     if (args.stamps_given && !args.trigger_topic.empty()) {
       return invalid_argument(
           "--stamps and --trigger-topic are two ways to time the scans: give one");
@@ -239,24 +356,29 @@ Status check_source_options(const ImportArgs& args) {
     if (!args.groundtruth.empty() && !args.groundtruth_topic.empty()) {
       return invalid_argument("--groundtruth and --groundtruth-topic: give one ground truth");
     }
-    return ok_status();
   }
-  for (const auto& [given, name] :
-       {std::pair{!args.topic.empty(), "--topic"}, std::pair{args.stamps_given, "--stamps"},
-        std::pair{!args.trigger_topic.empty(), "--trigger-topic"},
-        std::pair{!args.groundtruth_topic.empty(), "--groundtruth-topic"}}) {
-    if (given) return invalid_argument(std::string(name) + " is for --bag, not --csv");
+  if (!args.csv.empty()) {
+    if (args.times_csv.empty() != args.join.empty()) {
+      return invalid_argument("--times-csv and --join go together (the column both tables share)");
+    }
+    if (!args.times_csv.empty() && args.time_columns.empty()) {
+      return invalid_argument("--times-csv needs --time-columns (the time columns of that table)");
+    }
+    if (args.time_unit != "s" && args.time_columns.size() != 1) {
+      return invalid_argument(
+          "--time-unit applies to a single time column (two are seconds and "
+          "nanoseconds)");
+    }
   }
-  if (args.times_csv.empty() != args.join.empty()) {
-    return invalid_argument("--times-csv and --join go together (the column both tables share)");
-  }
-  if (!args.times_csv.empty() && args.time_columns.empty()) {
-    return invalid_argument("--times-csv needs --time-columns (the time columns of that table)");
-  }
-  if (args.time_unit != "s" && args.time_columns.size() != 1) {
-    return invalid_argument(
-        "--time-unit applies to a single time column (two are seconds and "
-        "nanoseconds)");
+  if (!args.scans_dir.empty()) {
+    if (!args.times_file.empty() && args.times_from_names) {
+      return invalid_argument(
+          "--times and --times-from-names are two ways to time the scans: give one");
+    }
+    if (args.time_unit != "s" && !args.times_from_names) {
+      return invalid_argument(
+          "--time-unit applies to times in the file names (--times-from-names)");
+    }
   }
   return ok_status();
 }
@@ -342,7 +464,9 @@ int run_import(ImportArgs args) {
   }
   if (Status s = args.meta.validate("import: "); !s.ok()) return report_error(s);
 
-  Result<LoadedRecording> recording = args.bag.empty() ? load_csv(args) : load_bag(args);
+  Result<LoadedRecording> recording = !args.csv.empty()   ? load_csv(args)
+                                      : !args.bag.empty() ? load_bag(args)
+                                                          : load_scans_dir(args);
   if (!recording.ok()) return report_error(recording.status());
   if (recording->dropped_non_finite > 0) {
     report_warning(std::to_string(recording->dropped_non_finite) +
@@ -415,7 +539,9 @@ int run_import(ImportArgs args) {
 
 void add_import_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
-      "import", "Turn a recording (a ROS 1 bag, or one CSV table) into a sequence folder");
+      "import",
+      "Turn a recording (a ROS 1 bag, one CSV table, or a folder of scan files) into a sequence "
+      "folder");
   auto args = std::make_shared<ImportArgs>();
   cmd->add_option("--csv", args->csv,
                   "CSV, header line naming the columns (x, y, z; doppler/velocity/v_r; "
@@ -425,6 +551,18 @@ void add_import_command(CLI::App& app, Action& action) {
   cmd->add_option("--bag", args->bag,
                   "ROS 1 bag (format 2.0; chunks none, lz4 or bz2): one scan per "
                   "sensor_msgs/PointCloud2 message");
+  cmd->add_option("--scans-dir", args->scans_dir,
+                  "Folder of one scan file each (.pcd, .bin or .csv), in name order");
+  cmd->add_option("--times", args->times_file,
+                  "Scans dir: one time per line (s), in the files' name order (default: the file "
+                  "names, if they are numbers, in --time-unit)");
+  cmd->add_option("--bin-fields", args->bin_fields,
+                  "Scans dir: the fields of .bin records (default x,y,z,intensity: KITTI; "
+                  "View-of-Delft radar: x,y,z,rcs,v_r,v_r_compensated,time)")
+      ->delimiter(',');
+  cmd->add_flag(
+      "--times-from-names", args->times_from_names,
+      "Scans dir: each file's name is its time (in --time-unit), e.g. 1632233878.9364.pcd");
   cmd->add_option("--topic", args->topic,
                   "Bag: the PointCloud2 topic (default: the bag's only one)");
   cmd->add_option("--stamps", args->stamps,
@@ -447,7 +585,8 @@ void add_import_command(CLI::App& app, Action& action) {
                   "--times-csv table when given)")
       ->delimiter(',')
       ->expected(1, 2);
-  cmd->add_option("--time-unit", args->time_unit, "Unit of a single time column: s | ms | us | ns")
+  cmd->add_option("--time-unit", args->time_unit,
+                  "Unit of a single time column, or of times in file names: s | ms | us | ns")
       ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
       ->capture_default_str();
   cmd->add_option("--times-csv", args->times_csv,

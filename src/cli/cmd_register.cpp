@@ -33,14 +33,6 @@ struct RegisterArgs {
   bool json = false;
 };
 
-// By extension: .pcd (PCD), .csv (header naming x,y,z[,doppler,intensity]), otherwise KITTI .bin.
-Result<PointCloud> read_cloud(const std::string& path, bool drop_non_finite) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".pcd") return io::read_pcd(path, {drop_non_finite});
-  if (ext == ".csv") return io::read_csv_scan(path);
-  return io::read_bin_scan(path, io::kitti_bin_fields());
-}
-
 // 1-based vertex list, as DIMACS numbers vertices.
 std::string one_based(const std::vector<std::size_t>& vertices) {
   std::string out;
@@ -125,9 +117,9 @@ int run_register(const RegisterArgs& args) {
     if (!m.ok()) return report_error(m.status());
     initial = *m;
   }
-  Result<PointCloud> source = read_cloud(args.source, args.drop_non_finite);
+  Result<PointCloud> source = read_cloud_file(args.source, args.drop_non_finite);
   if (!source.ok()) return report_error(source.status());
-  Result<PointCloud> target = read_cloud(args.target, args.drop_non_finite);
+  Result<PointCloud> target = read_cloud_file(args.target, args.drop_non_finite);
   if (!target.ok()) return report_error(target.status());
   radar_gicp::GicpResult r;
   std::size_t source_points = 0, target_points = 0;

@@ -20,6 +20,7 @@
 
 #include "concord/io/dimacs.h"
 #include "concord/io/json.h"
+#include "concord/io/pcd.h"
 #include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
 #include "support/ros_bag_writer.h"
@@ -750,7 +751,7 @@ TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
   expect_one_line_error(bad, "--topic is for --bag, not --csv");
   bad = run_cli("import --out " + (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
-  expect_one_line_error(bad, "give one recording: --csv FILE or --bag FILE");
+  expect_one_line_error(bad, "give one recording: --csv FILE, --bag FILE or --scans-dir DIR");
   bad = run_cli("import --bag " + bag + " --stamps record --trigger-topic /t --out " +
                 (dir / "bad").string());
   EXPECT_EQ(bad.code, 1);
@@ -791,6 +792,79 @@ TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
 // A simulated sequence exported as one CSV table and its ground truth as TUM comes back through
 // import as the same sequence: odometry on it gives the original's trajectory and metrics; the
 // ground truth is moved by --T-base-sensor and trimmed to its span on request.
+// A folder of scan files becomes a sequence: the simulator's own scans and times.txt come back
+// byte for byte; PCD files named by their times in ms are ordered by number (950 before 1050),
+// not as text; mixed kinds, miscounted or repeated times and options of other sources are errors.
+TEST(Cli, ImportReadsAFolderOfScanFiles) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("concord_cli_scans_dir_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run_cli("simulate --frames 12 --seed 3 --out " + (dir / "sim").string()).code, 0);
+  const Result<io::Sequence> sim = io::Sequence::open((dir / "sim").string());
+  ASSERT_TRUE(sim.ok()) << sim.status().message();
+  const std::string sim_dir = (dir / "sim").string();
+  const CliRun bin =
+      run_cli("import --scans-dir " + sim_dir + "/scans --times " + sim_dir +
+              "/times.txt --bin-fields x,y,z,doppler,intensity --out " + (dir / "bin").string());
+  ASSERT_EQ(bin.code, 0) << bin.err;
+  EXPECT_EQ(read_text(dir / "bin" / "times.txt"), read_text(dir / "sim" / "times.txt"));
+  for (std::size_t i = 0; i < sim->size(); ++i) {
+    const std::string name = io::scan_file_name(i, "bin");
+    EXPECT_EQ(read_text(dir / "bin" / name), read_text(dir / "sim" / name)) << name;
+  }
+
+  std::filesystem::create_directories(dir / "pcd");
+  for (std::size_t i = 0; i < sim->size(); ++i) {
+    const Result<PointCloud> scan = sim->load_scan(i);
+    ASSERT_TRUE(scan.ok());
+    const std::string name = std::to_string(950 + 100 * i) + ".pcd";
+    ASSERT_TRUE(io::write_pcd(*scan, (dir / "pcd" / name).string()).ok());
+  }
+  const std::string pcd_dir = (dir / "pcd").string();
+  const CliRun pcd = run_cli("import --scans-dir " + pcd_dir +
+                             " --times-from-names --time-unit ms --out " + (dir / "seq").string());
+  ASSERT_EQ(pcd.code, 0) << pcd.err;
+  const Result<io::Sequence> seq = io::Sequence::open((dir / "seq").string());
+  ASSERT_TRUE(seq.ok()) << seq.status().message();
+  ASSERT_EQ(seq->size(), sim->size());
+  for (std::size_t i = 0; i < seq->size(); ++i) {
+    EXPECT_NEAR(seq->times()[i], 0.95 + 0.1 * static_cast<double>(i), 1e-9);
+    const Result<PointCloud> a = seq->load_scan(i), b = sim->load_scan(i);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->points, b->points) << i;
+    EXPECT_EQ(a->doppler, b->doppler) << i;
+  }
+
+  // Without a time source: i / rate, with a warning.
+  const CliRun untimed =
+      run_cli("import --scans-dir " + pcd_dir + " --out " + (dir / "u").string());
+  ASSERT_EQ(untimed.code, 0) << untimed.err;
+  EXPECT_NE(untimed.err.find("no --times or --times-from-names"), std::string::npos);
+  {
+    const std::string times = read_text(dir / "sim" / "times.txt");
+    std::ofstream(dir / "short.txt") << times.substr(0, times.rfind('\n', times.size() - 2) + 1);
+  }
+  CliRun bad = run_cli("import --scans-dir " + pcd_dir + " --times " +
+                       (dir / "short.txt").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "11 times for the 12 scans");
+  std::ofstream(dir / "pcd" / "0.95e3.pcd") << read_text(dir / "pcd" / "950.pcd");
+  bad = run_cli("import --scans-dir " + pcd_dir + " --times-from-names --time-unit ms --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "name the same time");
+  std::filesystem::remove(dir / "pcd" / "0.95e3.pcd");
+  std::ofstream(dir / "pcd" / "stray.csv") << "x,y,z\n1,2,3\n";
+  bad = run_cli("import --scans-dir " + pcd_dir + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "both .pcd and .csv scans");
+  bad = run_cli("import --scans-dir " + pcd_dir + " --trigger-topic /t --out " +
+                (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--trigger-topic is for --bag, not --scans-dir");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, ImportWithGroundTruthReproducesTheSequence) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("concord_cli_import_gt_" + std::to_string(getpid()));
