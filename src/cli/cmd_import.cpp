@@ -266,43 +266,38 @@ Result<LoadedRecording> load_scans_dir(const ImportArgs& args) {
     }
     times = std::move(*read);
     out.time_source = args.times_file;
+  } else if (args.times_from_names) {
+    for (const fs::path& f : files) {
+      double t = 0.0;
+      if (!parse_number(f.stem().string(), &t) || !std::isfinite(t)) {
+        return invalid_input(f.string() + ": the name is not a time (--times-from-names)");
+      }
+      times.push_back(t * time_unit_s(args));
+    }
+    // Names are times: their order is the times' ("9.5" sorts after "10.0" as text).
+    std::vector<std::size_t> order(files.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+    std::vector<fs::path> sorted_files;
+    std::vector<double> sorted_times;
+    for (const std::size_t i : order) {
+      if (!sorted_times.empty() && !(times[i] > sorted_times.back())) {
+        return invalid_input(args.scans_dir + ": " + files[i].filename().string() + " and " +
+                             sorted_files.back().filename().string() + " name the same time");
+      }
+      sorted_files.push_back(files[i]);
+      sorted_times.push_back(times[i]);
+    }
+    files = std::move(sorted_files);
+    times = std::move(sorted_times);
+    out.time_source = "the file names (" + args.time_unit + ")";
   } else {
-    if (args.times_from_names) {
-      for (const fs::path& f : files) {
-        double t = 0.0;
-        if (!parse_number(f.stem().string(), &t) || !std::isfinite(t)) {
-          return invalid_input(f.string() + ": the name is not a time (--times-from-names)");
-        }
-        times.push_back(t * time_unit_s(args));
-      }
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      times.push_back(static_cast<double>(i) / args.meta.rate_hz);
     }
-    if (args.times_from_names) {
-      // Names are times: their order is the times' ("9.5" sorts after "10.0" as text).
-      std::vector<std::size_t> order(files.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
-      std::vector<fs::path> sorted_files;
-      std::vector<double> sorted_times;
-      for (const std::size_t i : order) {
-        if (!sorted_times.empty() && !(times[i] > sorted_times.back())) {
-          return invalid_input(args.scans_dir + ": " + files[i].filename().string() + " and " +
-                               sorted_files.back().filename().string() + " name the same time");
-        }
-        sorted_files.push_back(files[i]);
-        sorted_times.push_back(times[i]);
-      }
-      files = std::move(sorted_files);
-      times = std::move(sorted_times);
-      out.time_source = "the file names (" + args.time_unit + ")";
-    } else {
-      times.clear();
-      for (std::size_t i = 0; i < files.size(); ++i) {
-        times.push_back(static_cast<double>(i) / args.meta.rate_hz);
-      }
-      out.time_source = "the rate (" + fixed(args.meta.rate_hz, 1) + " Hz)";
-      report_warning("no --times or --times-from-names: scan i is given the time i / rate_hz");
-    }
+    out.time_source = "the rate (" + fixed(args.meta.rate_hz, 1) + " Hz)";
+    report_warning("no --times or --times-from-names: scan i is given the time i / rate_hz");
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
     Result<PointCloud> cloud = read_cloud_file(files[i].string(), true, args.bin_fields);
