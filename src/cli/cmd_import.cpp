@@ -549,8 +549,8 @@ void add_import_command(CLI::App& app, Action& action) {
   cmd->add_option("--scans-dir", args->scans_dir,
                   "Folder of one scan file each (.pcd, .bin or .csv), in name order");
   cmd->add_option("--times", args->times_file,
-                  "Scans dir: one time per line (s), in the files' name order (default: the file "
-                  "names, if they are numbers, in --time-unit)");
+                  "Scans dir: one time per line (s), in the files' name order (without it: "
+                  "--times-from-names, or i / rate)");
   cmd->add_option("--bin-fields", args->bin_fields,
                   "Scans dir: the fields of .bin records (default x,y,z,intensity: KITTI; "
                   "View-of-Delft radar: x,y,z,rcs,v_r,v_r_compensated,time)")
