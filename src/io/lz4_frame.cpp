@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "decompress.h"
+#include "little_endian.h"
 
 namespace concord::io {
 namespace {
@@ -21,11 +22,6 @@ constexpr std::uint32_t kPrime5 = 374761393u;
 constexpr std::uint32_t kFrameMagic = 0x184D2204u;
 
 std::uint32_t rotl(std::uint32_t x, int r) { return x << r | x >> (32 - r); }
-
-std::uint32_t load32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
-         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
-}
 
 std::string at(const std::string& where, std::size_t offset) {
   return where + ": LZ4 stream byte " + std::to_string(offset);
@@ -90,14 +86,14 @@ std::uint32_t xxh32(const std::uint8_t* data, std::size_t size, std::uint32_t se
   if (size >= 16) {
     std::uint32_t v[4] = {seed + kPrime1 + kPrime2, seed + kPrime2, seed, seed - kPrime1};
     for (; end - p >= 16; p += 16) {
-      for (int k = 0; k < 4; ++k) v[k] = rotl(v[k] + load32(p + 4 * k) * kPrime2, 13) * kPrime1;
+      for (int k = 0; k < 4; ++k) v[k] = rotl(v[k] + load_le32(p + 4 * k) * kPrime2, 13) * kPrime1;
     }
     h = rotl(v[0], 1) + rotl(v[1], 7) + rotl(v[2], 12) + rotl(v[3], 18);
   } else {
     h = seed + kPrime5;
   }
   h += static_cast<std::uint32_t>(size);
-  for (; end - p >= 4; p += 4) h = rotl(h + load32(p) * kPrime3, 17) * kPrime4;
+  for (; end - p >= 4; p += 4) h = rotl(h + load_le32(p) * kPrime3, 17) * kPrime4;
   for (; p < end; ++p) h = rotl(h + *p * kPrime5, 11) * kPrime1;
   h ^= h >> 15;
   h *= kPrime2;
@@ -115,10 +111,10 @@ Result<std::vector<std::uint8_t>> decompress_lz4_frames(const std::uint8_t* data
   std::size_t i = 0;
   while (i < size) {
     if (size - i < 4) return invalid_input(at(where, i) + ": a frame's magic number is cut off");
-    const std::uint32_t magic = load32(data + i);
+    const std::uint32_t magic = load_le32(data + i);
     if ((magic & 0xFFFFFFF0u) == 0x184D2A50u) {  // a skippable frame: its size, then skip it
       if (size - i < 8) return invalid_input(at(where, i) + ": a skippable frame is cut off");
-      const std::size_t skip = load32(data + i + 4);
+      const std::size_t skip = load_le32(data + i + 4);
       if (skip > size - i - 8)
         return invalid_input(at(where, i) + ": a skippable frame runs past the end");
       i += 8 + skip;
@@ -161,7 +157,7 @@ Result<std::vector<std::uint8_t>> decompress_lz4_frames(const std::uint8_t* data
     i = descriptor + descriptor_size + 1;
     while (true) {
       if (size - i < 4) return invalid_input(at(where, i) + ": a block size is cut off");
-      const std::uint32_t word = load32(data + i);
+      const std::uint32_t word = load_le32(data + i);
       const std::size_t block_at = i;
       i += 4;
       if (word == 0) break;  // end mark
@@ -174,7 +170,7 @@ Result<std::vector<std::uint8_t>> decompress_lz4_frames(const std::uint8_t* data
       if (block_size > size - i || (block_checksum && size - i - block_size < 4)) {
         return invalid_input(at(where, block_at) + ": a block runs past the end of the chunk");
       }
-      if (block_checksum && xxh32(data + i, block_size, 0) != load32(data + i + block_size)) {
+      if (block_checksum && xxh32(data + i, block_size, 0) != load_le32(data + i + block_size)) {
         return invalid_input(at(where, block_at) + ": a block's checksum is wrong");
       }
       if (stored) {
@@ -195,7 +191,7 @@ Result<std::vector<std::uint8_t>> decompress_lz4_frames(const std::uint8_t* data
     }
     if (content_checksum) {
       if (size - i < 4) return invalid_input(at(where, i) + ": the content checksum is cut off");
-      if (xxh32(out.data() + frame_start, out.size() - frame_start, 0) != load32(data + i)) {
+      if (xxh32(out.data() + frame_start, out.size() - frame_start, 0) != load_le32(data + i)) {
         return invalid_input(at(where, i) + ": the content checksum is wrong (damaged data)");
       }
       i += 4;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "concord/io/scan_io.h"
+#include "little_endian.h"
 
 namespace concord::io {
 namespace {
@@ -19,15 +20,13 @@ class MessageCursor {
   Status u32(std::uint32_t* out, const char* what) {
     std::uint8_t b[4] = {};
     if (Status s = copy(b, 4, what); !s.ok()) return s;
-    *out = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
-           static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
+    *out = load_le32(b);
     return ok_status();
   }
   Status f64(double* out, const char* what) {
-    std::uint64_t bits = 0;
     std::uint8_t b[8] = {};
     if (Status s = copy(b, 8, what); !s.ok()) return s;
-    for (int k = 7; k >= 0; --k) bits = bits << 8 | b[k];
+    const std::uint64_t bits = load_le64(b);
     std::memcpy(out, &bits, 8);
     return ok_status();
   }

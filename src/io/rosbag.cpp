@@ -15,6 +15,7 @@
 #include <set>
 
 #include "decompress.h"
+#include "little_endian.h"
 
 namespace concord::io {
 namespace {
@@ -33,16 +34,6 @@ enum Op : std::uint8_t {
   kConnection = 0x07,
 };
 
-std::uint32_t load_u32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
-         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
-}
-
-std::uint64_t load_u64(const std::uint8_t* p) {
-  return static_cast<std::uint64_t>(load_u32(p)) | static_cast<std::uint64_t>(load_u32(p + 4))
-                                                       << 32;
-}
-
 // A record's header (or a connection record's data): field name -> raw value bytes.
 using Fields = std::map<std::string, std::string>;
 
@@ -51,7 +42,7 @@ Result<Fields> parse_fields(const std::uint8_t* p, std::size_t size, const std::
   std::size_t i = 0;
   while (i < size) {
     if (size - i < 4) return invalid_input(where + ": a header field's length is cut off");
-    const std::uint32_t length = load_u32(p + i);
+    const std::uint32_t length = load_le32(p + i);
     i += 4;
     if (length > size - i) {
       return invalid_input(where + ": a header field of " + std::to_string(length) +
@@ -84,7 +75,7 @@ Result<std::uint32_t> field_u32(const Fields& fields, const std::string& name,
                                 const std::string& where) {
   Result<std::string> raw = field(fields, name, 4, where);
   if (!raw.ok()) return raw.status();
-  return load_u32(reinterpret_cast<const std::uint8_t*>(raw->data()));
+  return load_le32(reinterpret_cast<const std::uint8_t*>(raw->data()));
 }
 
 std::string at_byte(const std::string& path, std::uint64_t offset) {
@@ -140,7 +131,7 @@ class BagReader {
     std::uint8_t length[4];
     if (!fetch(buffer, offset, 4, length)) return io_error(where + ": read failed");
     s.header_offset = offset + 4;
-    s.header_size = load_u32(length);
+    s.header_size = load_le32(length);
     if (s.header_size > limit - s.header_offset || limit - s.header_offset - s.header_size < 4) {
       return invalid_input(where + ": a record header of " + std::to_string(s.header_size) +
                            " bytes runs past the end (truncated bag?)");
@@ -149,7 +140,7 @@ class BagReader {
       return io_error(where + ": read failed");
     }
     s.data_offset = s.header_offset + s.header_size + 4;
-    s.data_size = load_u32(length);
+    s.data_size = load_le32(length);
     if (s.data_size > limit - s.data_offset) {
       return invalid_input(where + ": record data of " + std::to_string(s.data_size) +
                            " bytes run past the end (" + std::to_string(limit - s.data_offset) +
@@ -220,7 +211,7 @@ class BagReader {
       case kBagHeader: {
         Result<std::string> index = field(*fields, "index_pos", 8, where);
         if (!index.ok()) return index.status();
-        index_pos_ = load_u64(reinterpret_cast<const std::uint8_t*>(index->data()));
+        index_pos_ = load_le64(reinterpret_cast<const std::uint8_t*>(index->data()));
         return next;
       }
       case kChunk: {
@@ -239,7 +230,8 @@ class BagReader {
       case kMessageData: {
         Result<std::vector<std::uint8_t>> data = read_bytes(s->data_offset, s->data_size, where);
         if (!data.ok()) return data.status();
-        Status st = take_record(*fields, std::move(*data), offset, where);
+        Status st = take_record(static_cast<std::uint8_t>((*op)[0]), *fields, data->data(),
+                                data->size(), offset, where);
         if (!st.ok()) return st;
         return next;
       }
@@ -269,21 +261,21 @@ class BagReader {
       return invalid_input(where + ": record op " + std::to_string(static_cast<int>(kind)) +
                            " inside a chunk (only connections and messages belong there)");
     }
-    const std::uint8_t* data = chunk + s->data_offset;
-    Status st = take_record(*fields, std::vector<std::uint8_t>(data, data + s->data_size),
-                            chunk_offset, where);
+    Status st =
+        take_record(kind, *fields, chunk + s->data_offset, s->data_size, chunk_offset, where);
     if (!st.ok()) return st;
     return s->data_offset + s->data_size;
   }
 
   // A connection or message record, wherever it was found.
-  Status take_record(const Fields& fields, std::vector<std::uint8_t> data,
-                     std::uint64_t file_offset, const std::string& where) {
+  // Only a kept message's bytes are copied out of the record.
+  Status take_record(std::uint8_t kind, const Fields& fields, const std::uint8_t* data,
+                     std::size_t size, std::uint64_t file_offset, const std::string& where) {
     Result<std::uint32_t> conn = field_u32(fields, "conn", where);
     if (!conn.ok()) return conn.status();
-    if (static_cast<std::uint8_t>(fields.at("op")[0]) == kConnection) {
+    if (kind == kConnection) {
       if (!seen_.insert(*conn).second) return ok_status();
-      Result<Fields> body = parse_fields(data.data(), data.size(), where + " (connection)");
+      Result<Fields> body = parse_fields(data, size, where + " (connection)");
       if (!body.ok()) return body.status();
       BagConnection c;
       c.id = *conn;
@@ -311,10 +303,10 @@ class BagReader {
     if (!time.ok()) return time.status();
     BagMessage m;
     m.connection = *conn;
-    m.record_sec = load_u32(reinterpret_cast<const std::uint8_t*>(time->data()));
-    m.record_nsec = load_u32(reinterpret_cast<const std::uint8_t*>(time->data()) + 4);
+    m.record_sec = load_le32(reinterpret_cast<const std::uint8_t*>(time->data()));
+    m.record_nsec = load_le32(reinterpret_cast<const std::uint8_t*>(time->data()) + 4);
     m.file_offset = file_offset;
-    m.data = std::move(data);
+    m.data.assign(data, data + size);
     if (visit_ != nullptr) return (*visit_)(*bag_.connection(m.connection), m);
     bag_.messages.push_back(std::move(m));
     return ok_status();
