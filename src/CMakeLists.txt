@@ -35,6 +35,7 @@ concord_add_library(io ${PROJECT_SOURCE_DIR}/include
   io/g2o.cpp
   io/rosbag.cpp
   io/bag_recording.cpp
+  io/time_order.cpp
   io/lz4_frame.cpp
   io/bzip2.cpp
   io/ros_messages.cpp

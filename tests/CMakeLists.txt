@@ -42,6 +42,7 @@ concord_test_executable(io_tests
   io/test_sequence.cpp
   io/test_ply.cpp
   io/test_rosbag.cpp
+  io/test_time_order.cpp
 )
 target_link_libraries(io_tests PRIVATE concord_io)
 # The bag reader's decompressors are private to concord::io; their tests read them directly.

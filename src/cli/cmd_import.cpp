@@ -17,6 +17,7 @@
 #include "concord/io/bag_recording.h"
 #include "concord/io/scan_io.h"
 #include "concord/io/sequence.h"
+#include "concord/io/time_order.h"
 #include "concord/io/trajectory.h"
 #include "table.h"
 
@@ -275,17 +276,15 @@ Result<LoadedRecording> load_scans_dir(const ImportArgs& args) {
       times.push_back(t * time_unit_s(args));
     }
     // Names are times: their order is the times' ("9.5" sorts after "10.0" as text).
-    std::vector<std::size_t> order(files.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+    const io::TimeOrder by_time = io::order_by_time(times);
+    if (by_time.tie) {
+      return invalid_input(args.scans_dir + ": " + files[by_time.tie->first].filename().string() +
+                           " and " + files[by_time.tie->second].filename().string() +
+                           " name the same time");
+    }
     std::vector<fs::path> sorted_files;
     std::vector<double> sorted_times;
-    for (const std::size_t i : order) {
-      if (!sorted_times.empty() && !(times[i] > sorted_times.back())) {
-        return invalid_input(args.scans_dir + ": " + files[i].filename().string() + " and " +
-                             sorted_files.back().filename().string() + " name the same time");
-      }
+    for (const std::size_t i : by_time.order) {
       sorted_files.push_back(files[i]);
       sorted_times.push_back(times[i]);
     }

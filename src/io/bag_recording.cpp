@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
 #include <set>
 
 #include "concord/io/ros_messages.h"
 #include "concord/io/rosbag.h"
+#include "concord/io/time_order.h"
 
 namespace concord::io {
 namespace {
@@ -196,32 +196,28 @@ Result<BagRecording> read_bag_recording(const std::string& path,
                     : options.stamps == BagStamps::kRecord ? "receive times of " + out.scan_topic
                                                            : "header stamps of " + out.scan_topic;
 
-  std::vector<std::size_t> order(clouds.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&times](std::size_t a, std::size_t b) { return times[a] < times[b]; });
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::size_t i = order[k];
-    if (k > 0 && !(times[i] > times[order[k - 1]])) {
-      return invalid_input(cloud_names[i] + " and " + cloud_names[order[k - 1]] +
-                           " have the same time, " + std::to_string(times[i]) + " s (from the " +
-                           out.time_source + ")");
-    }
+  const TimeOrder scan_order = order_by_time(times);
+  if (scan_order.tie) {
+    const auto [i, j] = *scan_order.tie;
+    return invalid_input(cloud_names[i] + " and " + cloud_names[j] + " have the same time, " +
+                         std::to_string(times[i]) + " s (from the " + out.time_source + ")");
+  }
+  for (const std::size_t i : scan_order.order) {
     out.times.push_back(times[i]);
     out.seqs.push_back(clouds[i].header.seq);
     out.scans.push_back(std::move(clouds[i].cloud));
   }
 
-  std::stable_sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) {
-    return a.first.header.stamp_s() < b.first.header.stamp_s();
-  });
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    const double t = poses[k].first.header.stamp_s();
-    if (k > 0 && !(t > out.groundtruth.back().time)) {
-      return invalid_input(poses[k].second + " and " + poses[k - 1].second +
-                           " have the same stamp, " + std::to_string(t) + " s");
-    }
-    out.groundtruth.push_back({t, poses[k].first.pose});
+  std::vector<double> pose_times;
+  for (const auto& pose : poses) pose_times.push_back(pose.first.header.stamp_s());
+  const TimeOrder pose_order = order_by_time(pose_times);
+  if (pose_order.tie) {
+    const auto [i, j] = *pose_order.tie;
+    return invalid_input(poses[i].second + " and " + poses[j].second + " have the same stamp, " +
+                         std::to_string(pose_times[i]) + " s");
+  }
+  for (const std::size_t i : pose_order.order) {
+    out.groundtruth.push_back({pose_times[i], poses[i].first.pose});
   }
   if (!options.groundtruth_topic.empty() && out.groundtruth.empty()) {
     return invalid_input(path + ": topic " + options.groundtruth_topic + " has no message");
