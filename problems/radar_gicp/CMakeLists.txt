@@ -6,6 +6,7 @@ concord_add_library(radar_gicp ${CMAKE_CURRENT_SOURCE_DIR}/include
   src/gicp.cpp
   src/prediction_gate.cpp
   src/ego_velocity.cpp
+  src/doppler_sign.cpp
   src/odometry.cpp
   src/pcl_gicp_params.cpp
   src/pcl_gicp_plugin_loader.cpp

@@ -199,8 +199,15 @@ int run_compare(const CompareArgs& args) {
                    " has no ground truth: metrics are omitted, only timings, inlier ratios and "
                    "path lengths are reported");
   }
-  // Without ground truth the Doppler alone, with no scan matching, says how far the sensor went.
+  // Without ground truth the Doppler alone, with no scan matching, says how far the sensor went;
+  // and before a Doppler prior drives backwards, whether its sign is concord's.
   const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(reference, *params);
+  if (doppler && params->doppler_prior) {
+    if (std::optional<std::string> w =
+            doppler_sign_warning(doppler->velocities, kReimportWithOppositeDoppler)) {
+      report_warning(*w);
+    }
+  }
 
   // Run the matrix: cells pulled by workers; each result lands in its own slot, so the output
   // does not depend on --jobs.
@@ -279,7 +286,7 @@ int run_compare(const CompareArgs& args) {
   }
   summary["seeds"] = seed_list;
   summary["scans"] = reference.size();
-  if (doppler) summary["doppler_distance_m"] = doppler->distance_m;
+  if (doppler && !has_groundtruth) summary["doppler_distance_m"] = doppler->distance_m;
   summary["lengths"] = io::Json::array_of(args.lengths);
   summary["odometry"] = odometry_settings_json(*params);
   io::Json list = io::Json::array();
@@ -434,7 +441,9 @@ int run_compare(const CompareArgs& args) {
                   [](const StrategySummary& s) { return s.by_label.has_value(); })) {
     std::cout << "\n" << by_label_table(summaries, repeated);
   }
-  if (doppler) std::cout << doppler_reference_line(*doppler, reference.size()) << "\n";
+  if (doppler && !has_groundtruth) {
+    std::cout << doppler_reference_line(*doppler, reference.size()) << "\n";
+  }
   std::cout << "wrote " << (out / "summary.json").string() << ", " << (out / "summary.csv").string()
             << "\nplots:";
   for (const std::string& p : plots) std::cout << " " << p;

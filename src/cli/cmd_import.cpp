@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "cli_common.h"
 #include "concord/eval/trajectory_metrics.h"
@@ -19,6 +20,9 @@
 #include "concord/io/sequence.h"
 #include "concord/io/time_order.h"
 #include "concord/io/trajectory.h"
+#include "concord/radar_gicp/doppler_sign.h"
+#include "concord/radar_gicp/ego_velocity.h"
+#include "odometry_runner.h"
 #include "table.h"
 
 namespace concord::cli {
@@ -47,6 +51,7 @@ struct ImportArgs {
   std::string groundtruth;            // TUM, poses of the base
   double groundtruth_max_gap_s = 0.2;
   bool trim_to_groundtruth = false;
+  double doppler_scale = 1.0;  // every Doppler value times this (-1: the opposite sign)
   bool json = false;
   bool list = false;  // bag: list the topics instead of importing
 };
@@ -453,6 +458,9 @@ int run_import(ImportArgs args) {
   if (!(args.groundtruth_max_gap_s > 0.0)) {
     return report_error("--groundtruth-max-gap must be > 0");
   }
+  if (!std::isfinite(args.doppler_scale) || args.doppler_scale == 0.0) {
+    return report_error("--doppler-scale must be finite and not 0");
+  }
   if (args.trim_to_groundtruth && args.groundtruth.empty() && args.groundtruth_topic.empty()) {
     return report_error("--trim-to-groundtruth needs --groundtruth or --groundtruth-topic");
   }
@@ -490,6 +498,27 @@ int run_import(ImportArgs args) {
   }
   const bool doppler = scans.front().has_doppler();
   const bool intensity = scans.front().has_intensity();
+  if (args.doppler_scale != 1.0) {
+    if (!doppler) return report_error("--doppler-scale: the scans have no Doppler");
+    for (PointCloud& scan : scans) {
+      for (float& d : scan.doppler) d = static_cast<float>(d * args.doppler_scale);
+    }
+  }
+  // What the Doppler alone says (no scan matching): how far the sensor went, and whether the
+  // recording's sign is concord's (doppler_sign.h), told here where it can still be fixed.
+  std::optional<radar_gicp::DopplerDistance> doppler_alone;
+  if (doppler) {
+    Result<radar_gicp::DopplerDistance> d =
+        radar_gicp::doppler_distance(scans, *times, radar_gicp::EgoVelocityParams{});
+    if (d.ok()) doppler_alone = std::move(*d);
+  }
+  std::ostringstream opposite_scale;
+  opposite_scale << -args.doppler_scale;
+  const std::optional<std::string> reversed_warning =
+      doppler_alone ? doppler_sign_warning(doppler_alone->velocities,
+                                           "import it with --doppler-scale " + opposite_scale.str())
+                    : std::nullopt;
+  if (reversed_warning) report_warning(*reversed_warning);
   args.meta.scan_format = "bin";
   args.meta.scan_fields = {"x", "y", "z"};
   if (doppler) args.meta.scan_fields.push_back("doppler");
@@ -519,6 +548,8 @@ int run_import(ImportArgs args) {
     out["groundtruth"] = !groundtruth.empty();
     out["trimmed_scans"] = trimmed;
     out["dropped_non_finite"] = recording->dropped_non_finite;
+    if (doppler_alone) out["doppler_distance_m"] = doppler_alone->distance_m;
+    if (doppler) out["doppler_looks_reversed"] = reversed_warning.has_value();
     print_json(out);
     return kExitOk;
   }
@@ -526,6 +557,7 @@ int run_import(ImportArgs args) {
             << " s (times from " << time_source << "), " << detections << " detections, " << fewest
             << ".." << most << " per scan, " << (doppler ? "with" : "without") << " Doppler"
             << (groundtruth.empty() ? "" : ", with ground truth") << "\n";
+  if (doppler_alone) std::cout << doppler_reference_line(*doppler_alone, scans.size()) << "\n";
   return kExitOk;
 }
 
@@ -613,6 +645,10 @@ void add_import_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_flag("--trim-to-groundtruth", args->trim_to_groundtruth,
                 "Drop the scans outside the ground truth's time span");
+  cmd->add_option("--doppler-scale", args->doppler_scale,
+                  "Multiply every Doppler value by this: -1 for a driver that reports approaching "
+                  "targets as positive (concord: negative), or a unit conversion")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([&action, args] { action = [args] { return run_import(*args); }; });
 }

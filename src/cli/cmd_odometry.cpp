@@ -43,6 +43,16 @@ int run_odometry_command(const OdometryArgs& args) {
     return report_error(s);
   }
 
+  // What the Doppler alone says: without ground truth, the reference for the path length
+  // (method.md); and whether its sign is concord's, before a Doppler prior drives backwards.
+  const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(*sequence, *params);
+  if (doppler && params->doppler_prior) {
+    if (std::optional<std::string> w =
+            doppler_sign_warning(doppler->velocities, kReimportWithOppositeDoppler)) {
+      report_warning(*w);
+    }
+  }
+
   const InterruptGuard interrupt;
   Progress progress("odometry " + args.strategy, sequence->size(), show);
   Result<OdometryRun> run = run_odometry(*sequence, args.strategy, *params, &interrupt.flag(),
@@ -73,9 +83,7 @@ int run_odometry_command(const OdometryArgs& args) {
     out["rpe"] = rpe_to_json(metrics->rpe);
     out["ate_rmse_m"] = metrics->ate_rmse_m;
   }
-  // Without ground truth, the reference for the path length: the Doppler alone (method.md).
-  const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(*sequence, *params);
-  if (doppler) out["doppler_distance_m"] = doppler->distance_m;
+  if (doppler && !sequence->groundtruth) out["doppler_distance_m"] = doppler->distance_m;
   if (args.json) {
     print_json(out);
     return kExitOk;

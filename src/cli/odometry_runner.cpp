@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "concord/radar_gicp/doppler_sign.h"
 #include "metrics_json.h"
 #include "pcl_gicp_baseline.h"
 #include "table.h"
@@ -146,9 +147,8 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
 
 std::optional<radar_gicp::DopplerDistance> doppler_reference(
     const LoadedSequence& sequence, const radar_gicp::OdometryParams& params) {
-  if (sequence.groundtruth || sequence.scans.empty() || !sequence.scans.front().has_doppler()) {
-    return std::nullopt;
-  }
+  if (sequence.scans.empty() || !sequence.scans.front().has_doppler()) return std::nullopt;
+  if (sequence.groundtruth && !params.doppler_prior) return std::nullopt;  // nothing to tell
   Result<radar_gicp::DopplerDistance> d =
       radar_gicp::doppler_distance(sequence.scans, sequence.times, params.filter.ego_velocity);
   if (!d.ok()) return std::nullopt;
@@ -159,6 +159,18 @@ std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, 
   return "Doppler alone (no scan matching): " + fixed(distance.distance_m, 2) + " m travelled (" +
          std::to_string(distance.scans_estimated) + " of " + std::to_string(scans) +
          " scans with an ego-velocity)";
+}
+
+std::optional<std::string> doppler_sign_warning(const std::vector<Eigen::Vector3d>& velocities,
+                                                const std::string& remedy) {
+  const radar_gicp::DopplerSignCheck check = radar_gicp::check_doppler_sign(velocities);
+  if (!check.looks_reversed()) return std::nullopt;
+  return "the Doppler looks reversed: in " + std::to_string(check.backward) + " of the " +
+         std::to_string(check.forward + check.backward) +
+         " scans whose ego-velocity lies along the sensor's boresight, the sensor backs away from "
+         "it (-x). concord reads Doppler as negative for approaching targets; if the sensor looks "
+         "along the direction of travel, the recording has the opposite sign: " +
+         remedy;
 }
 
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence) {

@@ -47,12 +47,21 @@ Result<OdometryRun> run_odometry(const LoadedSequence& sequence, const std::stri
                                  const std::atomic<bool>* cancel = nullptr,
                                  const std::function<void(std::size_t)>& progress = {});
 
-// For a sequence without ground truth whose scans carry Doppler: the distance the Doppler alone
-// integrates to (radar_gicp::doppler_distance), the reference odometry's path lengths are read
-// against; nothing otherwise. And the line that reports it.
+// What the Doppler alone says about the drive (radar_gicp::doppler_distance), for a sequence whose
+// scans carry Doppler and that has no ground truth or is run with the Doppler prior; nothing
+// otherwise. Without ground truth its distance is the reference odometry's path lengths are read
+// against (the line below reports it); with the prior, its velocities check the Doppler's sign.
 std::optional<radar_gicp::DopplerDistance> doppler_reference(
     const LoadedSequence& sequence, const radar_gicp::OdometryParams& params);
 std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, std::size_t scans);
+// The warning for ego-velocities that back away from the sensor's boresight
+// (radar_gicp::check_doppler_sign): the Doppler most likely has the opposite sign to concord's.
+// `remedy` ends the message (what to run instead).
+std::optional<std::string> doppler_sign_warning(const std::vector<Eigen::Vector3d>& velocities,
+                                                const std::string& remedy);
+// The remedy for a sequence folder already imported.
+inline constexpr const char* kReimportWithOppositeDoppler =
+    "import it again with the opposite --doppler-scale (-1 if it had none)";
 
 // stats.json of a run: totals, then one object per scan.
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence);

@@ -695,6 +695,64 @@ TEST(Cli, ImportTurnsARecordedTableIntoASequence) {
 // The same recording read from its ROS bag gives the same sequence folder, file for file, as its
 // CSV export above (the stager's own conversion); a bag's ground-truth topic is interpolated to
 // the scan times; options of the other source are refused by name.
+// The TI recording's driver has concord's Doppler sign (its geometry-only odometry, with no
+// Doppler, moves towards the radar's boresight in 106 of 126 one-second windows, as its Doppler
+// ego-velocities do in 78 of 78). Imported with --doppler-scale -1, as a driver of the other
+// convention would have recorded it, every Doppler value is negated and the import says the
+// Doppler looks reversed and what to give instead; odometry and compare with the Doppler prior
+// say it again.
+TEST(Cli, ImportTellsAReversedDopplerAndScalesIt) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("concord_cli_sign_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string bag = test::shared_data("radar_real/rio_ti_mmwave/ti_mmwave_rospkg_demo.bag");
+  const std::string source =
+      "import --bag " + bag + " --trigger-topic /sensor_platform/radar_right/trigger --json --out ";
+  const CliRun as_recorded = run_cli(source + (dir / "as_recorded").string());
+  ASSERT_EQ(as_recorded.code, 0) << as_recorded.err;
+  const CliRun flipped = run_cli(source + (dir / "flipped").string() + " --doppler-scale -1");
+  ASSERT_EQ(flipped.code, 0) << flipped.err;
+  EXPECT_TRUE(field(parse_json_line(flipped.out), "doppler_looks_reversed").as_bool());
+  EXPECT_NE(flipped.err.find("warning: the Doppler looks reversed: in 78 of the 78 scans"),
+            std::string::npos)
+      << flipped.err;
+  EXPECT_NE(flipped.err.find("import it with --doppler-scale 1"), std::string::npos) << flipped.err;
+
+  Result<io::Sequence> a = io::Sequence::open((dir / "as_recorded").string());
+  Result<io::Sequence> b = io::Sequence::open((dir / "flipped").string());
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->size(), b->size());
+  for (std::size_t i = 0; i < a->size(); i += 50) {
+    Result<PointCloud> x = a->load_scan(i), y = b->load_scan(i);
+    ASSERT_TRUE(x.ok() && y.ok());
+    ASSERT_EQ(x->doppler.size(), y->doppler.size());
+    ASSERT_FALSE(x->doppler.empty());
+    for (std::size_t k = 0; k < x->doppler.size(); ++k) EXPECT_EQ(y->doppler[k], -x->doppler[k]);
+    EXPECT_EQ(x->points, y->points);
+  }
+
+  const CliRun odometry = run_cli("odometry --sequence " + (dir / "flipped").string() +
+                                  " --doppler-prior --json --out " + (dir / "odo").string());
+  ASSERT_EQ(odometry.code, 0) << odometry.err;
+  EXPECT_NE(odometry.err.find("the opposite --doppler-scale"), std::string::npos) << odometry.err;
+  const CliRun no_prior = run_cli("odometry --sequence " + (dir / "flipped").string() +
+                                  " --json --out " + (dir / "odo").string());
+  ASSERT_EQ(no_prior.code, 0) << no_prior.err;
+  EXPECT_EQ(no_prior.err.find("Doppler looks reversed"), std::string::npos) << no_prior.err;
+
+  CliRun bad = run_cli(source + (dir / "bad").string() + " --doppler-scale 0");
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--doppler-scale must be finite and not 0");
+  std::filesystem::create_directories(dir / "plain");
+  for (const char* name : {"1.csv", "2.csv"})
+    std::ofstream(dir / "plain" / name) << "x,y,z\n1,2,3\n";
+  bad = run_cli("import --scans-dir " + (dir / "plain").string() +
+                " --times-from-names --doppler-scale -1 --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 1);
+  expect_one_line_error(bad, "--doppler-scale: the scans have no Doppler");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("concord_cli_bag_" + std::to_string(getpid()));
@@ -709,6 +767,9 @@ TEST(Cli, ImportReadsTheRosBagAsItsCsvExport) {
   EXPECT_EQ(field(j, "scans").as_number(), 412);
   EXPECT_EQ(field(j, "detections").as_number(), 17872);
   EXPECT_EQ(field(j, "dropped_non_finite").as_number(), 0);
+  EXPECT_NEAR(field(j, "doppler_distance_m").as_number(), 23.78, 0.01);  // results.md
+  EXPECT_FALSE(field(j, "doppler_looks_reversed").as_bool());
+  EXPECT_EQ(from_bag.err.find("Doppler looks reversed"), std::string::npos) << from_bag.err;
   const CliRun from_csv = run_cli(
       "import --csv " + data + "radar_scans.csv --scan-column scan_idx --times-csv " + data +
       "radar_triggers.csv --join header_seq --time-columns header_stamp_sec,header_stamp_nsec "

@@ -9,6 +9,7 @@
 #include "concord/eval/trajectory_metrics.h"
 #include "concord/geometry/se3.h"
 #include "concord/radar/measurement_model.h"
+#include "concord/radar_gicp/doppler_sign.h"
 #include "concord/radar_gicp/ego_velocity.h"
 #include "concord/radar_gicp/odometry.h"
 #include "concord/radar_gicp/pcl_gicp.h"
@@ -566,6 +567,67 @@ TEST(DopplerDistance, MatchesTheGroundTruthPathLength) {
   EXPECT_NE(bad.status().message().find("scan 3"), std::string::npos);
   EXPECT_EQ(doppler_distance(seq.scans, {}, EgoVelocityParams{}).status().code(),
             StatusCode::kInvalidArgument);
+}
+
+// The thresholds of the sign check, on velocities built by hand.
+TEST(DopplerSign, JudgesOnlyMotionAlongTheBoresight) {
+  const auto many = [](std::size_t n, const Eigen::Vector3d& v) {
+    return std::vector<Eigen::Vector3d>(n, v);
+  };
+  EXPECT_FALSE(check_doppler_sign({}).looks_reversed());
+  // Backing away, but only 9 scans: not enough to judge.
+  EXPECT_FALSE(check_doppler_sign(many(9, {-8.0, 0.0, 0.0})).looks_reversed());
+  const DopplerSignCheck backwards = check_doppler_sign(many(10, {-8.0, 0.0, 0.0}));
+  EXPECT_EQ(backwards.backward, 10u);
+  EXPECT_TRUE(backwards.looks_reversed());
+  // Slower than 0.5 m/s: noise, not counted.
+  const DopplerSignCheck standing = check_doppler_sign(many(50, {-0.4, 0.0, 0.0}));
+  EXPECT_EQ(standing.moving, 0u);
+  EXPECT_FALSE(standing.looks_reversed());
+  // Sideways (70 degrees off the boresight): moving, but neither way along it.
+  const DopplerSignCheck sideways = check_doppler_sign(many(50, {-2.0, -5.5, 0.0}));
+  EXPECT_EQ(sideways.moving, 50u);
+  EXPECT_EQ(sideways.forward + sideways.backward, 0u);
+  EXPECT_FALSE(sideways.looks_reversed());
+  // A vehicle that reverses for a while: 30 of 40 backwards is 75%, not more.
+  std::vector<Eigen::Vector3d> mixed = many(30, {-3.0, 1.0, 0.0});
+  for (const Eigen::Vector3d& v : many(10, {5.0, 0.0, 0.5})) mixed.push_back(v);
+  EXPECT_FALSE(check_doppler_sign(mixed).looks_reversed());
+  mixed.push_back({-3.0, 0.0, 0.0});
+  EXPECT_TRUE(check_doppler_sign(mixed).looks_reversed());
+  const std::vector<Eigen::Vector3d> nan(20, Eigen::Vector3d::Constant(std::nan("")));
+  EXPECT_EQ(check_doppler_sign(nan).moving, 0u);
+}
+
+// On the simulated drive (ghosts, clutter and trucks in; the ground truth drives forward along the
+// radar's boresight) the Doppler's ego-velocities have concord's sign; the same scans with every
+// Doppler value negated, as a driver of the other convention reports them, look reversed.
+TEST(DopplerSign, TellsANegatedDopplerOnASimulatedDrive) {
+  sim::SimParams p;
+  p.frames = 40;
+  Result<sim::SimulatedSequence> seq = sim::simulate_open_pit(p);
+  ASSERT_TRUE(seq.ok()) << seq.status().message();
+  const Result<DopplerDistance> as_recorded =
+      doppler_distance(seq->scans, seq->times, EgoVelocityParams{});
+  ASSERT_TRUE(as_recorded.ok()) << as_recorded.status().message();
+  EXPECT_EQ(as_recorded->velocities.size(), as_recorded->scans_estimated);
+  const DopplerSignCheck check = check_doppler_sign(as_recorded->velocities);
+  EXPECT_GE(check.forward, 30u);
+  EXPECT_EQ(check.backward, 0u);
+  EXPECT_FALSE(check.looks_reversed());
+
+  std::vector<PointCloud> negated = seq->scans;
+  for (PointCloud& scan : negated) {
+    for (float& d : scan.doppler) d = -d;
+  }
+  const Result<DopplerDistance> flipped =
+      doppler_distance(negated, seq->times, EgoVelocityParams{});
+  ASSERT_TRUE(flipped.ok()) << flipped.status().message();
+  // The same speeds, so the same distance; the opposite direction.
+  EXPECT_NEAR(flipped->distance_m, as_recorded->distance_m, 1e-6 * as_recorded->distance_m);
+  const DopplerSignCheck reversed = check_doppler_sign(flipped->velocities);
+  EXPECT_EQ(reversed.backward, check.forward);
+  EXPECT_TRUE(reversed.looks_reversed());
 }
 
 OdometryParams odometry_params(const sim::SimulatedSequence& seq) {

@@ -226,6 +226,7 @@ Result<DopplerDistance> doppler_distance(const std::vector<PointCloud>& scans,
       Result<EgoVelocity> v = estimate_ego_velocity(scans[i], params, prediction);
       if (v.ok()) {
         speed = v->velocity.norm();
+        out.velocities.push_back(v->velocity);
         last_velocity = v->velocity;
         last_velocity_time = times[i];
         ++out.scans_estimated;

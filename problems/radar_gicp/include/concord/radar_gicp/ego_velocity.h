@@ -76,8 +76,9 @@ Result<EgoVelocity> estimate_ego_velocity(
 // that jitters travels much further).
 struct DopplerDistance {
   double distance_m = 0.0;
-  std::size_t scans_estimated = 0;    // scans with an ego-velocity
-  std::size_t intervals_skipped = 0;  // intervals with an estimate at neither end
+  std::size_t scans_estimated = 0;          // scans with an ego-velocity
+  std::size_t intervals_skipped = 0;        // intervals with an estimate at neither end
+  std::vector<Eigen::Vector3d> velocities;  // each estimate, sensor frame, in scan order
 };
 // Fails with kInvalidArgument when times and scans differ in number, kInvalidInput when a scan
 // has no Doppler (naming it).
