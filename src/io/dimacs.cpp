@@ -44,7 +44,7 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
   DimacsGraph out;
   bool have_problem = false;
   std::size_t n = 0, line_number = 0, edges_read = 0, duplicates = 0, self_loops = 0;
-  std::size_t first_duplicate = 0, first_self_loop = 0;
+  std::size_t first_duplicate = 0, first_self_loop = 0, weight_lines = 0;
   auto error = [&](const std::string& what) {
     return invalid_input(name + ":" + std::to_string(line_number) + ": " + what);
   };
@@ -103,8 +103,22 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
       }
       out.graph = ConsistencyGraph(n);
       have_problem = true;
+    } else if (kind == "n") {
+      // Vertex weights (the weighted-clique variant of the format): checked, then ignored.
+      if (!have_problem) return error("vertex weight line before the 'p edge' line");
+      std::size_t v = 0;
+      const std::string_view id = tokens.next(), weight = tokens.next();
+      double w = 0.0;
+      const auto [weight_end, ec] =
+          std::from_chars(weight.data(), weight.data() + weight.size(), w);
+      if (!parse_count(id, v) || weight.empty() || ec != std::errc() ||
+          weight_end != weight.data() + weight.size() || !tokens.next().empty()) {
+        return error("expected 'n <vertex> <weight>'");
+      }
+      if (v < 1 || v > n) return error("vertex out of range 1.." + std::to_string(n));
+      ++weight_lines;
     } else {
-      return error("unknown line type '" + std::string(kind) + "' (expected c, p or e)");
+      return error("unknown line type '" + std::string(kind) + "' (expected c, p, e or n)");
     }
   }
   if (!have_problem) return invalid_input(name + ": no 'p edge' line");
@@ -117,6 +131,11 @@ Result<DimacsGraph> parse_dimacs(const std::string& text, const std::string& nam
     out.warnings.push_back(name + ": " + std::to_string(self_loops) +
                            " self-loop(s) ignored (first at line " +
                            std::to_string(first_self_loop) + ")");
+  }
+  if (weight_lines > 0) {
+    out.warnings.push_back(name + ": " + std::to_string(weight_lines) +
+                           " vertex weight line(s) ignored (concord finds maximum-cardinality "
+                           "cliques)");
   }
   if (edges_read != out.declared_edges) {
     out.warnings.push_back(name + ": header declares " + std::to_string(out.declared_edges) +

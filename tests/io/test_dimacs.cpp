@@ -54,6 +54,16 @@ TEST(Dimacs, DuplicatesAndSelfLoopsAreWarnings) {
   EXPECT_NE(g->warnings[1].find("self-loop(s) ignored (first at line 4)"), std::string::npos);
 }
 
+// The weighted variant's vertex lines: checked like edge lines, then ignored with a warning
+// (the graph is the same as without them).
+TEST(Dimacs, VertexWeightLinesAreAWarning) {
+  const Result<DimacsGraph> g = parse_dimacs("p edge 3 2\nn 1 5\nn 3 -0.5\ne 1 2\ne 2 3\n", "w");
+  ASSERT_TRUE(g.ok()) << g.status().message();
+  EXPECT_EQ(g->graph.num_edges(), 2u);
+  ASSERT_EQ(g->warnings.size(), 1u);
+  EXPECT_NE(g->warnings[0].find("w: 2 vertex weight line(s) ignored"), std::string::npos);
+}
+
 TEST(Dimacs, EdgeCountMismatchIsAWarning) {
   const Result<DimacsGraph> g = parse_dimacs("p edge 3 5\ne 1 2\n", "short");
   ASSERT_TRUE(g.ok());
@@ -66,20 +76,25 @@ TEST(Dimacs, MalformedLinesNameFileAndLine) {
     const char* text;
     const char* expected;
   };
-  for (const Case& c : {Case{"e 1 2\n", "bad.clq:1: edge line before"},
-                        Case{"p edge 3 1\ne 1 4\n", "bad.clq:2: vertex out of range 1..3"},
-                        Case{"p edge 3 1\ne 0 1\n", "bad.clq:2: vertex out of range"},
-                        Case{"p edge 3 1\ne 1 x\n", "bad.clq:2: expected 'e <u> <v>'"},
-                        Case{"p edge 3 1\ne 1 2 3\n", "bad.clq:2: expected 'e <u> <v>'"},
-                        Case{"p edge three 1\n", "bad.clq:1: vertex and edge counts"},
-                        Case{"p edge 3\n", "bad.clq:1: expected 'p edge"},
-                        Case{"p edge 3 0\np edge 3 0\n", "bad.clq:2: second 'p' line"},
-                        Case{"c only\n\nq 1 2\n", "bad.clq:3: unknown line type 'q'"},
-                        Case{"c nothing\n", "bad.clq: no 'p edge' line"},
-                        // Dense bitsets: 200000 vertices took 4.9 GB and 24 s before this check.
-                        Case{"p col 200000 1\ne 1 2\n",
-                             "bad.clq:1: 200000 vertices would need 4753 MB of adjacency "
-                             "bitsets; at most 65536 vertices"}}) {
+  for (const Case& c :
+       {Case{"e 1 2\n", "bad.clq:1: edge line before"},
+        Case{"p edge 3 1\ne 1 4\n", "bad.clq:2: vertex out of range 1..3"},
+        Case{"p edge 3 1\ne 0 1\n", "bad.clq:2: vertex out of range"},
+        Case{"p edge 3 1\ne 1 x\n", "bad.clq:2: expected 'e <u> <v>'"},
+        Case{"p edge 3 1\ne 1 2 3\n", "bad.clq:2: expected 'e <u> <v>'"},
+        Case{"p edge three 1\n", "bad.clq:1: vertex and edge counts"},
+        Case{"p edge 3\n", "bad.clq:1: expected 'p edge"},
+        Case{"p edge 3 0\np edge 3 0\n", "bad.clq:2: second 'p' line"},
+        Case{"c only\n\nq 1 2\n", "bad.clq:3: unknown line type 'q'"},
+        Case{"n 1 2\np edge 3 0\n", "bad.clq:1: vertex weight line before"},
+        Case{"p edge 3 0\nn 4 1\n", "bad.clq:2: vertex out of range 1..3"},
+        Case{"p edge 3 0\nn 1 heavy\n", "bad.clq:2: expected 'n <vertex> <weight>'"},
+        Case{"p edge 3 0\nn 1\n", "bad.clq:2: expected 'n <vertex> <weight>'"},
+        Case{"c nothing\n", "bad.clq: no 'p edge' line"},
+        // Dense bitsets: 200000 vertices took 4.9 GB and 24 s before this check.
+        Case{"p col 200000 1\ne 1 2\n",
+             "bad.clq:1: 200000 vertices would need 4753 MB of adjacency "
+             "bitsets; at most 65536 vertices"}}) {
     const Result<DimacsGraph> g = parse_dimacs(c.text, "bad.clq");
     ASSERT_FALSE(g.ok()) << c.text;
     EXPECT_EQ(g.status().code(), StatusCode::kInvalidInput);
