@@ -1,6 +1,7 @@
 #include "concord/io/g2o.h"
 
 #include <Eigen/Cholesky>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -103,8 +104,10 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
     if (!(words >> tag) || tag[0] == '#') continue;
     const std::string where = path + ": line " + std::to_string(line_no);
     std::vector<double> v;
+    std::vector<std::string> tokens;  // as written: ids are read from them exactly
     std::string token;
     while (words >> token) {
+      tokens.push_back(token);
       char* end = nullptr;
       const double x = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0') {
@@ -121,9 +124,20 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
       }
       return ok_status();
     };
-    auto integer_id = [&](double x, long long* id) -> Status {
-      if (x != std::floor(x) || std::abs(x) > 1e15)
-        return invalid_input(where + ": id is not an integer");
+    // Ids as 64-bit integers, exactly: multi-robot graphs key poses by GTSAM symbols, a robot's
+    // letter in the top byte ('a' << 56 = 6989586621679009792), beyond a double's 2^53. An id
+    // written as a number with a fraction or exponent ("3.0", "1e3") must be a whole number.
+    auto integer_id = [&](std::size_t k, long long* id) -> Status {
+      const std::string& t = tokens[k];
+      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), *id);
+      if (ec == std::errc() && end == t.data() + t.size()) return ok_status();
+      if (ec == std::errc::result_out_of_range) {
+        return invalid_input(where + ": id '" + t + "' is beyond 64-bit integers");
+      }
+      const double x = v[k];
+      if (x != std::floor(x) || std::abs(x) > 9.0e15) {
+        return invalid_input(where + ": id '" + t + "' is not an integer");
+      }
       *id = static_cast<long long>(x);
       return ok_status();
     };
@@ -143,7 +157,7 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
     if (tag.rfind("VERTEX", 0) == 0) {
       Status s = is_2d_tag ? need(4, 4) : (tag == "VERTEX3" ? need(7, 7) : need(8, 8));
       if (!s.ok()) return s;
-      if (Status t = integer_id(v[0], &id); !t.ok()) return t;
+      if (Status t = integer_id(0, &id); !t.ok()) return t;
       if (graph.vertices.count(id))
         return invalid_input(where + ": vertex " + std::to_string(id) + " defined twice");
       Eigen::Isometry3d pose;
@@ -167,8 +181,8 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
                                                    : need(30, 30);
     if (!s.ok()) return s;
     if (tag == "EDGE3" && v.size() != 8 && v.size() != 29) return need(29, 29);
-    if (Status t = integer_id(v[0], &edge.from); !t.ok()) return t;
-    if (Status t = integer_id(v[1], &edge.to); !t.ok()) return t;
+    if (Status t = integer_id(0, &edge.from); !t.ok()) return t;
+    if (Status t = integer_id(1, &edge.to); !t.ok()) return t;
     if (edge.from == edge.to) return invalid_input(where + ": edge from a vertex to itself");
     const double* m = v.data() + 2;
     if (is_2d_tag) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "concord/core/random.h"
@@ -194,7 +195,10 @@ TEST(G2o, ErrorsNameTheLine) {
              "vertex 7, which has no VERTEX line"},
         Case{"VERTEX_SE2 0 0 0 0\nVERTEX3 1 0 0 0 0 0 0\n", "mixes 2D and 3D"},
         Case{"EDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "from a vertex to itself"},
-        Case{"VERTEX_SE2 0 nan 0 0\n", "not finite"}, Case{"# nothing\n", "no pose vertices"}}) {
+        Case{"VERTEX_SE2 0 nan 0 0\n", "not finite"}, Case{"# nothing\n", "no pose vertices"},
+        Case{"VERTEX_SE2 2.5 0 0 0\n", "line 1: id '2.5' is not an integer"},
+        Case{"VERTEX_SE2 99999999999999999999 0 0 0\n",
+             "line 1: id '99999999999999999999' is beyond 64-bit integers"}}) {
     const std::string path = temp_path("bad.g2o");
     std::ofstream(path) << c.text;
     const Result<io::PoseGraphData> g = io::read_pose_graph(path);
@@ -202,6 +206,54 @@ TEST(G2o, ErrorsNameTheLine) {
     EXPECT_NE(g.status().message().find(c.expected), std::string::npos) << g.status().message();
   }
   EXPECT_EQ(io::read_pose_graph("/nonexistent.g2o").status().code(), StatusCode::kIoError);
+}
+
+// Multi-robot graphs key poses by GTSAM symbols (the robot's letter in the top byte): ids beyond
+// a double's 53 bits, read exactly, each robot's consecutive keys its odometry. As doubles, 'a'0
+// and 'a'1 would be one vertex.
+TEST(G2o, ReadsSymbolKeysExactly) {
+  const long long a = 97LL << 56, b = 98LL << 56;  // 'a' << 56, 'b' << 56
+  std::ostringstream text;
+  const std::string info = " 1 0 0 1 0 1";
+  for (const long long robot : {a, b}) {
+    for (long long k = 0; k < 3; ++k) text << "VERTEX_SE2 " << robot + k << " " << k << " 0 0\n";
+    for (long long k = 0; k < 2; ++k) {
+      text << "EDGE_SE2 " << robot + k << " " << robot + k + 1 << " 1 0 0" << info << "\n";
+    }
+  }
+  text << "EDGE_SE2 " << a + 2 << " " << b << " -2 0 0" << info << "\n";  // between the robots
+  text << "EDGE_SE2 3.0 4e0 1 0 0" << info << "\nVERTEX_SE2 3 0 0 0\nVERTEX_SE2 4 1 0 0\n";
+  const std::string path = temp_path("symbols.g2o");
+  std::ofstream(path) << text.str();
+  const Result<io::PoseGraphData> data = io::read_pose_graph(path);
+  ASSERT_TRUE(data.ok()) << data.status().message();
+  ASSERT_EQ(data->vertices.size(), 8u);
+  EXPECT_EQ(data->vertices.begin()->first, 3);
+  EXPECT_EQ(data->vertices.rbegin()->first, b + 2);
+  EXPECT_TRUE(data->vertices.count(a + 1));
+  ASSERT_EQ(data->edges.size(), 6u);
+  EXPECT_EQ(data->edges[4].from, a + 2);
+  EXPECT_EQ(data->edges[4].to, b);
+  EXPECT_EQ(data->edges[5].from, 3);  // "3.0" and "4e0": whole numbers
+  EXPECT_EQ(data->edges[5].to, 4);
+  const Result<PoseGraph> g = make_pose_graph(*data);
+  ASSERT_FALSE(g.ok());  // poses 3 and 4 are not joined to the robots
+  io::PoseGraphData joined = *data;
+  joined.edges.pop_back();
+  joined.vertices.erase(3);
+  joined.vertices.erase(4);
+  const Result<PoseGraph> robots = make_pose_graph(joined);
+  ASSERT_TRUE(robots.ok()) << robots.status().message();
+  EXPECT_EQ(robots->num_poses(), 6u);
+  EXPECT_EQ(robots->loop_closures, (std::vector<std::size_t>{4}));  // the inter-robot edge
+
+  // Written back with the same keys.
+  const std::string written = temp_path("symbols_out.g2o");
+  ASSERT_TRUE(io::write_g2o(joined, written).ok());
+  const Result<io::PoseGraphData> again = io::read_pose_graph(written);
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  EXPECT_EQ(again->vertices.rbegin()->first, b + 2);
+  EXPECT_EQ(again->edges[4].to, b);
 }
 
 TEST(PoseGraph, EdgeOnlyFilesStartFromComposedOdometry) {

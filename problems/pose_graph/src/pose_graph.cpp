@@ -110,7 +110,10 @@ Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data) {
     edge.to = index[e.to];
     edge.measurement = e.measurement;
     edge.information = e.information;
-    edge.odometry = std::abs(e.to - e.from) == 1;
+    // No subtraction: ids span the 64-bit range (GTSAM symbol keys), where it could overflow.
+    constexpr long long kMaxId = std::numeric_limits<long long>::max();
+    edge.odometry =
+        (e.from < kMaxId && e.to == e.from + 1) || (e.to < kMaxId && e.from == e.to + 1);
     edge.line = e.line;
     if (!edge.odometry) g.loop_closures.push_back(g.edges.size());
     g.edges.push_back(edge);
