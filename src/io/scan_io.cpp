@@ -146,7 +146,9 @@ bool split_csv(const std::string& line, std::vector<std::string>& out) {
 }  // namespace
 
 bool is_doppler_field(const std::string& name) {
-  return named_one_of(name, {"doppler", "velocity", "v_r", "radial_velocity"});
+  // v_doppler_mps: the radar-inertial datasets of Doer and Trommer (x-RIO, ekf-rio), whose TI
+  // recording is shared/data's.
+  return named_one_of(name, {"doppler", "velocity", "v_r", "radial_velocity", "v_doppler_mps"});
 }
 
 bool is_intensity_field(const std::string& name) {

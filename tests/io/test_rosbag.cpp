@@ -214,6 +214,29 @@ TEST(RosBag, PointCloud2LayoutsTypesAndByteOrder) {
   }
 }
 
+// The layout of the x-RIO / ekf-rio radar datasets (the TI radar's scans as their recorder
+// writes them): x y z snr_db noise_db v_doppler_mps range, float32; the Doppler is found.
+TEST(RosBag, ReadsTheRadarInertialDatasetsLayout) {
+  std::string data;
+  for (const float v : {3.0f, -1.0f, 0.5f, 12.5f, 40.0f, -0.75f, 3.2f}) data += test::f32(v);
+  const std::string message = test::point_cloud2(test::ros_header(1, 5, 0), 1, 1,
+                                                 {{"x", 0, 7},
+                                                  {"y", 4, 7},
+                                                  {"z", 8, 7},
+                                                  {"snr_db", 12, 7},
+                                                  {"noise_db", 16, 7},
+                                                  {"v_doppler_mps", 20, 7},
+                                                  {"range", 24, 7}},
+                                                 28, 28, data);
+  const Result<RosPointCloud> c =
+      decode_point_cloud2(std::vector<std::uint8_t>(message.begin(), message.end()), "m");
+  ASSERT_TRUE(c.ok()) << c.status().to_string();
+  ASSERT_EQ(c->cloud.size(), 1u);
+  EXPECT_EQ(c->cloud.points[0], Eigen::Vector3d(3.0, -1.0, 0.5));
+  EXPECT_EQ(c->cloud.doppler, (std::vector<float>{-0.75f}));
+  EXPECT_TRUE(c->cloud.intensity.empty());  // an SNR in dB is not an intensity
+}
+
 TEST(RosBag, MessagesOfAnotherShapeAreErrors) {
   const auto decode = [](const std::string& m) {
     return decode_point_cloud2(std::vector<std::uint8_t>(m.begin(), m.end()), "scan 3");

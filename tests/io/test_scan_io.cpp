@@ -112,6 +112,7 @@ TEST(CsvScan, RealRadarRecording) {
 TEST(CsvScan, DopplerAndIntensityAliases) {
   EXPECT_TRUE(is_doppler_field("Doppler"));
   EXPECT_TRUE(is_doppler_field("radial_velocity"));
+  EXPECT_TRUE(is_doppler_field("v_doppler_mps"));
   EXPECT_TRUE(is_doppler_field("V_R"));
   EXPECT_FALSE(is_doppler_field("v_r_compensated"));
   EXPECT_FALSE(is_doppler_field("doppler2"));

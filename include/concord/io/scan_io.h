@@ -1,7 +1,8 @@
 // Scan files other than PCD: binary float32 records (the sequence format's `.bin`, KITTI lidar
 // `.bin`, View-of-Delft radar `.bin`) and CSV with a header naming the columns.
 //
-// Field names: x, y, z (required), doppler (aliases velocity, v_r, radial_velocity), intensity
+// Field names: x, y, z (required), doppler (aliases velocity, v_r, radial_velocity,
+// v_doppler_mps), intensity
 // (aliases rcs, power), the last two in any letter case; any other name is read and ignored.
 // Errors name the file and the record (binary) or line (CSV): truncated records, NaN/Inf values,
 // header/field mismatches.
@@ -18,7 +19,8 @@ namespace concord::io {
 
 // The field names every scan reader (binary, CSV, PCD, ROS PointCloud2) takes Doppler and
 // intensity from, in any letter case.
-bool is_doppler_field(const std::string& name);    // doppler, velocity, v_r, radial_velocity
+bool is_doppler_field(const std::string& name);    // doppler, velocity, v_r, radial_velocity,
+                                                   // v_doppler_mps
 bool is_intensity_field(const std::string& name);  // intensity, rcs, power
 
 // Little-endian float32 records, one value per field, in this order.
