@@ -205,6 +205,7 @@ int run_posegraph(const PoseGraphArgs& args) {
     out["poses"] = graph->num_poses();
     out["edges"] = graph->edges.size();
     out["loop_closures"] = graph->loop_closures.size();
+    out["odometry_chains"] = pose_graph::odometry_chains(*graph);
     out["kept"] = io::Json::array_of(solution->kept);
     if (args.inject > 0) {
       out["injected"] = args.inject;
@@ -255,9 +256,12 @@ int run_posegraph(const PoseGraphArgs& args) {
     print_json(out);
     return kExitOk;
   }
+  const std::size_t chains = pose_graph::odometry_chains(*graph);
   std::cout << args.g2o << ": " << graph->dimension << "D, " << graph->num_poses() << " poses, "
             << graph->edges.size() << " edges, " << graph->loop_closures.size() << " loop closures"
-            << (args.inject ? " (" + std::to_string(args.inject) + " injected)" : "") << "\n"
+            << (args.inject ? " (" + std::to_string(args.inject) + " injected)" : "")
+            << (chains > 1 ? ", " + std::to_string(chains) + " odometry chains (robots)" : "")
+            << "\n"
             << params.strategy.to_string() << ": kept " << solution->kept.size()
             << " loop closures; " << opt.linear_solver << " (" << opt.sparse_library << "), "
             << opt.iterations << " iterations, cost " << opt.initial_cost << " -> "

@@ -1321,11 +1321,43 @@ TEST(Cli, PosegraphRejectsInjectedClosures) {
   EXPECT_EQ(field(j, "precision").as_number(), 1.0);
   EXPECT_GE(field(j, "recall").as_number(), 0.95);
   EXPECT_LT(field(j, "ate_to_outlier_free_m").as_number(), 1e-3);
+  EXPECT_EQ(field(j, "odometry_chains").as_number(), 1);
   const CliRun none = run_cli(
       "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt "
       "--inject-outliers 6 --seed 3 --strategy none --json");
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_LT(field(parse_json_line(none.out), "precision").as_number(), 1.0);
+}
+
+// Two robots driving side by side 5 m apart, keyed by GTSAM symbols ('a' << 56 + k, 'b' << 56 +
+// k), joined by closures between them only: the graph reads as two odometry chains and PCM keeps
+// the closures between the robots and rejects the injected wrong ones (which fall anywhere).
+TEST(Cli, PosegraphMergesTwoRobots) {
+  const long long a = 97LL << 56, b = 98LL << 56;
+  std::ostringstream text;
+  const std::string info = " 100 0 0 100 0 400\n";
+  for (const long long robot : {a, b}) {
+    for (long long k = 0; k + 1 < 40; ++k) {
+      text << "EDGE_SE2 " << robot + k << " " << robot + k + 1 << " 1 0 0" << info;
+    }
+  }
+  for (long long k = 0; k < 40; k += 3)
+    text << "EDGE_SE2 " << a + k << " " << b + k << " 0 5 0" << info;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("concord_two_robots_" + std::to_string(getpid()) + ".g2o"))
+                               .string();
+  std::ofstream(path) << text.str();
+  const CliRun r = run_cli("posegraph --g2o " + path + " --inject-outliers 6 --seed 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Json j = parse_json_line(r.out);
+  EXPECT_EQ(field(j, "odometry_chains").as_number(), 2);
+  EXPECT_EQ(field(j, "loop_closures").as_number(), 14 + 6);
+  EXPECT_EQ(field(j, "precision").as_number(), 1.0);
+  EXPECT_EQ(field(j, "recall").as_number(), 1.0);
+  const CliRun text_run = run_cli("posegraph --g2o " + path);
+  ASSERT_EQ(text_run.code, 0) << text_run.err;
+  EXPECT_NE(text_run.out.find("2 odometry chains (robots)"), std::string::npos) << text_run.out;
+  std::filesystem::remove(path);
 }
 
 // w100 states sigma = 1 m / 1 rad per 1 m step: as read, PCM admits the wrong closures; the

@@ -598,15 +598,168 @@ TEST(LoopInvariant, ChiSquareUpperQuantilesMatchTheTables) {
   }
 }
 
-TEST(LoopInvariant, NeedsTheOdometryChain) {
+// A gap in the odometry splits it into chains; a closure across the gap has no loop of its own.
+TEST(LoopInvariant, AGapInTheOdometrySplitsTheChain) {
   const std::string path = temp_path("gap.g2o");
   std::ofstream(path) << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 3 1 0 0 1 0 0 1 0 1\n"
                          "EDGE_SE2 3 4 1 0 0 1 0 0 1 0 1\n";
   const PoseGraph g = *make_pose_graph(*io::read_pose_graph(path));
   const Result<LoopClosureInvariant> inv = LoopClosureInvariant::create(g, 16.0);
-  ASSERT_FALSE(inv.ok());
-  EXPECT_NE(inv.status().message().find("no odometry edge between ids 1 and 3"), std::string::npos)
-      << inv.status().message();
+  ASSERT_TRUE(inv.ok()) << inv.status().message();
+  EXPECT_EQ(inv->num_chains(), 2u);
+  ASSERT_EQ(inv->size(), 1u);
+  EXPECT_FALSE(inv->closure_within_chain(0));
+  EXPECT_TRUE(std::isinf(inv->closure_score(0)));
+}
+
+// Two robots: the synthetic trajectory cut in two after pose n - 1, the second half keyed as
+// robot b's GTSAM symbols ('b' << 56 + k), the odometry edge between the halves dropped. The
+// closures (random pose pairs) fall within robot a, within b and between them.
+constexpr long long kRobotA = 97LL << 56, kRobotB = 98LL << 56;
+Synthetic two_robots(Synthetic s, int n) {
+  const auto key = [n](long long k) { return k < n ? kRobotA + k : kRobotB + (k - n); };
+  std::vector<io::PoseGraphEdge> edges;
+  for (io::PoseGraphEdge e : s.data.edges) {
+    if (e.from == n - 1 && e.to == n) continue;
+    e.from = key(e.from);
+    e.to = key(e.to);
+    edges.push_back(e);
+  }
+  s.data.edges = std::move(edges);
+  return s;
+}
+
+// Every pair of closures is scored through the loop their chains close, whichever way each is
+// written: with the inter-robot closures of the file written the other way round (from and to
+// swapped, the measurement inverted, the information moved to the other end), each pair scores
+// what it scored before. Closures on different pairs of robots are not compared (score 0), and
+// a closure between the robots has no loop of its own. Pairs with disjoint chains follow chi^2(6)
+// (the noise matches the information), as in the single-robot test above.
+TEST(LoopInvariant, PairsClosuresBetweenRobots) {
+  const int n = 100;
+  const Synthetic s = two_robots(make_synthetic(2 * n, 80, false, 21), n);
+  const PoseGraph g = *make_pose_graph(s.data);
+  const LoopClosureInvariant inv = *LoopClosureInvariant::create(g, chi2_999(6));
+  EXPECT_EQ(inv.num_chains(), 2u);
+  const auto robot = [&](std::size_t pose) { return g.ids[pose] >= kRobotB ? 1 : 0; };
+  const auto ends = [&](std::size_t c) {
+    const PoseGraph::Edge& e = g.edges[g.loop_closures[c]];
+    const int x = robot(e.from), y = robot(e.to);
+    return std::make_pair(std::min(x, y), std::max(x, y));
+  };
+  std::size_t between = 0;
+  for (std::size_t c = 0; c < inv.size(); ++c) {
+    const bool across = ends(c).first != ends(c).second;
+    between += across;
+    EXPECT_EQ(inv.closure_within_chain(c), !across);
+    EXPECT_EQ(std::isinf(inv.closure_score(c)), across);
+  }
+  ASSERT_GT(between, 20u);
+  ASSERT_LT(between, inv.size() - 20u);
+
+  // Every other closure between the robots written the other way round.
+  io::PoseGraphData flipped = s.data;
+  std::vector<bool> is_flipped;  // per loop closure, in order
+  std::size_t seen = 0;
+  for (io::PoseGraphEdge& e : flipped.edges) {
+    if (e.to == e.from + 1) continue;  // odometry
+    const bool across = (e.from >= kRobotB) != (e.to >= kRobotB);
+    is_flipped.push_back(across && seen++ % 2 == 1);
+    if (!is_flipped.back()) continue;
+    std::swap(e.from, e.to);
+    const geometry::Matrix6d ad = geometry::se3_adjoint(e.measurement);
+    const geometry::Matrix6d ad_inv = ad.inverse();
+    e.information = ad_inv.transpose() * e.information * ad_inv;
+    e.measurement = e.measurement.inverse();
+  }
+  const PoseGraph gf = *make_pose_graph(flipped);
+  const LoopClosureInvariant flipped_inv = *LoopClosureInvariant::create(gf, chi2_999(6));
+  ASSERT_EQ(flipped_inv.size(), inv.size());
+
+  double disjoint_sum = 0.0;
+  std::size_t disjoint = 0, compared = 0, exact = 0;
+  for (std::size_t a = 0; a < inv.size(); ++a) {
+    for (std::size_t b = a + 1; b < inv.size(); ++b) {
+      const bool same_robots = ends(a) == ends(b);
+      EXPECT_EQ(inv.comparable(a, b), same_robots) << a << " " << b;
+      const double score = inv.score(a, b);
+      if (!same_robots) {
+        EXPECT_EQ(score, 0.0);
+        EXPECT_TRUE(inv.consistent(a, b));
+        continue;
+      }
+      ++compared;
+      // b flipped back by the invariant is b itself: the same loop, the same score. With a
+      // flipped the loop is traversed from its other end, equal to first order only.
+      const double tolerance = is_flipped[a] ? 0.02 * (1.0 + score) : 1e-6 * (1.0 + score);
+      EXPECT_NEAR(flipped_inv.score(a, b), score, tolerance) << a << " " << b;
+      exact += !is_flipped[a] && is_flipped[b];
+      if (inv.chains_disjoint(a, b)) {
+        disjoint_sum += score;
+        ++disjoint;
+      }
+    }
+  }
+  ASSERT_GT(disjoint, 300u);
+  const double mean = disjoint_sum / static_cast<double>(disjoint);
+  EXPECT_GT(mean, 0.8 * 6.0) << disjoint;
+  EXPECT_LT(mean, 1.2 * 6.0) << disjoint;
+  EXPECT_GT(compared, disjoint);
+  EXPECT_GT(exact, 50u);
+}
+
+// PCM on two robots' graph with wrong closures injected anywhere (within either robot and between
+// them): every wrong closure is rejected and the correct ones of all three kinds kept, in one
+// clique search; the optimised poses of both robots are near the truth (robot b's frame comes
+// from the closures between them).
+TEST(Solve, PcmRejectsWrongClosuresOfTwoRobots) {
+  const int n = 100;
+  const Synthetic s = two_robots(make_synthetic(2 * n, 60, false, 31), n);
+  PoseGraph g = *make_pose_graph(s.data);
+  OutlierParams p;
+  p.count = 40;
+  p.seed = 4;
+  const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+  SolveParams params;
+  params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+  const Result<Solution> r = solve_pose_graph(g, params);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  std::size_t true_kept = 0, between_kept = 0;
+  for (const std::size_t c : r->kept) {
+    true_kept += !injected[c];
+    const PoseGraph::Edge& e = g.edges[c];  // kept: edge indices
+    between_kept += (g.ids[e.from] >= kRobotB) != (g.ids[e.to] >= kRobotB);
+  }
+  EXPECT_EQ(true_kept, r->kept.size()) << "precision";
+  EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall";
+  EXPECT_GT(between_kept, 10u);
+  EXPECT_LT(rmse(r->poses, s.truth), 0.5);
+  SolveParams none;
+  const Result<Solution> ls = solve_pose_graph(g, none);
+  ASSERT_TRUE(ls.ok());
+  EXPECT_GT(rmse(ls->poses, s.truth), 5.0 * rmse(r->poses, s.truth));
+}
+
+// With every closure between the robots left out, each robot's part keeps its own gauge (the
+// system would be singular with the first pose alone held).
+TEST(Optimizer, AnchorsEachPartOfTheGraph) {
+  const int n = 30;
+  const Synthetic s = two_robots(make_synthetic(2 * n, 20, true, 8), n);
+  const PoseGraph g = *make_pose_graph(s.data);
+  std::vector<double> weights(g.edges.size(), 1.0);
+  std::size_t dropped = 0;
+  for (std::size_t k = 0; k < g.edges.size(); ++k) {
+    const bool across = (g.ids[g.edges[k].from] >= kRobotB) != (g.ids[g.edges[k].to] >= kRobotB);
+    if (across) weights[k] = 0.0, ++dropped;
+  }
+  ASSERT_GT(dropped, 0u);
+  const Result<OptimizeResult> r = optimize(g, g.initial, weights, OptimizeParams{});
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->converged);
+  // Both first poses stay where the initial guess put them.
+  EXPECT_TRUE(r->poses[0].isApprox(g.initial[0], 1e-12));
+  EXPECT_TRUE(r->poses[static_cast<std::size_t>(n)].isApprox(g.initial[static_cast<std::size_t>(n)],
+                                                             1e-12));
 }
 
 TEST(Outliers, InjectionIsSeededAndWrong) {

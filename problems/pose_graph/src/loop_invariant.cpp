@@ -74,26 +74,22 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(
   inv.threshold_ = threshold;
   inv.active_ = io::active_dimensions(graph.dimension);
   const std::size_t n = graph.num_poses();
-  // The odometry edge of each step k -> k + 1 (the first in file order).
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  std::vector<std::size_t> step(n > 0 ? n - 1 : 0, kNone);
-  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
-    const PoseGraph::Edge& e = graph.edges[i];
-    if (!e.odometry) continue;
-    const std::size_t k = std::min(e.from, e.to);
-    if (k + 1 < n && step[k] == kNone) step[k] = i;
-  }
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    if (step[k] == kNone) {
-      return invalid_input("loop invariant: no odometry edge between ids " +
-                           std::to_string(graph.ids[k]) + " and " +
-                           std::to_string(graph.ids[k + 1]) +
-                           " (PCM composes the odometry chain of consecutive ids)");
-    }
-  }
+  const std::vector<std::size_t> step = odometry_steps(graph);
+  // Chains: runs of consecutive poses joined by odometry; a missing step starts a new one (another
+  // robot's trajectory, or one robot's odometry broken). Dead reckoning and the prefix sums run on
+  // across a chain's start with an identity step of zero covariance, so chain() is exact within a
+  // chain and is never asked across one.
+  inv.chain_of_.assign(n, 0);
   inv.dead_reckoning_.assign(n, Eigen::Isometry3d::Identity());
   inv.prefix_.assign(n, geometry::Matrix6d::Zero());
   for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (step[k] == kNoStep) {
+      inv.chain_of_[k + 1] = inv.chain_of_[k] + 1;
+      inv.dead_reckoning_[k + 1] = inv.dead_reckoning_[k];
+      inv.prefix_[k + 1] = inv.prefix_[k];
+      continue;
+    }
+    inv.chain_of_[k + 1] = inv.chain_of_[k];
     const PoseGraph::Edge& e = graph.edges[step[k]];
     const bool forward = e.from == k;
     const Eigen::Isometry3d o = forward ? e.measurement : e.measurement.inverse();
@@ -106,6 +102,7 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(
     const geometry::Matrix6d ad = geometry::se3_adjoint(inv.dead_reckoning_[k + 1]);
     inv.prefix_[k + 1] = inv.prefix_[k] + ad * sigma * ad.transpose();
   }
+  inv.chains_ = n > 0 ? inv.chain_of_.back() + 1 : 0;
   inv.inverse_adjoint_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     inv.inverse_adjoint_[k] = geometry::se3_adjoint(inv.dead_reckoning_[k].inverse());
@@ -164,8 +161,15 @@ double mahalanobis(const geometry::Vector6d& e, const geometry::Matrix6d& cov,
   return v.dot(ldlt.solve(v));
 }
 
+bool LoopClosureInvariant::closure_within_chain(std::size_t a) const {
+  return chain_of_[closures_[a].from] == chain_of_[closures_[a].to];
+}
+
 LoopResidual LoopClosureInvariant::closure_residual(std::size_t a) const {
   const Closure& c = closures_[a];
+  // Across chains the odometry has no path from one end to the other: no loop (a zero
+  // covariance, which scores as infinity, "not scorable").
+  if (!closure_within_chain(a)) return {geometry::Vector6d::Zero(), geometry::Matrix6d::Zero()};
   Eigen::Isometry3d d;
   geometry::Matrix6d cd;
   chain(c.from, c.to, &d, &cd);
@@ -175,9 +179,34 @@ LoopResidual LoopClosureInvariant::closure_residual(std::size_t a) const {
   return {geometry::se3_log(loop), cd + j * c.cov * j.transpose()};
 }
 
-LoopResidual LoopClosureInvariant::pair_residual(std::size_t a, std::size_t b) const {
+LoopClosureInvariant::Pairing LoopClosureInvariant::pairing(std::size_t a, std::size_t b) const {
   const Closure& ca = closures_[a];
   const Closure& cb = closures_[b];
+  const std::size_t from_a = chain_of_[ca.from], to_a = chain_of_[ca.to];
+  const std::size_t from_b = chain_of_[cb.from], to_b = chain_of_[cb.to];
+  if (to_a == to_b && from_a == from_b) return Pairing::kAsWritten;
+  if (to_a == from_b && from_a == to_b) return Pairing::kReversed;
+  return Pairing::kNone;
+}
+
+LoopClosureInvariant::Closure LoopClosureInvariant::reversed(const Closure& c) {
+  // (Z exp(xi))^-1 = Z^-1 exp(-Ad_Z xi).
+  const geometry::Matrix6d ad = geometry::se3_adjoint(c.z);
+  return {c.to, c.from, c.z.inverse(), ad * c.cov * ad.transpose()};
+}
+
+bool LoopClosureInvariant::comparable(std::size_t a, std::size_t b) const {
+  return pairing(a, b) != Pairing::kNone;
+}
+
+LoopResidual LoopClosureInvariant::pair_residual(std::size_t a, std::size_t b) const {
+  const Pairing how = pairing(a, b);
+  if (how == Pairing::kNone) return {geometry::Vector6d::Zero(), geometry::Matrix6d::Zero()};
+  if (how == Pairing::kReversed) return loop_of(closures_[a], reversed(closures_[b]));
+  return loop_of(closures_[a], closures_[b]);
+}
+
+LoopResidual LoopClosureInvariant::loop_of(const Closure& ca, const Closure& cb) const {
   Eigen::Isometry3d d1, d2;
   geometry::Matrix6d c1, c2;
   chain(ca.to, cb.to, &d1, &c1);
@@ -196,10 +225,13 @@ LoopResidual LoopClosureInvariant::pair_residual(std::size_t a, std::size_t b) c
 }
 
 bool LoopClosureInvariant::chains_disjoint(std::size_t a, std::size_t b) const {
+  const Pairing how = pairing(a, b);
+  if (how == Pairing::kNone) return false;
   const Closure& ca = closures_[a];
-  const Closure& cb = closures_[b];
-  const std::size_t lo1 = std::min(ca.to, cb.to), hi1 = std::max(ca.to, cb.to);
-  const std::size_t lo2 = std::min(ca.from, cb.from), hi2 = std::max(ca.from, cb.from);
+  const std::size_t b_from = how == Pairing::kReversed ? closures_[b].to : closures_[b].from;
+  const std::size_t b_to = how == Pairing::kReversed ? closures_[b].from : closures_[b].to;
+  const std::size_t lo1 = std::min(ca.to, b_to), hi1 = std::max(ca.to, b_to);
+  const std::size_t lo2 = std::min(ca.from, b_from), hi2 = std::max(ca.from, b_from);
   return hi1 <= lo2 || hi2 <= lo1;
 }
 
@@ -209,7 +241,12 @@ double LoopClosureInvariant::closure_score(std::size_t a) const {
 }
 
 double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
-  const LoopResidual r = pair_residual(a, b);
+  // No loop joins them (their ends lie on different pairs of chains): nothing refutes either, and
+  // the pair is consistent (loop_invariant.h: the clique is then each pair of chains' own).
+  const Pairing how = pairing(a, b);
+  if (how == Pairing::kNone) return 0.0;
+  const LoopResidual r = how == Pairing::kReversed ? loop_of(closures_[a], reversed(closures_[b]))
+                                                   : loop_of(closures_[a], closures_[b]);
   return mahalanobis(r.error, r.covariance, active_);
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 
 #include "concord/pose_graph/edge_factor.h"
 #include "concord/solvers/ceres_loss.h"
@@ -102,6 +103,38 @@ std::vector<double> edge_errors(const PoseGraph& graph,
   return out;
 }
 
+namespace {
+
+// The gauge: `constant` (the caller's fixed poses), and the lowest pose of each connected part of
+// the edges with weight > 0 that holds none of them. With none given, one part (a single robot)
+// gives the first pose; several (robots whose joining closures were all rejected, or a window of
+// the trajectory cut in two) each keep their own frame instead of floating (a singular system).
+std::vector<std::size_t> gauge_poses(const PoseGraph& graph,
+                                     const std::vector<double>& edge_weights,
+                                     std::vector<std::size_t> constant) {
+  std::vector<std::size_t> parent(graph.num_poses());
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  const auto root = [&parent](std::size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (!edge_weights.empty() && !(edge_weights[i] > 0.0)) continue;
+    const std::size_t a = root(graph.edges[i].from), b = root(graph.edges[i].to);
+    parent[std::max(a, b)] = std::min(a, b);  // a part's root is its lowest pose
+  }
+  std::vector<bool> held(graph.num_poses(), false);
+  for (const std::size_t k : constant) {
+    if (k < graph.num_poses()) held[root(k)] = true;
+  }
+  for (std::size_t k = 0; k < graph.num_poses(); ++k) {
+    if (root(k) == k && !held[k]) constant.push_back(k);
+  }
+  return constant;
+}
+
+}  // namespace
+
 Result<OptimizeResult> optimize(const PoseGraph& graph,
                                 const std::vector<Eigen::Isometry3d>& initial,
                                 const std::vector<double>& edge_weights,
@@ -164,8 +197,7 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
     if (!used[k]) continue;
     if (!planar) problem.SetManifold(&q[4 * k], new ceres::EigenQuaternionManifold);
   }
-  const std::vector<std::size_t> constant =
-      params.constant_poses.empty() ? std::vector<std::size_t>{0} : params.constant_poses;
+  const std::vector<std::size_t> constant = gauge_poses(graph, edge_weights, params.constant_poses);
   bool anchored = false;
   for (const std::size_t k : constant) {
     if (k >= n) {
@@ -182,10 +214,7 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
     }
   }
   if (!anchored) {
-    return Status(StatusCode::kDegenerate,
-                  params.constant_poses.empty()
-                      ? "pose-graph optimise: the first pose has no active edge"
-                      : "pose-graph optimise: no constant pose has an active edge");
+    return Status(StatusCode::kDegenerate, "pose-graph optimise: no edge has a weight above 0");
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

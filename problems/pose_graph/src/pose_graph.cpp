@@ -138,6 +138,24 @@ Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data) {
   return g;
 }
 
+std::vector<std::size_t> odometry_steps(const PoseGraph& graph) {
+  const std::size_t n = graph.num_poses();
+  std::vector<std::size_t> step(n > 0 ? n - 1 : 0, kNoStep);
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    const PoseGraph::Edge& e = graph.edges[i];
+    if (!e.odometry) continue;
+    const std::size_t k = std::min(e.from, e.to);
+    if (k + 1 < n && step[k] == kNoStep) step[k] = i;
+  }
+  return step;
+}
+
+std::size_t odometry_chains(const PoseGraph& graph) {
+  if (graph.num_poses() == 0) return 0;
+  const std::vector<std::size_t> step = odometry_steps(graph);
+  return 1 + static_cast<std::size_t>(std::count(step.begin(), step.end(), kNoStep));
+}
+
 io::PoseGraphData to_data(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& poses) {
   io::PoseGraphData out;
   out.dimension = graph.dimension;

@@ -13,6 +13,16 @@
 // false rejection rate alpha breaks about alpha L^2 / 2 edges between true closures, and the
 // clique must then drop a vertex cover of them. On sphere2500 (2450 closures) 0.99 drops 7% of
 // the true closures, 0.999 2% (docs/results.md).
+//
+// Several chains (a multi-robot graph, each robot's poses keyed by consecutive ids, GTSAM symbols
+// in g2o files; or one robot whose odometry broke): a chain is a run of consecutive poses joined by
+// odometry. Two closures form a loop when their ends lie on the same pair of chains (in either
+// orientation: one written the other way round is inverted first), as PCM's multi-robot map merging
+// pairs inter-robot measurements (Mangelson et al.); closures on different pairs of chains share
+// no loop, nothing refutes either, and their pair counts as consistent. The consistency graph is
+// then the join of each chain pair's own graph, and its maximum clique the union of theirs: PCM on
+// every pair of chains (robot a's closures, robot b's, those between a and b) in one search. A
+// closure between two chains has no loop of its own (closure_score: infinity).
 #pragma once
 
 #include <vector>
@@ -56,8 +66,7 @@ struct LoopResidual {
 
 class LoopClosureInvariant final : public PairwiseInvariant {
  public:
-  // Vertices are graph.loop_closures in order. Fails when consecutive poses are not all joined
-  // by an odometry edge (the invariant composes along that chain).
+  // Vertices are graph.loop_closures in order.
   static Result<LoopClosureInvariant> create(const PoseGraph& graph, double threshold);
   // The same with each edge's covariance given (graph.edges order, zero outside the active
   // dimensions) instead of the inverse of its information. The covariances enter linearly, so
@@ -75,10 +84,17 @@ class LoopClosureInvariant final : public PairwiseInvariant {
   double closure_score(std::size_t a) const;
   double threshold() const override { return threshold_; }
 
-  LoopResidual closure_residual(std::size_t a) const;              // closure_score's loop
-  LoopResidual pair_residual(std::size_t a, std::size_t b) const;  // score's loop
+  // closure_score's loop; zero error and covariance for a closure between two chains.
+  LoopResidual closure_residual(std::size_t a) const;
+  // score's loop; zero error and covariance for a pair that is not comparable.
+  LoopResidual pair_residual(std::size_t a, std::size_t b) const;
+  // Whether a and b form a loop: their ends on the same pair of chains, either way round.
+  bool comparable(std::size_t a, std::size_t b) const;
+  bool closure_within_chain(std::size_t a) const;
+  std::size_t num_chains() const { return chains_; }
   // Whether score(a, b)'s two odometry chains share no step. Only then is its covariance exact
-  // to first order: overlapping chains are correlated, which the score ignores.
+  // to first order: overlapping chains are correlated, which the score ignores. False when a and
+  // b are not comparable.
   bool chains_disjoint(std::size_t a, std::size_t b) const;
 
  private:
@@ -87,10 +103,17 @@ class LoopClosureInvariant final : public PairwiseInvariant {
     Eigen::Isometry3d z;
     geometry::Matrix6d cov;
   };
-  // Chain D(u, v) and its covariance.
+  // Chain D(u, v) and its covariance (u and v on one chain).
   void chain(std::size_t u, std::size_t v, Eigen::Isometry3d* d, geometry::Matrix6d* cov) const;
+  // How closure b forms a loop with a: as written, inverted (it runs the other way), or not.
+  enum class Pairing { kNone, kAsWritten, kReversed };
+  Pairing pairing(std::size_t a, std::size_t b) const;
+  static Closure reversed(const Closure& c);
+  LoopResidual loop_of(const Closure& a, const Closure& b) const;  // b paired as written
 
   std::vector<Closure> closures_;
+  std::vector<std::size_t> chain_of_;  // pose -> its chain, 0, 1, ... in pose order
+  std::size_t chains_ = 0;
   std::vector<Eigen::Isometry3d> dead_reckoning_;
   std::vector<geometry::Matrix6d> prefix_;           // S_n
   std::vector<geometry::Matrix6d> inverse_adjoint_;  // Ad_{X_n^-1}

@@ -5,8 +5,10 @@
 //   3D: t_err = trans(E), rot_err = 2 vec(quat(E)) (the rotation vector to first order)
 //   2D: poses (x, y, theta); t_err = trans(E), rot_err = wrap(theta_j - theta_i - theta_Z)
 // with automatic differentiation; 3D rotations on ceres::EigenQuaternionManifold. The first pose
-// is held fixed (the gauge). The linear solver is SPARSE_NORMAL_CHOLESKY with SuiteSparse
-// (CHOLMOD); the result reports what Ceres' Summary says it used.
+// is held fixed (the gauge), and the first of each part the edges do not join to it (several
+// robots whose joining closures were all rejected keep their own frames). The linear solver is
+// SPARSE_NORMAL_CHOLESKY with SuiteSparse (CHOLMOD); the result reports what Ceres' Summary says it
+// used.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -27,8 +29,10 @@ struct OptimizeParams {
   // last digits depend on the count; the CLI keeps 1 (same output for any --threads).
   int threads = 1;
   std::optional<RobustLoss> loop_closure_loss;  // kernel on loop closures (odometry stays L2)
-  // Poses held at their initial values; empty: the first pose alone (the gauge). A local solve
-  // (a window of the trajectory with its boundary fixed) lists the boundary here.
+  // Poses held at their initial values, and the first pose of each connected part of the
+  // weighted edges that holds none of them (the gauge; none given and one part: the first pose
+  // alone). A local solve (a window of the trajectory with its boundary fixed) lists the
+  // boundary here.
   std::vector<std::size_t> constant_poses;
   // Called after each Ceres iteration with the number done (progress of long solves).
   std::function<void(int)> on_iteration;

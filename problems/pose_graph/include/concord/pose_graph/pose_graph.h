@@ -52,6 +52,14 @@ Result<std::vector<Eigen::Isometry3d>> compose_along_tree(const PoseGraph& graph
 // disconnected.
 Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data);
 
+// The odometry edge of each step k -> k + 1 (an index into graph.edges, the first in file order),
+// kNoStep where none joins them. Each missing step starts another chain of the odometry: another
+// robot's trajectory (multi-robot graphs key each robot's poses by consecutive ids), or one
+// robot's odometry broken.
+inline constexpr std::size_t kNoStep = static_cast<std::size_t>(-1);
+std::vector<std::size_t> odometry_steps(const PoseGraph& graph);
+std::size_t odometry_chains(const PoseGraph& graph);  // 1 + the missing steps (0 without poses)
+
 // Back to the file layout with the given poses (same ids, same edges), for writing.
 io::PoseGraphData to_data(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& poses);
 
