@@ -202,12 +202,7 @@ int run_compare(const CompareArgs& args) {
   // Without ground truth the Doppler alone, with no scan matching, says how far the sensor went;
   // and before a Doppler prior drives backwards, whether its sign is concord's.
   const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(reference, *params);
-  if (doppler && params->doppler_prior) {
-    if (std::optional<std::string> w =
-            doppler_sign_warning(doppler->velocities, kReimportWithOppositeDoppler)) {
-      report_warning(*w);
-    }
-  }
+  warn_if_doppler_looks_reversed(doppler, *params);
 
   // Run the matrix: cells pulled by workers; each result lands in its own slot, so the output
   // does not depend on --jobs.

@@ -46,12 +46,7 @@ int run_odometry_command(const OdometryArgs& args) {
   // What the Doppler alone says: without ground truth, the reference for the path length
   // (method.md); and whether its sign is concord's, before a Doppler prior drives backwards.
   const std::optional<radar_gicp::DopplerDistance> doppler = doppler_reference(*sequence, *params);
-  if (doppler && params->doppler_prior) {
-    if (std::optional<std::string> w =
-            doppler_sign_warning(doppler->velocities, kReimportWithOppositeDoppler)) {
-      report_warning(*w);
-    }
-  }
+  warn_if_doppler_looks_reversed(doppler, *params);
 
   const InterruptGuard interrupt;
   Progress progress("odometry " + args.strategy, sequence->size(), show);

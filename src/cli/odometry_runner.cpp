@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "cli_common.h"
 #include "concord/radar_gicp/doppler_sign.h"
 #include "metrics_json.h"
 #include "pcl_gicp_baseline.h"
@@ -171,6 +172,16 @@ std::optional<std::string> doppler_sign_warning(const std::vector<Eigen::Vector3
          "it (-x). concord reads Doppler as negative for approaching targets; if the sensor looks "
          "along the direction of travel, the recording has the opposite sign: " +
          remedy;
+}
+
+void warn_if_doppler_looks_reversed(const std::optional<radar_gicp::DopplerDistance>& doppler,
+                                    const radar_gicp::OdometryParams& params) {
+  if (!doppler || !params.doppler_prior) return;
+  if (std::optional<std::string> w = doppler_sign_warning(
+          doppler->velocities,
+          "import it again with the opposite --doppler-scale (-1 if it had none)")) {
+    report_warning(*w);
+  }
 }
 
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence) {

@@ -59,9 +59,10 @@ std::string doppler_reference_line(const radar_gicp::DopplerDistance& distance, 
 // `remedy` ends the message (what to run instead).
 std::optional<std::string> doppler_sign_warning(const std::vector<Eigen::Vector3d>& velocities,
                                                 const std::string& remedy);
-// The remedy for a sequence folder already imported.
-inline constexpr const char* kReimportWithOppositeDoppler =
-    "import it again with the opposite --doppler-scale (-1 if it had none)";
+// Before a run with the Doppler prior (which would follow a reversed Doppler backwards): the
+// warning on stderr, with the remedy for a sequence folder already imported.
+void warn_if_doppler_looks_reversed(const std::optional<radar_gicp::DopplerDistance>& doppler,
+                                    const radar_gicp::OdometryParams& params);
 
 // stats.json of a run: totals, then one object per scan.
 io::Json odometry_stats_json(const OdometryRun& run, const LoadedSequence& sequence);
