@@ -243,10 +243,8 @@ double LoopClosureInvariant::closure_score(std::size_t a) const {
 double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   // No loop joins them (their ends lie on different pairs of chains): nothing refutes either, and
   // the pair is consistent (loop_invariant.h: the clique is then each pair of chains' own).
-  const Pairing how = pairing(a, b);
-  if (how == Pairing::kNone) return 0.0;
-  const LoopResidual r = how == Pairing::kReversed ? loop_of(closures_[a], reversed(closures_[b]))
-                                                   : loop_of(closures_[a], closures_[b]);
+  if (!comparable(a, b)) return 0.0;
+  const LoopResidual r = pair_residual(a, b);
   return mahalanobis(r.error, r.covariance, active_);
 }
 
