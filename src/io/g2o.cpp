@@ -1,6 +1,7 @@
 #include "concord/io/g2o.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -141,6 +142,15 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
       *id = static_cast<long long>(x);
       return ok_status();
     };
+    if (tag == "FIX") {  // g2o's fixed vertices: ids held during optimisation
+      if (v.empty()) return invalid_input(where + ": FIX needs at least one vertex id");
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        long long fixed_id = 0;
+        if (Status t = integer_id(k, &fixed_id); !t.ok()) return t;
+        graph.fixed.push_back({fixed_id, line_no});
+      }
+      continue;
+    }
     const bool is_2d_tag =
         tag == "VERTEX_SE2" || tag == "EDGE_SE2" || tag == "VERTEX2" || tag == "EDGE2";
     const bool is_3d_tag =
@@ -243,6 +253,15 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
       }
     }
   }
+  for (const auto& [id, line] : graph.fixed) {
+    const bool known = graph.vertices.count(id) > 0 ||
+                       std::any_of(graph.edges.begin(), graph.edges.end(),
+                                   [id](const auto& e) { return e.from == id || e.to == id; });
+    if (!known) {
+      return invalid_input(path + ": line " + std::to_string(line) + ": FIX names vertex " +
+                           std::to_string(id) + ", which the graph does not have");
+    }
+  }
   if (counter.toro_g2o_order) {
     graph.warnings.push_back(std::to_string(counter.toro_g2o_order) +
                              " EDGE2 information blocks are not positive definite in TORO order "
@@ -275,6 +294,7 @@ Status write_g2o(const PoseGraphData& graph, const std::string& path) {
           << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
     }
   }
+  for (const auto& [id, line] : graph.fixed) out << "FIX " << id << '\n';
   for (const PoseGraphEdge& e : graph.edges) {
     const Eigen::Vector3d t = e.measurement.translation();
     if (planar_graph) {

@@ -598,6 +598,51 @@ TEST(LoopInvariant, ChiSquareUpperQuantilesMatchTheTables) {
   }
 }
 
+// g2o's FIX lines: the named vertices are held, and no other. A noise-free chain started from a
+// guess shifted by 1 m everywhere except the fixed vertex 5 comes back to the truth exactly
+// (least squares has one solution once pose 5 is held), pose 0 included; written and read
+// back, the FIX line stays.
+TEST(G2o, FixedVerticesAreHeld) {
+  std::ostringstream text;
+  for (int k = 0; k < 10; ++k) {
+    text << "VERTEX_SE2 " << k << " " << k + (k == 5 ? 0.0 : 1.0) << " 0.5 0\n";
+  }
+  for (int k = 0; k + 1 < 10; ++k)
+    text << "EDGE_SE2 " << k << " " << k + 1 << " 1 0 0 1 0 0 1 0 1\n";
+  text << "EDGE_SE2 2 7 5 0 0 1 0 0 1 0 1\nFIX 5\n";
+  const std::string path = temp_path("fix.g2o");
+  std::ofstream(path) << text.str();
+  const Result<io::PoseGraphData> data = io::read_pose_graph(path);
+  ASSERT_TRUE(data.ok()) << data.status().message();
+  EXPECT_TRUE(data->warnings.empty());
+  ASSERT_EQ(data->fixed.size(), 1u);
+  EXPECT_EQ(data->fixed[0].first, 5);
+  const PoseGraph g = *make_pose_graph(*data);
+  EXPECT_EQ(g.fixed, (std::vector<std::size_t>{5}));
+  const Result<OptimizeResult> r = optimize(g, g.initial, {}, OptimizeParams{});
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  for (std::size_t k = 0; k < 10; ++k) {
+    EXPECT_NEAR((r->poses[k].translation() - Eigen::Vector3d(double(k), 0.5, 0)).norm(), 0.0, 1e-6)
+        << k;
+  }
+  const std::string written = temp_path("fix_out.g2o");
+  ASSERT_TRUE(io::write_g2o(to_data(g, r->poses), written).ok());
+  const Result<io::PoseGraphData> again = io::read_pose_graph(written);
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  ASSERT_EQ(again->fixed.size(), 1u);
+  EXPECT_EQ(again->fixed[0].first, 5);
+
+  for (const auto& [bad, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"VERTEX_SE2 0 0 0 0\nFIX 3\n", "line 2: FIX names vertex 3"},
+           {"VERTEX_SE2 0 0 0 0\nFIX\n", "line 2: FIX needs at least one vertex id"},
+           {"VERTEX_SE2 0 0 0 0\nFIX 0.5\n", "line 2: id '0.5' is not an integer"}}) {
+    std::ofstream(path) << bad;
+    const Result<io::PoseGraphData> g2 = io::read_pose_graph(path);
+    ASSERT_FALSE(g2.ok()) << bad;
+    EXPECT_NE(g2.status().message().find(expected), std::string::npos) << g2.status().message();
+  }
+}
+
 // A gap in the odometry splits it into chains; a closure across the gap has no loop of its own.
 TEST(LoopInvariant, AGapInTheOdometrySplitsTheChain) {
   const std::string path = temp_path("gap.g2o");

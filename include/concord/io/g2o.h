@@ -15,9 +15,10 @@
 // block is taken as the rotation vector (equal to first order). File quirks handled, each with a
 // warning in the result: TORO 2D information that is not positive definite in TORO order but is in
 // g2o order (w20000.txt) is read in g2o order; EDGE3 without information gets the identity; tags
-// that are not poses or pose edges (EQUIV, BR landmarks, VERTEX_TRACKXYZ, FIX, ...) are skipped
-// and counted. Malformed numbers, wrong field counts, non-finite values, non-positive-definite
-// information and unknown vertex ids in edges are errors naming the file and line.
+// that are not poses or pose edges (EQUIV, BR landmarks, VERTEX_TRACKXYZ, ...) are skipped
+// and counted; FIX lines (vertices the optimiser holds) are kept. Malformed numbers, wrong field
+// counts, non-finite values, non-positive-definite information and unknown vertex ids in edges are
+// errors naming the file and line.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +26,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "concord/core/result.h"
@@ -44,6 +46,8 @@ struct PoseGraphData {
   int dimension = 3;                                // 2 or 3
   std::map<long long, Eigen::Isometry3d> vertices;  // may be empty (edge-only files)
   std::vector<PoseGraphEdge> edges;
+  // FIX lines: vertices held at their initial values during optimisation (id, source line).
+  std::vector<std::pair<long long, std::size_t>> fixed;
   std::vector<std::string> warnings;  // quirks handled while reading (one per kind, with counts)
   std::size_t skipped_lines = 0;
 };

@@ -197,7 +197,9 @@ Result<OptimizeResult> optimize(const PoseGraph& graph,
     if (!used[k]) continue;
     if (!planar) problem.SetManifold(&q[4 * k], new ceres::EigenQuaternionManifold);
   }
-  const std::vector<std::size_t> constant = gauge_poses(graph, edge_weights, params.constant_poses);
+  std::vector<std::size_t> held = params.constant_poses;
+  held.insert(held.end(), graph.fixed.begin(), graph.fixed.end());
+  const std::vector<std::size_t> constant = gauge_poses(graph, edge_weights, std::move(held));
   bool anchored = false;
   for (const std::size_t k : constant) {
     if (k >= n) {

@@ -119,6 +119,15 @@ Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data) {
     g.edges.push_back(edge);
   }
 
+  for (const auto& [id, line] : data.fixed) {
+    const auto it = index.find(id);
+    if (it == index.end()) {
+      return invalid_input("line " + std::to_string(line) + ": FIX names vertex " +
+                           std::to_string(id) + ", which has no pose");
+    }
+    g.fixed.push_back(it->second);
+  }
+
   const std::size_t n = g.ids.size();
   g.initial.assign(n, Eigen::Isometry3d::Identity());
   if (!data.vertices.empty()) {
@@ -169,6 +178,7 @@ io::PoseGraphData to_data(const PoseGraph& graph, const std::vector<Eigen::Isome
     edge.line = e.line;
     out.edges.push_back(edge);
   }
+  for (const std::size_t k : graph.fixed) out.fixed.push_back({graph.ids[k], 0});
   return out;
 }
 

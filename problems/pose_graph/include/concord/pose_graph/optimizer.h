@@ -29,10 +29,10 @@ struct OptimizeParams {
   // last digits depend on the count; the CLI keeps 1 (same output for any --threads).
   int threads = 1;
   std::optional<RobustLoss> loop_closure_loss;  // kernel on loop closures (odometry stays L2)
-  // Poses held at their initial values, and the first pose of each connected part of the
-  // weighted edges that holds none of them (the gauge; none given and one part: the first pose
-  // alone). A local solve (a window of the trajectory with its boundary fixed) lists the
-  // boundary here.
+  // Poses held at their initial values, besides the graph's own (PoseGraph::fixed, the file's FIX
+  // lines); and the first pose of each connected part of the weighted edges that holds none of
+  // them (the gauge; none held and one part: the first pose alone). A local solve (a window of
+  // the trajectory with its boundary fixed) lists the boundary here.
   std::vector<std::size_t> constant_poses;
   // Called after each Ceres iteration with the number done (progress of long solves).
   std::function<void(int)> on_iteration;

@@ -25,6 +25,7 @@ struct PoseGraph {
   };
   std::vector<Edge> edges;                 // in file order
   std::vector<std::size_t> loop_closures;  // indices into edges, ascending
+  std::vector<std::size_t> fixed;          // poses held by the optimiser (the file's FIX lines)
 
   std::size_t num_poses() const { return ids.size(); }
   // Degrees of freedom of one edge's residual: 3 in 2D (x, y, yaw), 6 in 3D.
