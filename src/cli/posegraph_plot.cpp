@@ -12,6 +12,22 @@ std::vector<Eigen::Vector2d> xy(const std::vector<Eigen::Isometry3d>& poses) {
   return out;
 }
 
+// The trajectory as one line per odometry chain (one per robot): a line through the poses in id
+// order would join one robot's last pose to the next robot's first.
+void chain_polylines(io::SvgCanvas& svg, const pose_graph::PoseGraph& graph,
+                     const std::vector<Eigen::Vector2d>& points, const std::string& colour,
+                     double width) {
+  const std::vector<std::size_t> steps = pose_graph::odometry_steps(graph);
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k <= steps.size() && begin < points.size(); ++k) {
+    if (k < steps.size() && steps[k] != pose_graph::kNoStep) continue;
+    svg.polyline({points.begin() + static_cast<std::ptrdiff_t>(begin),
+                  points.begin() + static_cast<std::ptrdiff_t>(k + 1)},
+                 colour, width);
+    begin = k + 1;
+  }
+}
+
 void legend_row(io::SvgCanvas& svg, double y, const std::string& colour, double width,
                 const std::string& label) {
   svg.line_px(760, y - 4, 782, y - 4, colour, width);
@@ -53,11 +69,11 @@ Status write_posegraph_plot(const PoseGraphPlot& plot, const std::string& path) 
   closures("closures-rejected", rejected_colour, 0.4, [&](std::size_t c) { return !kept[c]; });
   if (!reference.empty()) {
     svg.open_group("series-reference");
-    svg.polyline(reference, "#777", 3.5);
+    chain_polylines(svg, graph, reference, "#777", 3.5);
     svg.close_group();
   }
   svg.open_group("series-trajectory");
-  svg.polyline(trajectory, "#1f3a93", 1.4);
+  chain_polylines(svg, graph, trajectory, "#1f3a93", 1.4);
   svg.close_group();
   closures("closures-kept", kept_colour, 0.6,
            [&](std::size_t c) { return kept[c] && !(truth && plot.injected[c]); });

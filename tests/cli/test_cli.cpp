@@ -1354,10 +1354,17 @@ TEST(Cli, PosegraphMergesTwoRobots) {
   EXPECT_EQ(field(j, "loop_closures").as_number(), 14 + 6);
   EXPECT_EQ(field(j, "precision").as_number(), 1.0);
   EXPECT_EQ(field(j, "recall").as_number(), 1.0);
-  const CliRun text_run = run_cli("posegraph --g2o " + path);
+  const std::string svg_path = path + ".svg";
+  const CliRun text_run = run_cli("posegraph --g2o " + path + " --plot " + svg_path);
   ASSERT_EQ(text_run.code, 0) << text_run.err;
   EXPECT_NE(text_run.out.find("2 odometry chains (robots)"), std::string::npos) << text_run.out;
+  // One line per robot's trajectory, none from one robot's last pose to the other's first.
+  const std::string svg = read_file(svg_path);
+  const std::size_t group = svg.find("id=\"series-trajectory\"");
+  ASSERT_NE(group, std::string::npos);
+  EXPECT_EQ(count(svg.substr(group, svg.find("</g>", group) - group), "<polyline"), 2u);
   std::filesystem::remove(path);
+  std::filesystem::remove(svg_path);
 }
 
 // w100 states sigma = 1 m / 1 rad per 1 m step: as read, PCM admits the wrong closures; the
