@@ -57,6 +57,13 @@ int run_posegraph(const PoseGraphArgs& args) {
   for (const std::string& w : data->warnings) report_warning(args.g2o + ": " + w);
   Result<pose_graph::PoseGraph> graph = pose_graph::make_pose_graph(*data);
   if (!graph.ok()) return report_error(args.g2o + ": " + graph.status().message());
+  if (const std::size_t alone = pose_graph::poses_without_odometry(*graph); alone > 0) {
+    report_warning(args.g2o + ": " + std::to_string(alone) + " of " +
+                   std::to_string(graph->num_poses()) +
+                   " poses have no odometry edge (concord takes edges between consecutive ids as "
+                   "odometry; with gaps in the numbering their edges are all loop closures, which "
+                   "PCM cannot test against the odometry)");
+  }
   if (args.initial_guess != "file") {
     const pose_graph::GuessTree tree = args.initial_guess == "odometry"
                                            ? pose_graph::GuessTree::kOdometryFirst

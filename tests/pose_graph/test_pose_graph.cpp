@@ -655,6 +655,13 @@ TEST(LoopInvariant, AGapInTheOdometrySplitsTheChain) {
   ASSERT_EQ(inv->size(), 1u);
   EXPECT_FALSE(inv->closure_within_chain(0));
   EXPECT_TRUE(std::isinf(inv->closure_score(0)));
+  EXPECT_EQ(odometry_chains(g), 2u);
+  EXPECT_EQ(poses_without_odometry(g), 0u);
+  // Keyframes numbered 0, 5, 10: no edge joins consecutive ids, every pose is a chain of its own.
+  std::ofstream(path) << "EDGE_SE2 0 5 1 0 0 1 0 0 1 0 1\nEDGE_SE2 5 10 1 0 0 1 0 0 1 0 1\n";
+  const PoseGraph gaps = *make_pose_graph(*io::read_pose_graph(path));
+  EXPECT_EQ(odometry_chains(gaps), 3u);
+  EXPECT_EQ(poses_without_odometry(gaps), 3u);
 }
 
 // Two robots: the synthetic trajectory cut in two after pose n - 1, the second half keyed as

@@ -165,6 +165,18 @@ std::size_t odometry_chains(const PoseGraph& graph) {
   return 1 + static_cast<std::size_t>(std::count(step.begin(), step.end(), kNoStep));
 }
 
+std::size_t poses_without_odometry(const PoseGraph& graph) {
+  const std::size_t n = graph.num_poses();
+  const std::vector<std::size_t> step = odometry_steps(graph);
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool before = k > 0 && step[k - 1] != kNoStep;
+    const bool after = k + 1 < n && step[k] != kNoStep;
+    out += !before && !after;
+  }
+  return out;
+}
+
 io::PoseGraphData to_data(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& poses) {
   io::PoseGraphData out;
   out.dimension = graph.dimension;
