@@ -50,7 +50,7 @@ target_include_directories(io_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 
 # Every file reader against seeded mutations of valid files.
 concord_test_executable(fuzz_tests io/test_reader_fuzz.cpp)
-target_link_libraries(fuzz_tests PRIVATE concord_io concord_registration)
+target_link_libraries(fuzz_tests PRIVATE concord_io concord_registration concord_pose_graph)
 
 concord_test_executable(solvers_tests
   solvers/test_degeneracy.cpp

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -30,6 +32,8 @@
 #include "concord/io/scan_io.h"
 #include "concord/io/sequence.h"
 #include "concord/io/trajectory.h"
+#include "concord/pose_graph/loop_invariant.h"
+#include "concord/pose_graph/pose_graph.h"
 #include "concord/registration/correspondence_io.h"
 #include "support/ros_bag_writer.h"
 #include "support/test_support.h"
@@ -431,19 +435,50 @@ bool finite(const PoseGraphData& graph) {
   return true;
 }
 
+// What a graph that reads goes on to: the pose graph (ids, odometry chains, initial guess) and
+// the loop invariant's scores. Damage must end in an error or finite-or-infinite scores, never
+// a crash or NaN.
+bool scores_well(const PoseGraphData& data) {
+  const Result<pose_graph::PoseGraph> graph = pose_graph::make_pose_graph(data);
+  if (!graph.ok()) return true;
+  const Result<pose_graph::LoopClosureInvariant> invariant =
+      pose_graph::LoopClosureInvariant::create(*graph, 16.0);
+  if (!invariant.ok()) return true;
+  const std::size_t n = std::min<std::size_t>(invariant->size(), 20);
+  for (std::size_t a = 0; a < n; ++a) {
+    if (std::isnan(invariant->closure_score(a))) return false;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (std::isnan(invariant->score(a, b))) return false;
+    }
+  }
+  return true;
+}
+
 TEST(ReaderFuzz, PoseGraphs) {
-  // g2o 3D, g2o 2D and TORO 2D.
-  const std::vector<std::pair<std::string, std::string>> seeds{
-      {"pose_graphs/pose3example.txt", "pose3.g2o"},
-      {"pose_graphs/pose2example.txt", "pose2.g2o"},
-      {"pose_graphs/w100.graph", "w100.graph"}};
+  // g2o 3D, g2o 2D, TORO 2D, and two robots keyed by GTSAM symbols with a FIX line.
+  std::vector<std::pair<std::string, std::string>> seeds{
+      {read_bytes(test::shared_data("pose_graphs/pose3example.txt")), "pose3.g2o"},
+      {read_bytes(test::shared_data("pose_graphs/pose2example.txt")), "pose2.g2o"},
+      {read_bytes(test::shared_data("pose_graphs/w100.graph")), "w100.graph"}};
+  std::ostringstream robots;
+  const long long a = 97LL << 56, b = 98LL << 56;
+  for (const long long r : {a, b}) {
+    for (int k = 0; k < 4; ++k) robots << "VERTEX_SE2 " << r + k << " " << k << " 0 0\n";
+    for (int k = 0; k < 3; ++k) {
+      robots << "EDGE_SE2 " << r + k << " " << r + k + 1 << " 1 0 0 1 0 0 1 0 1\n";
+    }
+  }
+  robots << "EDGE_SE2 " << a << " " << b << " 0 0 0 1 0 0 1 0 1\n"
+         << "EDGE_SE2 " << a + 3 << " " << b + 3 << " 0 0 0 1 0 0 1 0 1\n"
+         << "EDGE_SE2 " << b + 2 << " " << a + 1 << " -1 0 0 1 0 0 1 0 1\nFIX " << a << "\n";
+  seeds.emplace_back(robots.str(), "robots.g2o");
   std::uint64_t rng_seed = 11;
   for (const auto& [seed, name] : seeds) {
-    SCOPED_TRACE(seed);
+    SCOPED_TRACE(name);
     const std::string path = temp(name);
-    fuzz(read_bytes(test::shared_data(seed)), SIZE_MAX, path, kCases, rng_seed++, [&] {
+    fuzz(seed, SIZE_MAX, path, kCases, rng_seed++, [&] {
       const Result<PoseGraphData> r = read_pose_graph(path);
-      return outcome_of(r, !r.ok() || finite(*r));
+      return outcome_of(r, !r.ok() || (finite(*r) && scores_well(*r)));
     });
   }
 }
