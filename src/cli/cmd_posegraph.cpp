@@ -32,6 +32,7 @@ struct PoseGraphArgs {
   std::string information_scale = "1";
   std::string initial_guess = "file";
   bool audit_closures = false;
+  bool outliers_between_robots = false;
   bool json = false;
 };
 
@@ -93,6 +94,7 @@ int run_posegraph(const PoseGraphArgs& args) {
     outliers.mode = *mode;
     outliers.group_size = args.group_size;
     outliers.seed = args.seed;
+    outliers.between_chains = args.outliers_between_robots;
     Result<std::vector<bool>> flags = pose_graph::inject_outliers(*graph, outliers, &reference);
     if (!flags.ok()) return report_error(flags.status());
     injected = *flags;
@@ -316,6 +318,9 @@ void add_posegraph_command(CLI::App& app, Action& action) {
   cmd->add_option("--outlier-mode", args->outlier_mode, "random | grouped")->capture_default_str();
   cmd->add_option("--group-size", args->group_size, "Closures per group (grouped mode)")
       ->capture_default_str();
+  cmd->add_flag("--outliers-between-robots", args->outliers_between_robots,
+                "Injected closures join different odometry chains only (wrong inter-robot "
+                "matches of a multi-robot graph)");
   cmd->add_option("--seed", args->seed, "Outlier seed")->capture_default_str();
   cmd->add_option("--time-limit", args->time_limit_s, "Clique time limit in s (0 = none)")
       ->capture_default_str();

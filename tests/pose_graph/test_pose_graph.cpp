@@ -792,6 +792,54 @@ TEST(Solve, PcmRejectsWrongClosuresOfTwoRobots) {
   EXPECT_GT(rmse(ls->poses, s.truth), 5.0 * rmse(r->poses, s.truth));
 }
 
+// Wrong closures between the robots only (random, and grouped: consistent among themselves, as
+// perceptual aliasing between two robots' places): every one joins the two robots, and PCM on
+// the merged graph rejects all of them. A single robot has no "between"; a graph whose chains
+// are shorter than a group is an error, not a search without end.
+TEST(Outliers, BetweenRobotsOnly) {
+  const int n = 100;
+  const Synthetic s = two_robots(make_synthetic(2 * n, 60, false, 33), n);
+  for (const OutlierMode mode : {OutlierMode::kRandom, OutlierMode::kGrouped}) {
+    PoseGraph g = *make_pose_graph(s.data);
+    OutlierParams p;
+    p.count = 30;
+    p.mode = mode;
+    p.seed = 6;
+    p.between_chains = true;
+    const Result<std::vector<bool>> injected = inject_outliers(g, p, &s.truth);
+    ASSERT_TRUE(injected.ok()) << injected.status().to_string();
+    std::size_t count = 0;
+    for (std::size_t e = 0; e < g.edges.size(); ++e) {
+      if (!(*injected)[e]) continue;
+      ++count;
+      EXPECT_NE(g.ids[g.edges[e].from] >= kRobotB, g.ids[g.edges[e].to] >= kRobotB) << e;
+    }
+    EXPECT_EQ(count, 30u);
+    SolveParams params;
+    params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+    const Result<Solution> r = solve_pose_graph(g, params);
+    ASSERT_TRUE(r.ok()) << r.status().to_string();
+    std::size_t true_kept = 0;
+    for (const std::size_t c : r->kept) true_kept += !(*injected)[c];
+    EXPECT_EQ(true_kept, r->kept.size()) << "precision, mode " << int(mode);
+    EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall, mode " << int(mode);
+  }
+  Result<PoseGraph> one = make_pose_graph(make_synthetic(50, 10, true, 2).data);
+  ASSERT_TRUE(one.ok()) << one.status().to_string();
+  OutlierParams p;
+  p.count = 3;
+  p.between_chains = true;
+  EXPECT_EQ(inject_outliers(*one, p).status().code(), StatusCode::kInvalidArgument);
+  Result<PoseGraph> joined = make_pose_graph(two_robots(make_synthetic(8, 6, true, 2), 4).data);
+  ASSERT_TRUE(joined.ok()) << joined.status().to_string();  // closures join the two robots
+  PoseGraph& short_chains = *joined;
+  p.mode = OutlierMode::kGrouped;
+  p.group_size = 3;
+  const Result<std::vector<bool>> none = inject_outliers(short_chains, p);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("draws"), std::string::npos) << none.status().message();
+}
+
 // With every closure between the robots left out, each robot's part keeps its own gauge (the
 // system would be singular with the first pose alone held).
 TEST(Optimizer, AnchorsEachPartOfTheGraph) {

@@ -27,6 +27,26 @@ Result<std::vector<bool>> inject_outliers(PoseGraph& graph, const OutlierParams&
       (params.group_size < 1 || params.group_size * 2 + 2 > n)) {
     return invalid_argument("outlier group_size must be >= 1 and small against the pose count");
   }
+  // Each pose's odometry chain (pose_graph.h): a chain is a run of poses, so one chain's span
+  // is [first, last] in pose order.
+  std::vector<std::size_t> chain(n, 0), chain_last;
+  const std::vector<std::size_t> steps = odometry_steps(graph);
+  for (std::size_t k = 0; k + 1 < n; ++k) chain[k + 1] = chain[k] + (steps[k] == kNoStep);
+  chain_last.assign(n > 0 ? chain.back() + 1 : 0, 0);
+  for (std::size_t k = 0; k < n; ++k) chain_last[chain[k]] = k;
+  if (params.between_chains && params.count > 0 && chain_last.size() < 2) {
+    return invalid_argument(
+        "outliers between odometry chains need a graph of several chains (robots), this one has " +
+        std::to_string(chain_last.size()));
+  }
+  const auto allowed = [&](std::size_t u, std::size_t v) {
+    return !params.between_chains || chain[u] != chain[v];
+  };
+  // A group of `span` closures from u and v stays within u's and v's chains.
+  const auto group_fits = [&](std::size_t u, std::size_t v, std::size_t span) {
+    return !params.between_chains ||
+           (u + span - 1 <= chain_last[chain[u]] && v + span - 1 <= chain_last[chain[v]]);
+  };
   std::vector<bool> injected(graph.edges.size(), false);
   // Information of injected closures: the median loop closure's (by trace), else odometry's.
   io::Matrix6d information =
@@ -77,10 +97,19 @@ Result<std::vector<bool>> inject_outliers(PoseGraph& graph, const OutlierParams&
     injected.push_back(true);
   };
   std::size_t added = 0;
-  while (added < params.count) {
+  // Draws are rejected until they fit; a graph where none can (chains shorter than a group) must
+  // end in an error, not a loop without end.
+  const std::size_t max_draws = 100000 + 1000 * params.count;
+  for (std::size_t draws = 0; added < params.count; ++draws) {
+    if (draws == max_draws) {
+      return invalid_argument("outlier injection: placed " + std::to_string(added) + " of " +
+                              std::to_string(params.count) + " wrong closures in " +
+                              std::to_string(max_draws) +
+                              " draws (the graph leaves too few pose pairs that fit)");
+    }
     if (params.mode == OutlierMode::kRandom) {
       std::size_t u = rng.below(n), v = rng.below(n);
-      if (u == v || (u > v ? u - v : v - u) <= 1) continue;
+      if (u == v || (u > v ? u - v : v - u) <= 1 || !allowed(u, v)) continue;
       const Eigen::Isometry3d z = random_relative();
       if (!wrong_enough(u, v, z)) continue;
       add(u, v, z);
@@ -88,7 +117,9 @@ Result<std::vector<bool>> inject_outliers(PoseGraph& graph, const OutlierParams&
     } else {
       const std::size_t span = params.group_size;
       const std::size_t u = rng.below(n - span), v = rng.below(n - span);
-      if ((u > v ? u - v : v - u) <= span + 1) continue;
+      if ((u > v ? u - v : v - u) <= span + 1 || !allowed(u, v) || !group_fits(u, v, span)) {
+        continue;
+      }
       const Eigen::Isometry3d wrong = random_relative();  // the aliased T_u^-1 T_v
       if (!wrong_enough(u, v, wrong)) continue;
       for (std::size_t m = 0; m < span && added < params.count; ++m, ++added) {

@@ -6,6 +6,9 @@
 //   grouped   perceptual aliasing: groups of `group_size` closures (u + m -> v + m), all
 //             agreeing with one wrong relative pose of (u, v) along the initial trajectory, so
 //             they are mutually consistent with each other and only disagree with the truth
+// With `between_chains`, every injected closure joins two different odometry chains (several
+// robots: wrong inter-robot matches, the failure of multi-robot map merging that PCM was made
+// for); a grouped closure's ends stay within their chains.
 // Injected closures take the information of the graph's median loop closure (or of its first
 // odometry edge when it has none). A drawn closure is kept only when it is actually wrong: its
 // relative pose differs from the reference trajectory's (the caller's outlier-free optimum, or
@@ -31,6 +34,7 @@ struct OutlierParams {
   OutlierMode mode = OutlierMode::kRandom;
   std::size_t group_size = 5;
   std::uint64_t seed = 0;
+  bool between_chains = false;  // only closures whose ends lie on different odometry chains
 };
 
 // Appends the closures to graph.edges / graph.loop_closures; returns one flag per edge of the
