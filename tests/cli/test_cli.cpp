@@ -1354,6 +1354,19 @@ TEST(Cli, PosegraphMergesTwoRobots) {
   EXPECT_EQ(field(j, "loop_closures").as_number(), 14 + 6);
   EXPECT_EQ(field(j, "precision").as_number(), 1.0);
   EXPECT_EQ(field(j, "recall").as_number(), 1.0);
+  // Wrong matches between the robots only, in consistent groups of 3 (perceptual aliasing): the
+  // 14 correct ones outnumber any group.
+  const CliRun grouped = run_cli("posegraph --g2o " + path +
+                                 " --inject-outliers 6 --outliers-between-robots --outlier-mode "
+                                 "grouped --group-size 3 --seed 4 --json");
+  ASSERT_EQ(grouped.code, 0) << grouped.err;
+  EXPECT_EQ(field(parse_json_line(grouped.out), "precision").as_number(), 1.0);
+  EXPECT_EQ(field(parse_json_line(grouped.out), "recall").as_number(), 1.0);
+  const CliRun one_robot = run_cli(
+      "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt --inject-outliers 2 "
+      "--outliers-between-robots");
+  EXPECT_EQ(one_robot.code, 1);
+  expect_one_line_error(one_robot, "outliers between odometry chains need a graph of several");
   const std::string svg_path = path + ".svg";
   const CliRun text_run = run_cli("posegraph --g2o " + path + " --plot " + svg_path);
   ASSERT_EQ(text_run.code, 0) << text_run.err;
