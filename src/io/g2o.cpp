@@ -1,13 +1,13 @@
 #include "concord/io/g2o.h"
 
 #include <Eigen/Cholesky>
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace concord::io {
@@ -253,11 +253,12 @@ Result<PoseGraphData> read_pose_graph(const std::string& path,
       }
     }
   }
+  std::set<long long> edge_ends;  // for FIX lines of edge-only files
+  if (!graph.fixed.empty() && graph.vertices.empty()) {
+    for (const PoseGraphEdge& e : graph.edges) edge_ends.insert({e.from, e.to});
+  }
   for (const auto& [id, line] : graph.fixed) {
-    const bool known = graph.vertices.count(id) > 0 ||
-                       std::any_of(graph.edges.begin(), graph.edges.end(),
-                                   [id](const auto& e) { return e.from == id || e.to == id; });
-    if (!known) {
+    if (graph.vertices.count(id) == 0 && edge_ends.count(id) == 0) {
       return invalid_input(path + ": line " + std::to_string(line) + ": FIX names vertex " +
                            std::to_string(id) + ", which the graph does not have");
     }
