@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "cli_common.h"
 #include "concord/io/g2o.h"
@@ -166,13 +168,27 @@ int run_posegraph(const PoseGraphArgs& args) {
 
   // Against the injected truth: precision/recall of the kept closures, and the trajectory error
   // to the outlier-free least-squares optimum (both anchored at the first pose).
+  // With several robots, the same for the closures between them (map merging's measure).
   double precision = 0.0, recall = 0.0, ate = 0.0;
+  std::optional<std::pair<double, double>> between_robots;
   if (args.inject > 0) {
-    std::size_t true_kept = 0, true_total = 0;
-    for (const std::size_t c : graph->loop_closures) true_total += !injected[c];
-    for (const std::size_t c : solution->kept) true_kept += !injected[c];
-    precision = solution->kept.empty() ? 1.0 : double(true_kept) / double(solution->kept.size());
-    recall = true_total == 0 ? 1.0 : double(true_kept) / double(true_total);
+    const std::vector<std::size_t> chain = pose_graph::chain_of_poses(*graph);
+    const auto score = [&](bool between_only) {
+      const auto counted = [&](std::size_t c) {
+        const pose_graph::PoseGraph::Edge& e = graph->edges[c];
+        return !between_only || chain[e.from] != chain[e.to];
+      };
+      std::size_t true_kept = 0, true_total = 0, kept = 0;
+      for (const std::size_t c : graph->loop_closures) true_total += counted(c) && !injected[c];
+      for (const std::size_t c : solution->kept) {
+        kept += counted(c);
+        true_kept += counted(c) && !injected[c];
+      }
+      return std::make_pair(kept == 0 ? 1.0 : double(true_kept) / double(kept),
+                            true_total == 0 ? 1.0 : double(true_kept) / double(true_total));
+    };
+    std::tie(precision, recall) = score(false);
+    if (!chain.empty() && chain.back() > 0) between_robots = score(true);
     double sum = 0.0;
     for (std::size_t k = 0; k < clean.num_poses(); ++k) {
       sum += (solution->poses[k].translation() - reference[k].translation()).squaredNorm();
@@ -220,6 +236,10 @@ int run_posegraph(const PoseGraphArgs& args) {
       out["injected"] = args.inject;
       out["precision"] = precision;
       out["recall"] = recall;
+      if (between_robots) {
+        out["precision_between_robots"] = between_robots->first;
+        out["recall_between_robots"] = between_robots->second;
+      }
       out["ate_to_outlier_free_m"] = ate;
     }
     out["strategy"] = params.strategy.to_string();
@@ -294,6 +314,10 @@ int run_posegraph(const PoseGraphArgs& args) {
   if (args.inject > 0) {
     std::cout << "precision " << fixed(precision, 3) << ", recall " << fixed(recall, 3)
               << ", trajectory RMSE to the outlier-free optimum " << fixed(ate, 4) << "\n";
+    if (between_robots) {
+      std::cout << "closures between robots: precision " << fixed(between_robots->first, 3)
+                << ", recall " << fixed(between_robots->second, 3) << "\n";
+    }
   }
   return kExitOk;
 }

@@ -1322,6 +1322,7 @@ TEST(Cli, PosegraphRejectsInjectedClosures) {
   EXPECT_GE(field(j, "recall").as_number(), 0.95);
   EXPECT_LT(field(j, "ate_to_outlier_free_m").as_number(), 1e-3);
   EXPECT_EQ(field(j, "odometry_chains").as_number(), 1);
+  EXPECT_FALSE(j.contains("precision_between_robots"));  // one robot
   const CliRun none = run_cli(
       "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt "
       "--inject-outliers 6 --seed 3 --strategy none --json");
@@ -1360,8 +1361,11 @@ TEST(Cli, PosegraphMergesTwoRobots) {
                                  " --inject-outliers 6 --outliers-between-robots --outlier-mode "
                                  "grouped --group-size 3 --seed 4 --json");
   ASSERT_EQ(grouped.code, 0) << grouped.err;
-  EXPECT_EQ(field(parse_json_line(grouped.out), "precision").as_number(), 1.0);
-  EXPECT_EQ(field(parse_json_line(grouped.out), "recall").as_number(), 1.0);
+  const io::Json g = parse_json_line(grouped.out);
+  EXPECT_EQ(field(g, "precision").as_number(), 1.0);
+  EXPECT_EQ(field(g, "recall").as_number(), 1.0);
+  EXPECT_EQ(field(g, "precision_between_robots").as_number(), 1.0);
+  EXPECT_EQ(field(g, "recall_between_robots").as_number(), 1.0);
   const CliRun one_robot = run_cli(
       "posegraph --g2o ../shared/data/pose_graphs/pose3example-grid.txt --inject-outliers 2 "
       "--outliers-between-robots");

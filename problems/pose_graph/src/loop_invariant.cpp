@@ -79,17 +79,15 @@ Result<LoopClosureInvariant> LoopClosureInvariant::create(
   // robot's trajectory, or one robot's odometry broken). Dead reckoning and the prefix sums run on
   // across a chain's start with an identity step of zero covariance, so chain() is exact within a
   // chain and is never asked across one.
-  inv.chain_of_.assign(n, 0);
+  inv.chain_of_ = chain_of_poses(graph);
   inv.dead_reckoning_.assign(n, Eigen::Isometry3d::Identity());
   inv.prefix_.assign(n, geometry::Matrix6d::Zero());
   for (std::size_t k = 0; k + 1 < n; ++k) {
     if (step[k] == kNoStep) {
-      inv.chain_of_[k + 1] = inv.chain_of_[k] + 1;
       inv.dead_reckoning_[k + 1] = inv.dead_reckoning_[k];
       inv.prefix_[k + 1] = inv.prefix_[k];
       continue;
     }
-    inv.chain_of_[k + 1] = inv.chain_of_[k];
     const PoseGraph::Edge& e = graph.edges[step[k]];
     const bool forward = e.from == k;
     const Eigen::Isometry3d o = forward ? e.measurement : e.measurement.inverse();

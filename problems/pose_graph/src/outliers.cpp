@@ -29,10 +29,8 @@ Result<std::vector<bool>> inject_outliers(PoseGraph& graph, const OutlierParams&
   }
   // Each pose's odometry chain (pose_graph.h): a chain is a run of poses, so one chain's span
   // is [first, last] in pose order.
-  std::vector<std::size_t> chain(n, 0), chain_last;
-  const std::vector<std::size_t> steps = odometry_steps(graph);
-  for (std::size_t k = 0; k + 1 < n; ++k) chain[k + 1] = chain[k] + (steps[k] == kNoStep);
-  chain_last.assign(n > 0 ? chain.back() + 1 : 0, 0);
+  const std::vector<std::size_t> chain = chain_of_poses(graph);
+  std::vector<std::size_t> chain_last(n > 0 ? chain.back() + 1 : 0, 0);
   for (std::size_t k = 0; k < n; ++k) chain_last[chain[k]] = k;
   if (params.between_chains && params.count > 0 && chain_last.size() < 2) {
     return invalid_argument(

@@ -159,10 +159,16 @@ std::vector<std::size_t> odometry_steps(const PoseGraph& graph) {
   return step;
 }
 
-std::size_t odometry_chains(const PoseGraph& graph) {
-  if (graph.num_poses() == 0) return 0;
+std::vector<std::size_t> chain_of_poses(const PoseGraph& graph) {
   const std::vector<std::size_t> step = odometry_steps(graph);
-  return 1 + static_cast<std::size_t>(std::count(step.begin(), step.end(), kNoStep));
+  std::vector<std::size_t> chain(graph.num_poses(), 0);
+  for (std::size_t k = 0; k + 1 < chain.size(); ++k) chain[k + 1] = chain[k] + (step[k] == kNoStep);
+  return chain;
+}
+
+std::size_t odometry_chains(const PoseGraph& graph) {
+  const std::vector<std::size_t> chain = chain_of_poses(graph);
+  return chain.empty() ? 0 : chain.back() + 1;
 }
 
 std::size_t poses_without_odometry(const PoseGraph& graph) {

@@ -60,6 +60,8 @@ Result<PoseGraph> make_pose_graph(const io::PoseGraphData& data);
 inline constexpr std::size_t kNoStep = static_cast<std::size_t>(-1);
 std::vector<std::size_t> odometry_steps(const PoseGraph& graph);
 std::size_t odometry_chains(const PoseGraph& graph);  // 1 + the missing steps (0 without poses)
+// Each pose's chain, 0, 1, ... in pose order (a chain is a run of consecutive poses).
+std::vector<std::size_t> chain_of_poses(const PoseGraph& graph);
 // Poses that no odometry edge joins to either neighbouring id: chains of one pose. Many of them
 // mean a numbering with gaps (keyframes 0, 5, 10, ...), where every edge reads as a loop closure.
 std::size_t poses_without_odometry(const PoseGraph& graph);
