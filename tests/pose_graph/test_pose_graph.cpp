@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -758,6 +759,52 @@ TEST(LoopInvariant, PairsClosuresBetweenRobots) {
   EXPECT_LT(mean, 1.2 * 6.0) << disjoint;
   EXPECT_GT(compared, disjoint);
   EXPECT_GT(exact, 50u);
+}
+
+// Three robots (the trajectory cut in three, keyed 'a', 'b', 'c'): closures are compared only
+// with those on the same pair of robots, six classes (aa, bb, cc, ab, ac, bc), and PCM on the
+// whole graph rejects wrong closures injected anywhere.
+TEST(LoopInvariant, ThreeRobotsFormSixClasses) {
+  const int n = 60;
+  Synthetic s = make_synthetic(3 * n, 90, true, 41);
+  const auto robot_of = [n](long long k) { return static_cast<int>(k / n); };
+  const auto key = [&](long long k) { return ((97LL + robot_of(k)) << 56) + k % n; };
+  std::vector<io::PoseGraphEdge> edges;
+  for (io::PoseGraphEdge e : s.data.edges) {
+    if (e.to == e.from + 1 && robot_of(e.from) != robot_of(e.to)) continue;
+    e.from = key(e.from);
+    e.to = key(e.to);
+    edges.push_back(e);
+  }
+  s.data.edges = std::move(edges);
+  PoseGraph g = *make_pose_graph(s.data);
+  const LoopClosureInvariant inv = *LoopClosureInvariant::create(g, chi2_999(3));
+  EXPECT_EQ(inv.num_chains(), 3u);
+  const auto robots = [&](std::size_t c) {
+    const PoseGraph::Edge& e = g.edges[g.loop_closures[c]];
+    const int x = static_cast<int>(g.ids[e.from] >> 56), y = static_cast<int>(g.ids[e.to] >> 56);
+    return std::make_pair(std::min(x, y), std::max(x, y));
+  };
+  std::set<std::pair<int, int>> classes;
+  for (std::size_t a = 0; a < inv.size(); ++a) {
+    classes.insert(robots(a));
+    for (std::size_t b = a + 1; b < inv.size(); ++b) {
+      EXPECT_EQ(inv.comparable(a, b), robots(a) == robots(b)) << a << " " << b;
+    }
+  }
+  EXPECT_EQ(classes.size(), 6u);
+  OutlierParams p;
+  p.count = 30;
+  p.seed = 5;
+  const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
+  SolveParams params;
+  params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+  const Result<Solution> r = solve_pose_graph(g, params);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  std::size_t true_kept = 0;
+  for (const std::size_t c : r->kept) true_kept += !injected[c];
+  EXPECT_EQ(true_kept, r->kept.size()) << "precision";
+  EXPECT_GE(static_cast<double>(true_kept), 0.95 * 90.0) << "recall";
 }
 
 // PCM on two robots' graph with wrong closures injected anywhere (within either robot and between
