@@ -178,6 +178,7 @@ LoopResidual LoopClosureInvariant::closure_residual(std::size_t a) const {
 }
 
 LoopClosureInvariant::Pairing LoopClosureInvariant::pairing(std::size_t a, std::size_t b) const {
+  if (chains_ == 1) return Pairing::kAsWritten;  // one robot: every pair, as before chains
   const Closure& ca = closures_[a];
   const Closure& cb = closures_[b];
   const std::size_t from_a = chain_of_[ca.from], to_a = chain_of_[ca.to];
@@ -241,8 +242,10 @@ double LoopClosureInvariant::closure_score(std::size_t a) const {
 double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   // No loop joins them (their ends lie on different pairs of chains): nothing refutes either, and
   // the pair is consistent (loop_invariant.h: the clique is then each pair of chains' own).
-  if (!comparable(a, b)) return 0.0;
-  const LoopResidual r = pair_residual(a, b);
+  const Pairing how = pairing(a, b);
+  if (how == Pairing::kNone) return 0.0;
+  const LoopResidual r = how == Pairing::kReversed ? loop_of(closures_[a], reversed(closures_[b]))
+                                                   : loop_of(closures_[a], closures_[b]);
   return mahalanobis(r.error, r.covariance, active_);
 }
 
