@@ -107,6 +107,21 @@ Synthetic make_synthetic(int n, int closures, bool planar, std::uint64_t seed,
   return s;
 }
 
+// The CLI's default strategy on `g`; `correct` counts the kept closures that were not injected.
+struct DefaultSolve {
+  Solution solution;
+  std::size_t correct = 0;
+};
+Result<DefaultSolve> solve_with_default(const PoseGraph& g, const std::vector<bool>& injected) {
+  SolveParams params;
+  params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
+  Result<Solution> r = solve_pose_graph(g, params);
+  if (!r.ok()) return r.status();
+  DefaultSolve out{std::move(*r), 0};
+  for (const std::size_t c : out.solution.kept) out.correct += !injected[c];
+  return out;
+}
+
 double rmse(const std::vector<Eigen::Isometry3d>& a, const std::vector<Eigen::Isometry3d>& b) {
   double sum = 0.0;
   for (std::size_t k = 0; k < a.size(); ++k)
@@ -797,14 +812,10 @@ TEST(LoopInvariant, ThreeRobotsFormSixClasses) {
   p.count = 30;
   p.seed = 5;
   const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
-  SolveParams params;
-  params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
-  const Result<Solution> r = solve_pose_graph(g, params);
+  const Result<DefaultSolve> r = solve_with_default(g, injected);
   ASSERT_TRUE(r.ok()) << r.status().to_string();
-  std::size_t true_kept = 0;
-  for (const std::size_t c : r->kept) true_kept += !injected[c];
-  EXPECT_EQ(true_kept, r->kept.size()) << "precision";
-  EXPECT_GE(static_cast<double>(true_kept), 0.95 * 90.0) << "recall";
+  EXPECT_EQ(r->correct, r->solution.kept.size()) << "precision";
+  EXPECT_GE(static_cast<double>(r->correct), 0.95 * 90.0) << "recall";
 }
 
 // PCM on two robots' graph with wrong closures injected anywhere (within either robot and between
@@ -819,24 +830,21 @@ TEST(Solve, PcmRejectsWrongClosuresOfTwoRobots) {
   p.count = 40;
   p.seed = 4;
   const std::vector<bool> injected = *inject_outliers(g, p, &s.truth);
-  SolveParams params;
-  params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
-  const Result<Solution> r = solve_pose_graph(g, params);
+  const Result<DefaultSolve> r = solve_with_default(g, injected);
   ASSERT_TRUE(r.ok()) << r.status().to_string();
-  std::size_t true_kept = 0, between_kept = 0;
-  for (const std::size_t c : r->kept) {
-    true_kept += !injected[c];
+  std::size_t between_kept = 0;
+  for (const std::size_t c : r->solution.kept) {
     const PoseGraph::Edge& e = g.edges[c];  // kept: edge indices
     between_kept += (g.ids[e.from] >= kRobotB) != (g.ids[e.to] >= kRobotB);
   }
-  EXPECT_EQ(true_kept, r->kept.size()) << "precision";
-  EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall";
+  EXPECT_EQ(r->correct, r->solution.kept.size()) << "precision";
+  EXPECT_GE(static_cast<double>(r->correct), 0.95 * 60.0) << "recall";
   EXPECT_GT(between_kept, 10u);
-  EXPECT_LT(rmse(r->poses, s.truth), 0.5);
+  EXPECT_LT(rmse(r->solution.poses, s.truth), 0.5);
   SolveParams none;
   const Result<Solution> ls = solve_pose_graph(g, none);
   ASSERT_TRUE(ls.ok());
-  EXPECT_GT(rmse(ls->poses, s.truth), 5.0 * rmse(r->poses, s.truth));
+  EXPECT_GT(rmse(ls->poses, s.truth), 5.0 * rmse(r->solution.poses, s.truth));
 }
 
 // Wrong closures between the robots only (random, and grouped: consistent among themselves, as
@@ -862,14 +870,10 @@ TEST(Outliers, BetweenRobotsOnly) {
       EXPECT_NE(g.ids[g.edges[e].from] >= kRobotB, g.ids[g.edges[e].to] >= kRobotB) << e;
     }
     EXPECT_EQ(count, 30u);
-    SolveParams params;
-    params.strategy = *RejectionStrategy::parse("pcm:loop:exact+mest:cauchy");
-    const Result<Solution> r = solve_pose_graph(g, params);
+    const Result<DefaultSolve> r = solve_with_default(g, *injected);
     ASSERT_TRUE(r.ok()) << r.status().to_string();
-    std::size_t true_kept = 0;
-    for (const std::size_t c : r->kept) true_kept += !(*injected)[c];
-    EXPECT_EQ(true_kept, r->kept.size()) << "precision, mode " << int(mode);
-    EXPECT_GE(static_cast<double>(true_kept), 0.95 * 60.0) << "recall, mode " << int(mode);
+    EXPECT_EQ(r->correct, r->solution.kept.size()) << "precision, mode " << int(mode);
+    EXPECT_GE(static_cast<double>(r->correct), 0.95 * 60.0) << "recall, mode " << int(mode);
   }
   Result<PoseGraph> one = make_pose_graph(make_synthetic(50, 10, true, 2).data);
   ASSERT_TRUE(one.ok()) << one.status().to_string();
