@@ -1064,10 +1064,14 @@ OptimizeParams cauchy_to_convergence(const PoseGraph& g) {
 // window it is at most the global one (fewer poses to absorb the removal); a wrong closure scores
 // far above chi^2 while correct ones stay near it.
 TEST(LeaveOneOut, WindowedStatisticAgreesWithTheGlobalOne) {
-  for (const bool planar : {true, false}) {
+  // Also with a FIX pose in the middle instead of the first pose as the gauge: the windows hold
+  // it as the global solves do.
+  for (const auto& [planar, fixed] : std::vector<std::pair<bool, std::vector<std::size_t>>>{
+           {true, {}}, {false, {}}, {true, {30}}, {false, {30}}}) {
     const Synthetic s = make_synthetic(60, 8, planar, 21);
     std::vector<bool> injected;
-    const PoseGraph g = with_one_wrong_closure(s, 3, &injected);
+    PoseGraph g = with_one_wrong_closure(s, 3, &injected);
+    g.fixed = fixed;
     const Result<OptimizeResult> solution = least_squares_from_truth(g, s);
     ASSERT_TRUE(solution.ok());
     LeaveOneOutParams whole;

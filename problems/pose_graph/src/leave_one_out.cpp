@@ -105,7 +105,13 @@ struct WindowedStatistic {
     for (std::size_t i = free.size(); i < members.size(); ++i) {
       optimize_params.constant_poses.push_back(i);
     }
-    if (optimize_params.constant_poses.empty()) optimize_params.constant_poses.push_back(0);
+    // The graph's FIX poses among the free ones stay held, as in the global solves.
+    for (const std::size_t f : graph.fixed) {
+      if (local[f] != SIZE_MAX && local[f] < free.size()) window.fixed.push_back(local[f]);
+    }
+    if (optimize_params.constant_poses.empty() && window.fixed.empty()) {
+      optimize_params.constant_poses.push_back(0);
+    }
     for (const std::size_t k : members) local[k] = SIZE_MAX;
 
     std::vector<double> weights(window.edges.size(), 1.0);
