@@ -169,6 +169,7 @@ int run_posegraph(const PoseGraphArgs& args) {
   // Against the injected truth: precision/recall of the kept closures, and the trajectory error
   // to the outlier-free least-squares optimum (both anchored at the first pose).
   // With several robots, the same for the closures between them (map merging's measure).
+  const std::size_t chains = pose_graph::odometry_chains(*graph);
   double precision = 0.0, recall = 0.0, ate = 0.0;
   std::optional<std::pair<double, double>> between_robots;
   if (args.inject > 0) {
@@ -188,7 +189,7 @@ int run_posegraph(const PoseGraphArgs& args) {
                             true_total == 0 ? 1.0 : double(true_kept) / double(true_total));
     };
     std::tie(precision, recall) = score(false);
-    if (!chain.empty() && chain.back() > 0) between_robots = score(true);
+    if (chains > 1) between_robots = score(true);
     double sum = 0.0;
     for (std::size_t k = 0; k < clean.num_poses(); ++k) {
       sum += (solution->poses[k].translation() - reference[k].translation()).squaredNorm();
@@ -230,7 +231,7 @@ int run_posegraph(const PoseGraphArgs& args) {
     out["poses"] = graph->num_poses();
     out["edges"] = graph->edges.size();
     out["loop_closures"] = graph->loop_closures.size();
-    out["odometry_chains"] = pose_graph::odometry_chains(*graph);
+    out["odometry_chains"] = chains;
     out["kept"] = io::Json::array_of(solution->kept);
     if (args.inject > 0) {
       out["injected"] = args.inject;
@@ -285,7 +286,6 @@ int run_posegraph(const PoseGraphArgs& args) {
     print_json(out);
     return kExitOk;
   }
-  const std::size_t chains = pose_graph::odometry_chains(*graph);
   std::cout << args.g2o << ": " << graph->dimension << "D, " << graph->num_poses() << " poses, "
             << graph->edges.size() << " edges, " << graph->loop_closures.size() << " loop closures"
             << (args.inject ? " (" + std::to_string(args.inject) + " injected)" : "")

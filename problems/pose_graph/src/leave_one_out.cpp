@@ -105,12 +105,10 @@ struct WindowedStatistic {
     for (std::size_t i = free.size(); i < members.size(); ++i) {
       optimize_params.constant_poses.push_back(i);
     }
-    // The graph's FIX poses among the free ones stay held, as in the global solves.
+    // The graph's FIX poses among the free ones stay held, as in the global solves. A window
+    // holding none (no boundary, no FIX) gets the optimiser's gauge: its first pose.
     for (const std::size_t f : graph.fixed) {
       if (local[f] != SIZE_MAX && local[f] < free.size()) window.fixed.push_back(local[f]);
-    }
-    if (optimize_params.constant_poses.empty() && window.fixed.empty()) {
-      optimize_params.constant_poses.push_back(0);
     }
     for (const std::size_t k : members) local[k] = SIZE_MAX;
 

@@ -201,8 +201,12 @@ bool LoopClosureInvariant::comparable(std::size_t a, std::size_t b) const {
 LoopResidual LoopClosureInvariant::pair_residual(std::size_t a, std::size_t b) const {
   const Pairing how = pairing(a, b);
   if (how == Pairing::kNone) return {geometry::Vector6d::Zero(), geometry::Matrix6d::Zero()};
-  if (how == Pairing::kReversed) return loop_of(closures_[a], reversed(closures_[b]));
-  return loop_of(closures_[a], closures_[b]);
+  return paired_loop(a, b, how);
+}
+
+LoopResidual LoopClosureInvariant::paired_loop(std::size_t a, std::size_t b, Pairing how) const {
+  return how == Pairing::kReversed ? loop_of(closures_[a], reversed(closures_[b]))
+                                   : loop_of(closures_[a], closures_[b]);
 }
 
 LoopResidual LoopClosureInvariant::loop_of(const Closure& ca, const Closure& cb) const {
@@ -244,8 +248,7 @@ double LoopClosureInvariant::score(std::size_t a, std::size_t b) const {
   // the pair is consistent (loop_invariant.h: the clique is then each pair of chains' own).
   const Pairing how = pairing(a, b);
   if (how == Pairing::kNone) return 0.0;
-  const LoopResidual r = how == Pairing::kReversed ? loop_of(closures_[a], reversed(closures_[b]))
-                                                   : loop_of(closures_[a], closures_[b]);
+  const LoopResidual r = paired_loop(a, b, how);
   return mahalanobis(r.error, r.covariance, active_);
 }
 

@@ -109,7 +109,8 @@ class LoopClosureInvariant final : public PairwiseInvariant {
   enum class Pairing { kNone, kAsWritten, kReversed };
   Pairing pairing(std::size_t a, std::size_t b) const;
   static Closure reversed(const Closure& c);
-  LoopResidual loop_of(const Closure& a, const Closure& b) const;  // b paired as written
+  LoopResidual loop_of(const Closure& a, const Closure& b) const;             // b paired as written
+  LoopResidual paired_loop(std::size_t a, std::size_t b, Pairing how) const;  // how != kNone
 
   std::vector<Closure> closures_;
   std::vector<std::size_t> chain_of_;  // pose -> its chain, 0, 1, ... in pose order
